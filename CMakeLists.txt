@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(hydroarc VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+option(HYDROARC_BUILD_TESTS "Build the test suite" ON)
+option(HYDROARC_WARNINGS_AS_ERRORS "Treat warnings as errors" ON)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+set(HYDROARC_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+if(HYDROARC_WARNINGS_AS_ERRORS)
+  list(APPEND HYDROARC_WARNINGS -Werror)
+endif()
+
+# The library: model, networks, estimation, control, simulation, io.
+add_library(hydroarc
+  src/model/swing_cylinder.cpp
+  src/nn/rbf_network.cpp
+  src/estimation/high_gain_observer.cpp
+  src/control/nnarc.cpp
+  src/sim/closed_loop.cpp
+  src/sim/metrics.cpp
+  src/io/config.cpp
+  src/io/output.cpp
+)
+add_library(hydroarc::hydroarc ALIAS hydroarc)
+target_include_directories(hydroarc PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(hydroarc PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
+target_compile_options(hydroarc PRIVATE ${HYDROARC_WARNINGS})
+set_target_properties(hydroarc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(hydroarc_cli apps/hydroarc_main.cpp)
+set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
+target_link_libraries(hydroarc_cli PRIVATE hydroarc CLI11::CLI11)
+target_compile_options(hydroarc_cli PRIVATE ${HYDROARC_WARNINGS})
+
+if(HYDROARC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,41 @@
+#pragma once
+// The only types that cross the plant/controller boundary. A controller sees a
+// Measurement (what the sensors report) and a ReferenceSample (what the planner
+// asks for); it answers with a ValveCommand. Nothing else about the plant ever
+// reaches it: not the true rate, not the disturbance, not the true parameters.
+
+#include <cstdint>
+
+namespace hydroarc {
+
+/// What the arm's sensors deliver at one control sample.
+struct Measurement {
+  double t_s = 0.0;        ///< sample time [s]
+  double theta_rad = 0.0;  ///< joint angle from the encoder [rad]
+  double p_load_Pa = 0.0;  ///< load pressure p_A - p_B from the transducers [Pa]
+};
+
+/// The desired trajectory and its first three time derivatives, analytic.
+struct ReferenceSample {
+  double theta = 0.0;    ///< theta_d [rad]
+  double dtheta = 0.0;   ///< d(theta_d)/dt [rad/s]
+  double ddtheta = 0.0;  ///< d^2(theta_d)/dt^2 [rad/s^2]
+  double d3theta = 0.0;  ///< d^3(theta_d)/dt^3 [rad/s^3]
+};
+
+/// Status flags of a controller step (bit set).
+enum ControlStatus : std::uint32_t {
+  kStatusOk = 0u,
+  kStatusSaturated = 1u << 0,        ///< the command was clipped to +-u_max
+  kStatusAdaptationFrozen = 1u << 1, ///< no weight was updated this sample
+  kStatusNonFiniteCommand = 1u << 2, ///< the raw command was not finite; output 0 V
+};
+
+/// The controller's answer for one sample: held by the valve driver until the next.
+struct ValveCommand {
+  double u_V = 0.0;          ///< valve command after saturation [V]
+  double u_unsat_V = 0.0;    ///< command before saturation [V]
+  std::uint32_t status = 0;  ///< ControlStatus bits
+};
+
+}  // namespace hydroarc

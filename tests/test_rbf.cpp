@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "hydroarc/nn/rbf_network.hpp"
+TEST(Rbf, Placeholder) { EXPECT_TRUE(true); }
