@@ -36,28 +36,31 @@ NnarcParams::NnarcParams() {
   f2.output_scale = 1000.0;  // rad/s^2
   f2.w_min = -10.0;
   f2.w_max = 10.0;
-  f2.gamma = 20.0;
+  f2.gamma = 2000.0;
   f2.initial_output = 0.0;
 
   b2.axes = {RbfAxis{-1.0, 1.0, 9}};
   b2.output_scale = 1e4;  // rad/s^2 per unit x3
   b2.w_min = 0.0;
   b2.w_max = 5.0;
-  b2.gamma = 1e-4;
+  b2.gamma = 30.0;
   b2.initial_output = 8000.0;  // nominal K_T A S_c / I, rounded down
 
-  f3.axes = {RbfAxis{-kPi, kPi, 9}, RbfAxis{-2.0, 2.0, 9}};
+  // Only 5 centres along x3: a finer pressure grid let the network learn steep
+  // x3 slopes that act as pressure feedback and excite the lightly damped
+  // hydraulic mode (~920 Hz) in long runs (README, "Tuning").
+  f3.axes = {RbfAxis{-kPi, kPi, 9}, RbfAxis{-2.0, 2.0, 5}};
   f3.output_scale = 1e4;  // 1/s
   f3.w_min = -10.0;
   f3.w_max = 10.0;
-  f3.gamma = 1000.0;
+  f3.gamma = 30.0;
   f3.initial_output = 0.0;
 
   b3.axes = {RbfAxis{-1.0, 1.0, 9}};
   b3.output_scale = 1e8;  // 1/m^3
   b3.w_min = 0.0;
   b3.w_max = 5.0;
-  b3.gamma = 1e-6;
+  b3.gamma = 30.0;
   b3.initial_output = 7.5e7;  // nominal 4 beta_e / (V_t S_c), rounded down
 }
 

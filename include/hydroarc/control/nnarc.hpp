@@ -39,10 +39,10 @@ struct NnarcParams {
   double b3_min = 4e7;               ///< lower bound of b3 [1/m^3], > 0
 
   // Backstepping gains [1/s]: alpha2s = -(k2/b2_min) s_hat, alpha3s = -(k3/b3_min) z3.
-  double lambda = 100.0;
+  double lambda = 200.0;
   double k2s1 = 300.0;
   double k2s2 = 0.0;
-  double k3s1 = 2000.0;
+  double k3s1 = 3000.0;
   double k3s2 = 0.0;
   RobustGainMode robust_gain = RobustGainMode::kConstant;
   RobustBounds bounds{};
