@@ -20,7 +20,8 @@ namespace {
 
 constexpr int kExitBadInput = 2;
 
-hydroarc::Scenario resolveScenario(const std::string& config, const std::vector<std::string>& sets) {
+hydroarc::Scenario resolveScenario(const std::string& config,
+                                   const std::vector<std::string>& sets) {
   hydroarc::Scenario sc =
       config.empty() ? hydroarc::Scenario{} : hydroarc::loadScenarioFile(config);
   for (const auto& s : sets) hydroarc::applyOverride(sc, s);

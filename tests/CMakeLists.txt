@@ -1,8 +1,26 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
 add_executable(hydroarc_tests
   test_rbf.cpp
+  test_plant.cpp
+  test_observer.cpp
+  test_nnarc.cpp
+  test_closed_loop.cpp
+  test_config.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
-gtest_discover_tests(hydroarc_tests)
+target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(hydroarc_tests DISCOVERY_TIMEOUT 60)
+
+# Separate binary: it replaces the global operator new to count allocations.
+add_executable(hydroarc_alloc_tests test_alloc.cpp)
+target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
+target_compile_options(hydroarc_alloc_tests PRIVATE ${HYDROARC_WARNINGS})
+gtest_discover_tests(hydroarc_alloc_tests DISCOVERY_TIMEOUT 60)
+
+# The command line as a user meets it: outputs, exit codes, no partial files.
+add_test(NAME cli.end_to_end
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})

@@ -131,9 +131,8 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
   double dk_da = 0.0;
   if (p_.robust_gain == RobustGainMode::kNonlinear) {
     const RobustBounds& b = p_.bounds;
-    const double c0 = (b.f2_bound * b.f2_bound +
-                       (lam * b.rate_error) * (lam * b.rate_error)) /
-                      (4.0 * b.eps2);
+    const double c0 =
+        (b.f2_bound * b.f2_bound + (lam * b.rate_error) * (lam * b.rate_error)) / (4.0 * b.eps2);
     const double c1 = b.b2_error * b.b2_error / (4.0 * b.eps2);
     k2 += c0 + c1 * a2a * a2a;
     dk_da = 2.0 * c1 * a2a;
@@ -159,7 +158,7 @@ ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& 
   if (!started_) reset(m);
   const double x1 = m.theta_rad;
   const double x3 = m.p_load_Pa / p_.pressure_scale_Pa;
-  const RateEstimate est = observer_.estimate(x1);
+  const RateEstimate est = observer_.step(x1);
   const double x2h = est.omega_hat;
 
   // Step 1: virtual control alpha2 for x3 (eqs. 20-29).
@@ -206,14 +205,13 @@ ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& 
   const bool learn = p_.adapt && !saturated && std::isfinite(u_raw);
   if (learn) {
     const double dt = p_.period_s;
-    f2_.adapt(a2.s_hat, dt);                        // Gamma phi_f2 s_hat
-    b2_.adapt(a2.s_hat * (a2.alpha2a + z3), dt);    // Gamma phi_b2 s_hat (alpha2a + z3)
-    f3_.adapt(z3, dt);                              // Gamma phi_f3 z3
-    b3_.adapt(a3a * z3, dt);                        // Gamma phi_b3 alpha3a z3
+    f2_.adapt(a2.s_hat, dt);                      // Gamma phi_f2 s_hat
+    b2_.adapt(a2.s_hat * (a2.alpha2a + z3), dt);  // Gamma phi_b2 s_hat (alpha2a + z3)
+    f3_.adapt(z3, dt);                            // Gamma phi_f3 z3
+    b3_.adapt(a3a * z3, dt);                      // Gamma phi_b3 alpha3a z3
   } else {
     cmd.status |= kStatusAdaptationFrozen;
   }
-  observer_.update(x1);
 
   sig_.z1 = x1 - r.theta;
   sig_.s_hat = a2.s_hat;

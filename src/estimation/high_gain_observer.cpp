@@ -22,21 +22,34 @@ HighGainObserver::HighGainObserver(const HighGainObserverParams& params, double 
   Eigen::Matrix2d a;
   a << -p_.h1 / e, 1.0, -p_.h2 / (e * e), 0.0;
   const Eigen::Vector2d b(p_.h1 / e, p_.h2 / (e * e));
-  // x[k+1] = e^{aT} x[k] + a^{-1} (e^{aT} - I) b y[k]  (zero-order hold on y).
-  ad_ = (a * period_s).exp();
-  bd_ = a.inverse() * (ad_ - Eigen::Matrix2d::Identity()) * b;
+  // First-order hold: y(t) = y_{k-1} + (y_k - y_{k-1}) (t - t_{k-1})/T. The
+  // augmented system [x; y; dy] with d(dy) = 0 gives, from one exponential,
+  // x_k = Ad x_{k-1} + G0 y_{k-1} + G1 (y_k - y_{k-1}) / T.
+  Eigen::Matrix4d f = Eigen::Matrix4d::Zero();
+  f.block<2, 2>(0, 0) = a;
+  f.block<2, 1>(0, 2) = b;
+  f(2, 3) = 1.0;
+  const Eigen::Matrix4d phi = (f * period_s).exp();
+  ad_ = phi.block<2, 2>(0, 0);
+  b0_ = phi.block<2, 1>(0, 2);
+  b1_ = phi.block<2, 1>(0, 3) / period_s;
 }
 
-void HighGainObserver::reset(double y0) { x_ = Eigen::Vector2d(y0, 0.0); }
+void HighGainObserver::reset(double y0) {
+  x_ = Eigen::Vector2d(y0, 0.0);
+  y_prev_ = y0;
+  primed_ = false;
+}
 
-RateEstimate HighGainObserver::estimate(double y) const {
+RateEstimate HighGainObserver::step(double y) {
+  if (primed_) x_ = ad_ * x_ + b0_ * y_prev_ + b1_ * (y - y_prev_);
+  primed_ = true;
+  y_prev_ = y;
   RateEstimate r;
   r.theta_hat = x_(0);
   r.omega_hat = x_(1);
   r.domega_hat = p_.h2 / (p_.epsilon_s * p_.epsilon_s) * (y - x_(0));
   return r;
 }
-
-void HighGainObserver::update(double y) { x_ = ad_ * x_ + bd_ * y; }
 
 }  // namespace hydroarc

@@ -1,5 +1,7 @@
 #include "hydroarc/io/config.hpp"
 
+#include <toml++/toml.h>
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -7,7 +9,6 @@
 #include <limits>
 #include <map>
 #include <sstream>
-#include <toml++/toml.h>
 
 namespace hydroarc {
 
@@ -18,6 +19,7 @@ ConfigError::ConfigError(std::string key, std::string value, std::string allowed
       allowed_(std::move(allowed)) {}
 
 std::string formatDouble(double v) {
+  if (v == 0.0) v = 0.0;  // print -0 as 0
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
@@ -72,7 +74,8 @@ struct Spec {
   }
 
   void checkRange(double v, const std::string& shown) const {
-    const bool ok = std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
+    const bool ok =
+        std::isfinite(v) && (lo_open ? v > lo : v >= lo) && (hi_open ? v < hi : v <= hi);
     if (!ok) throw ConfigError(key, shown, allowed());
   }
 };
@@ -112,16 +115,16 @@ class Registry {
     s.real = std::move(ref);
     add(std::move(s));
   }
-  void positive(const std::string& key, Ref ref, const std::string& unit,
-                const std::string& source, const std::string& doc, double hi = kInf) {
+  void positive(const std::string& key, Ref ref, const std::string& unit, const std::string& source,
+                const std::string& doc, double hi = kInf) {
     real(key, std::move(ref), 0.0, hi, true, unit, source, doc);
   }
-  void nonneg(const std::string& key, Ref ref, const std::string& unit,
-              const std::string& source, const std::string& doc, double hi = kInf) {
+  void nonneg(const std::string& key, Ref ref, const std::string& unit, const std::string& source,
+              const std::string& doc, double hi = kInf) {
     real(key, std::move(ref), 0.0, hi, false, unit, source, doc);
   }
-  void finite(const std::string& key, Ref ref, const std::string& unit,
-              const std::string& source, const std::string& doc) {
+  void finite(const std::string& key, Ref ref, const std::string& unit, const std::string& source,
+              const std::string& doc) {
     real(key, std::move(ref), -kInf, kInf, false, unit, source, doc);
   }
 
@@ -132,10 +135,12 @@ class Registry {
     for (int d = 0; d < D; ++d) {
       const auto k = static_cast<std::size_t>(d);
       const std::string ax = axis_names[k];
-      finite(p + ax + "_min", [get, k](Scenario& s) -> double& { return get(s).axes[k].min; }, "",
-             "notes", "first RBF centre on input " + ax);
-      finite(p + ax + "_max", [get, k](Scenario& s) -> double& { return get(s).axes[k].max; }, "",
-             "notes", "last RBF centre on input " + ax);
+      finite(
+          p + ax + "_min", [get, k](Scenario& s) -> double& { return get(s).axes[k].min; }, "",
+          "notes", "first RBF centre on input " + ax);
+      finite(
+          p + ax + "_max", [get, k](Scenario& s) -> double& { return get(s).axes[k].max; }, "",
+          "notes", "last RBF centre on input " + ax);
       Spec c;
       c.key = p + ax + "_centres";
       c.type = Type::kInt;
@@ -146,18 +151,24 @@ class Registry {
       c.integer = [get, k](Scenario& s) -> int& { return get(s).axes[k].centres; };
       add(std::move(c));
     }
-    positive(p + "width_factor", [get](Scenario& s) -> double& { return get(s).width_factor; }, "",
-             "notes", "Gaussian width sigma = width_factor * grid spacing", 100.0);
-    positive(p + "output_scale", [get](Scenario& s) -> double& { return get(s).output_scale; },
-             unit, "notes", doc + ": output = output_scale * W^T phi");
-    finite(p + "w_min", [get](Scenario& s) -> double& { return get(s).w_min; }, "", "ours",
-           "projection lower bound of every weight (eq. 40)");
-    finite(p + "w_max", [get](Scenario& s) -> double& { return get(s).w_max; }, "", "ours",
-           "projection upper bound of every weight (eq. 40)");
-    nonneg(p + "gamma", [get](Scenario& s) -> double& { return get(s).gamma; }, "", "ours",
-           "adaptation gain Gamma (eqs. 36-39)");
-    finite(p + "initial_output", [get](Scenario& s) -> double& { return get(s).initial_output; },
-           unit, "ours", "constant the network starts from (weights fitted at the centres)");
+    positive(
+        p + "width_factor", [get](Scenario& s) -> double& { return get(s).width_factor; }, "",
+        "notes", "Gaussian width sigma = width_factor * grid spacing", 100.0);
+    positive(
+        p + "output_scale", [get](Scenario& s) -> double& { return get(s).output_scale; }, unit,
+        "notes", doc + ": output = output_scale * W^T phi");
+    finite(
+        p + "w_min", [get](Scenario& s) -> double& { return get(s).w_min; }, "", "ours",
+        "projection lower bound of every weight (eq. 40)");
+    finite(
+        p + "w_max", [get](Scenario& s) -> double& { return get(s).w_max; }, "", "ours",
+        "projection upper bound of every weight (eq. 40)");
+    nonneg(
+        p + "gamma", [get](Scenario& s) -> double& { return get(s).gamma; }, "", "ours",
+        "adaptation gain Gamma (eqs. 36-39)");
+    finite(
+        p + "initial_output", [get](Scenario& s) -> double& { return get(s).initial_output; }, unit,
+        "ours", "constant the network starts from (weights fitted at the centres)");
   }
 
   void build();
@@ -174,77 +185,101 @@ void Registry::build() {
     add(std::move(s));
   }
   // simulation
-  positive("simulation.duration_s", [](Scenario& s) -> double& { return s.simulation.duration_s; },
-           "s", "notes", "simulated time", 86400.0);
-  positive("simulation.control_period_s",
-           [](Scenario& s) -> double& { return s.simulation.control_period_s; }, "s", "notes",
-           "controller sample time T (zero-order hold between samples)", 0.1);
-  positive("simulation.plant_step_s", [](Scenario& s) -> double& { return s.simulation.plant_step_s; },
-           "s", "notes", "RK4 step of the plant; T must be a whole multiple of it", 1e-3);
-  nonneg("simulation.window_start_s",
-         [](Scenario& s) -> double& { return s.simulation.window_start_s; }, "s", "notes",
-         "start of the steady-state window [window_start_s, duration_s] for the metrics");
+  positive(
+      "simulation.duration_s", [](Scenario& s) -> double& { return s.simulation.duration_s; }, "s",
+      "notes", "simulated time", 86400.0);
+  positive(
+      "simulation.control_period_s",
+      [](Scenario& s) -> double& { return s.simulation.control_period_s; }, "s", "notes",
+      "controller sample time T (zero-order hold between samples)", 0.1);
+  positive(
+      "simulation.plant_step_s", [](Scenario& s) -> double& { return s.simulation.plant_step_s; },
+      "s", "notes", "RK4 step of the plant; T must be a whole multiple of it", 1e-3);
+  nonneg(
+      "simulation.window_start_s",
+      [](Scenario& s) -> double& { return s.simulation.window_start_s; }, "s", "notes",
+      "start of the steady-state window [window_start_s, duration_s] for the metrics");
   // reference
-  real("reference.amplitude_rad", [](Scenario& s) -> double& { return s.reference.amplitude_rad; },
-       0.0, kPi, false, "rad", "notes", "theta_d = offset + amplitude sin(frequency t)");
-  nonneg("reference.frequency_rad_s",
-         [](Scenario& s) -> double& { return s.reference.frequency_rad_s; }, "rad/s", "notes",
-         "reference frequency", 1000.0);
-  real("reference.offset_rad", [](Scenario& s) -> double& { return s.reference.offset_rad; }, -kPi,
-       kPi, false, "rad", "ours", "reference offset");
+  real(
+      "reference.amplitude_rad", [](Scenario& s) -> double& { return s.reference.amplitude_rad; },
+      0.0, kPi, false, "rad", "notes", "theta_d = offset + amplitude sin(frequency t)");
+  nonneg(
+      "reference.frequency_rad_s",
+      [](Scenario& s) -> double& { return s.reference.frequency_rad_s; }, "rad/s", "notes",
+      "reference frequency", 1000.0);
+  real(
+      "reference.offset_rad", [](Scenario& s) -> double& { return s.reference.offset_rad; }, -kPi,
+      kPi, false, "rad", "ours", "reference offset");
   // disturbance
-  real("disturbance.offset_Nm", [](Scenario& s) -> double& { return s.disturbance.offset_Nm; }, -1e6,
-       1e6, false, "N m", "paper", "tau_d = offset + amplitude sin(frequency t)");
-  real("disturbance.amplitude_Nm",
-       [](Scenario& s) -> double& { return s.disturbance.amplitude_Nm; }, 0.0, 1e6, false, "N m",
-       "paper", "disturbance amplitude");
-  nonneg("disturbance.frequency_rad_s",
-         [](Scenario& s) -> double& { return s.disturbance.frequency_rad_s; }, "rad/s", "paper",
-         "disturbance frequency", 1e4);
+  real(
+      "disturbance.offset_Nm", [](Scenario& s) -> double& { return s.disturbance.offset_Nm; }, -1e6,
+      1e6, false, "N m", "paper", "tau_d = offset + amplitude sin(frequency t)");
+  real(
+      "disturbance.amplitude_Nm", [](Scenario& s) -> double& { return s.disturbance.amplitude_Nm; },
+      0.0, 1e6, false, "N m", "paper", "disturbance amplitude");
+  nonneg(
+      "disturbance.frequency_rad_s",
+      [](Scenario& s) -> double& { return s.disturbance.frequency_rad_s; }, "rad/s", "paper",
+      "disturbance frequency", 1e4);
   // plant
-  positive("plant.supply_pressure_Pa",
-           [](Scenario& s) -> double& { return s.plant.supply_pressure_Pa; }, "Pa", "paper",
-           "supply pressure P_s", 1e9);
-  positive("plant.inertia_kgm2", [](Scenario& s) -> double& { return s.plant.inertia_kgm2; },
-           "kg m^2", "paper", "load inertia I");
-  positive("plant.ram_area_m2", [](Scenario& s) -> double& { return s.plant.ram_area_m2; }, "m^2",
-           "paper", "ram area A");
-  positive("plant.bulk_modulus_Pa", [](Scenario& s) -> double& { return s.plant.bulk_modulus_Pa; },
-           "Pa", "paper", "effective bulk modulus beta_e");
-  positive("plant.total_volume_m3", [](Scenario& s) -> double& { return s.plant.total_volume_m3; },
-           "m^3", "paper", "total chamber volume V_t");
-  positive("plant.torque_arm_m", [](Scenario& s) -> double& { return s.plant.torque_arm_m; }, "m",
-           "paper", "torque arm K_T (torque = K_T A p_L)");
-  positive("plant.displacement_per_rad_m",
-           [](Scenario& s) -> double& { return s.plant.displacement_per_rad_m; }, "m/rad", "paper",
-           "axial displacement per radian K_theta");
-  nonneg("plant.viscous_Nms_per_rad",
-         [](Scenario& s) -> double& { return s.plant.viscous_Nms_per_rad; }, "N m s/rad", "paper",
-         "viscous coefficient b");
-  nonneg("plant.leakage_m3_per_sPa",
-         [](Scenario& s) -> double& { return s.plant.leakage_m3_per_sPa; }, "m^3/(s Pa)", "paper",
-         "leakage coefficient C_m (paper: negligible, 0)");
-  positive("plant.valve_gain", [](Scenario& s) -> double& { return s.plant.valve_gain; },
-           "m^3/(s V sqrt(Pa))", "notes", "K_q K_v: ~15 L/min at 1.5 V and 10 MPa");
-  positive("plant.u_max_V", [](Scenario& s) -> double& { return s.plant.u_max_V; }, "V", "paper",
-           "valve command saturation");
-  nonneg("plant.valve_time_constant_s",
-         [](Scenario& s) -> double& { return s.plant.valve_time_constant_s; }, "s", "ours",
-         "first-order spool lag; 0 = algebraic valve as in eq. 7", 1.0);
-  finite("plant.initial_angle_rad", [](Scenario& s) -> double& { return s.initial.theta_rad; },
-         "rad", "notes", "initial joint angle");
-  finite("plant.initial_rate_rad_s", [](Scenario& s) -> double& { return s.initial.omega_rad_s; },
-         "rad/s", "notes", "initial joint rate");
-  finite("plant.initial_pressure_Pa", [](Scenario& s) -> double& { return s.initial.p_load_Pa; },
-         "Pa", "notes", "initial load pressure");
+  positive(
+      "plant.supply_pressure_Pa", [](Scenario& s) -> double& { return s.plant.supply_pressure_Pa; },
+      "Pa", "paper", "supply pressure P_s", 1e9);
+  positive(
+      "plant.inertia_kgm2", [](Scenario& s) -> double& { return s.plant.inertia_kgm2; }, "kg m^2",
+      "paper", "load inertia I");
+  positive(
+      "plant.ram_area_m2", [](Scenario& s) -> double& { return s.plant.ram_area_m2; }, "m^2",
+      "paper", "ram area A");
+  positive(
+      "plant.bulk_modulus_Pa", [](Scenario& s) -> double& { return s.plant.bulk_modulus_Pa; }, "Pa",
+      "paper", "effective bulk modulus beta_e");
+  positive(
+      "plant.total_volume_m3", [](Scenario& s) -> double& { return s.plant.total_volume_m3; },
+      "m^3", "paper", "total chamber volume V_t");
+  positive(
+      "plant.torque_arm_m", [](Scenario& s) -> double& { return s.plant.torque_arm_m; }, "m",
+      "paper", "torque arm K_T (torque = K_T A p_L)");
+  positive(
+      "plant.displacement_per_rad_m",
+      [](Scenario& s) -> double& { return s.plant.displacement_per_rad_m; }, "m/rad", "paper",
+      "axial displacement per radian K_theta");
+  nonneg(
+      "plant.viscous_Nms_per_rad",
+      [](Scenario& s) -> double& { return s.plant.viscous_Nms_per_rad; }, "N m s/rad", "paper",
+      "viscous coefficient b");
+  nonneg(
+      "plant.leakage_m3_per_sPa", [](Scenario& s) -> double& { return s.plant.leakage_m3_per_sPa; },
+      "m^3/(s Pa)", "paper", "leakage coefficient C_m (paper: negligible, 0)");
+  positive(
+      "plant.valve_gain", [](Scenario& s) -> double& { return s.plant.valve_gain; },
+      "m^3/(s V sqrt(Pa))", "notes", "K_q K_v: ~15 L/min at 1.5 V and 10 MPa");
+  positive(
+      "plant.u_max_V", [](Scenario& s) -> double& { return s.plant.u_max_V; }, "V", "paper",
+      "valve command saturation");
+  nonneg(
+      "plant.valve_time_constant_s",
+      [](Scenario& s) -> double& { return s.plant.valve_time_constant_s; }, "s", "ours",
+      "first-order spool lag; 0 = algebraic valve as in eq. 7", 1.0);
+  finite(
+      "plant.initial_angle_rad", [](Scenario& s) -> double& { return s.initial.theta_rad; }, "rad",
+      "notes", "initial joint angle");
+  finite(
+      "plant.initial_rate_rad_s", [](Scenario& s) -> double& { return s.initial.omega_rad_s; },
+      "rad/s", "notes", "initial joint rate");
+  finite(
+      "plant.initial_pressure_Pa", [](Scenario& s) -> double& { return s.initial.p_load_Pa; }, "Pa",
+      "notes", "initial load pressure");
   // observer
-  positive("observer.epsilon_s",
-           [](Scenario& s) -> double& { return s.controller.observer.epsilon_s; }, "s", "notes",
-           "high-gain observer time scale eps (poles at -1/eps with h1=2, h2=1)", 1.0);
-  positive("observer.h1", [](Scenario& s) -> double& { return s.controller.observer.h1; }, "",
-           "notes", "observer polynomial s^2 + h1 s + h2", 1e3);
-  positive("observer.h2", [](Scenario& s) -> double& { return s.controller.observer.h2; }, "",
-           "notes", "observer polynomial s^2 + h1 s + h2", 1e3);
+  positive(
+      "observer.epsilon_s", [](Scenario& s) -> double& { return s.controller.observer.epsilon_s; },
+      "s", "notes", "high-gain observer time scale eps (poles at -1/eps with h1=2, h2=1)", 1.0);
+  positive(
+      "observer.h1", [](Scenario& s) -> double& { return s.controller.observer.h1; }, "", "notes",
+      "observer polynomial s^2 + h1 s + h2", 1e3);
+  positive(
+      "observer.h2", [](Scenario& s) -> double& { return s.controller.observer.h2; }, "", "notes",
+      "observer polynomial s^2 + h1 s + h2", 1e3);
   // controller
   {
     Spec s;
@@ -271,60 +306,83 @@ void Registry::build() {
     };
     add(std::move(s));
   }
-  positive("controller.lambda", [](Scenario& s) -> double& { return s.controller.lambda; }, "1/s",
-           "ours", "sliding-surface slope: s = dz1 + lambda z1 (eq. 14)");
-  nonneg("controller.k2s1", [](Scenario& s) -> double& { return s.controller.k2s1; }, "1/s", "ours",
-         "step-1 feedback gain: alpha2s1 = -(k2s1/b2_min) s_hat");
-  nonneg("controller.k2s2", [](Scenario& s) -> double& { return s.controller.k2s2; }, "1/s", "ours",
-         "step-1 robust gain (constant part)");
-  nonneg("controller.k3s1", [](Scenario& s) -> double& { return s.controller.k3s1; }, "1/s", "ours",
-         "step-2 feedback gain: q_s = -(k3s1/b3_min) z3");
-  nonneg("controller.k3s2", [](Scenario& s) -> double& { return s.controller.k3s2; }, "1/s", "ours",
-         "step-2 robust gain (constant part)");
-  positive("controller.pressure_scale_Pa",
-           [](Scenario& s) -> double& { return s.controller.pressure_scale_Pa; }, "Pa", "paper",
-           "S_c: x3 = p_L / S_c");
-  positive("controller.supply_pressure_Pa",
-           [](Scenario& s) -> double& { return s.controller.supply_pressure_Pa; }, "Pa", "paper",
-           "nominal P_s used to turn flow into volts (eq. 8)");
-  positive("controller.valve_gain", [](Scenario& s) -> double& { return s.controller.valve_gain; },
-           "m^3/(s V sqrt(Pa))", "notes", "nominal K_q K_v used to turn flow into volts");
-  positive("controller.u_max_V", [](Scenario& s) -> double& { return s.controller.u_max_V; }, "V",
-           "paper", "command limit the controller saturates to");
-  positive("controller.pressure_floor_Pa",
-           [](Scenario& s) -> double& { return s.controller.pressure_floor_Pa; }, "Pa", "ours",
-           "least valve pressure drop used when inverting eq. 8");
-  positive("controller.b2_min", [](Scenario& s) -> double& { return s.controller.b2_min; },
-           "rad/s^2", "notes", "declared lower bound of b2 (b2_hat >= b2_min)");
-  positive("controller.b3_min", [](Scenario& s) -> double& { return s.controller.b3_min; }, "1/m^3",
-           "notes", "declared lower bound of b3 (b3_hat >= b3_min)");
-  positive("controller.bounds.f2_bound",
-           [](Scenario& s) -> double& { return s.controller.bounds.f2_bound; }, "rad/s^2", "paper",
-           "nonlinear gain: bound of |f2 + D2| (h1, h3, h5 of eq. 29)");
-  positive("controller.bounds.b2_error",
-           [](Scenario& s) -> double& { return s.controller.bounds.b2_error; }, "rad/s^2", "paper",
-           "nonlinear gain: bound of |b2 - b2_hat| (h2, h4)");
-  positive("controller.bounds.f3_bound",
-           [](Scenario& s) -> double& { return s.controller.bounds.f3_bound; }, "1/s", "ours",
-           "nonlinear gain, step 2: bound of |f3 - f3_hat|");
-  positive("controller.bounds.b3_error",
-           [](Scenario& s) -> double& { return s.controller.bounds.b3_error; }, "1/m^3", "ours",
-           "nonlinear gain, step 2: bound of |b3 - b3_hat|");
-  positive("controller.bounds.rate_error",
-           [](Scenario& s) -> double& { return s.controller.bounds.rate_error; }, "rad/s", "paper",
-           "nonlinear gain: observer bound |x2 - x2_hat| (D, h6)");
-  positive("controller.bounds.eps2", [](Scenario& s) -> double& { return s.controller.bounds.eps2; },
-           "", "paper", "attenuation level epsilon of eq. 29, step 1");
-  positive("controller.bounds.eps3", [](Scenario& s) -> double& { return s.controller.bounds.eps3; },
-           "", "ours", "attenuation level, step 2");
-  network<2>("f2", [](Scenario& s) -> RbfNetworkParams<2>& { return s.controller.f2; },
-             {"x1", "x2"}, "rad/s^2", "f2_hat(x1, x2_hat)");
-  network<1>("b2", [](Scenario& s) -> RbfNetworkParams<1>& { return s.controller.b2; }, {"x1"},
-             "rad/s^2", "b2_hat(x1)");
-  network<2>("f3", [](Scenario& s) -> RbfNetworkParams<2>& { return s.controller.f3; },
-             {"x2", "x3"}, "1/s", "f3_hat(x2_hat, x3)");
-  network<1>("b3", [](Scenario& s) -> RbfNetworkParams<1>& { return s.controller.b3; }, {"x1"},
-             "1/m^3", "b3_hat(x1)");
+  positive(
+      "controller.lambda", [](Scenario& s) -> double& { return s.controller.lambda; }, "1/s",
+      "ours", "sliding-surface slope: s = dz1 + lambda z1 (eq. 14)");
+  nonneg(
+      "controller.k2s1", [](Scenario& s) -> double& { return s.controller.k2s1; }, "1/s", "ours",
+      "step-1 feedback gain: alpha2s1 = -(k2s1/b2_min) s_hat");
+  nonneg(
+      "controller.k2s2", [](Scenario& s) -> double& { return s.controller.k2s2; }, "1/s", "ours",
+      "step-1 robust gain (constant part)");
+  nonneg(
+      "controller.k3s1", [](Scenario& s) -> double& { return s.controller.k3s1; }, "1/s", "ours",
+      "step-2 feedback gain: q_s = -(k3s1/b3_min) z3");
+  nonneg(
+      "controller.k3s2", [](Scenario& s) -> double& { return s.controller.k3s2; }, "1/s", "ours",
+      "step-2 robust gain (constant part)");
+  positive(
+      "controller.pressure_scale_Pa",
+      [](Scenario& s) -> double& { return s.controller.pressure_scale_Pa; }, "Pa", "paper",
+      "S_c: x3 = p_L / S_c");
+  positive(
+      "controller.supply_pressure_Pa",
+      [](Scenario& s) -> double& { return s.controller.supply_pressure_Pa; }, "Pa", "paper",
+      "nominal P_s used to turn flow into volts (eq. 8)");
+  positive(
+      "controller.valve_gain", [](Scenario& s) -> double& { return s.controller.valve_gain; },
+      "m^3/(s V sqrt(Pa))", "notes", "nominal K_q K_v used to turn flow into volts");
+  positive(
+      "controller.u_max_V", [](Scenario& s) -> double& { return s.controller.u_max_V; }, "V",
+      "paper", "command limit the controller saturates to");
+  positive(
+      "controller.pressure_floor_Pa",
+      [](Scenario& s) -> double& { return s.controller.pressure_floor_Pa; }, "Pa", "ours",
+      "least valve pressure drop used when inverting eq. 8");
+  positive(
+      "controller.b2_min", [](Scenario& s) -> double& { return s.controller.b2_min; }, "rad/s^2",
+      "notes", "declared lower bound of b2 (b2_hat >= b2_min)");
+  positive(
+      "controller.b3_min", [](Scenario& s) -> double& { return s.controller.b3_min; }, "1/m^3",
+      "notes", "declared lower bound of b3 (b3_hat >= b3_min)");
+  positive(
+      "controller.bounds.f2_bound",
+      [](Scenario& s) -> double& { return s.controller.bounds.f2_bound; }, "rad/s^2", "paper",
+      "nonlinear gain: bound of |f2 + D2| (h1, h3, h5 of eq. 29)");
+  positive(
+      "controller.bounds.b2_error",
+      [](Scenario& s) -> double& { return s.controller.bounds.b2_error; }, "rad/s^2", "paper",
+      "nonlinear gain: bound of |b2 - b2_hat| (h2, h4)");
+  positive(
+      "controller.bounds.f3_bound",
+      [](Scenario& s) -> double& { return s.controller.bounds.f3_bound; }, "1/s", "ours",
+      "nonlinear gain, step 2: bound of |f3 - f3_hat|");
+  positive(
+      "controller.bounds.b3_error",
+      [](Scenario& s) -> double& { return s.controller.bounds.b3_error; }, "1/m^3", "ours",
+      "nonlinear gain, step 2: bound of |b3 - b3_hat|");
+  positive(
+      "controller.bounds.rate_error",
+      [](Scenario& s) -> double& { return s.controller.bounds.rate_error; }, "rad/s", "paper",
+      "nonlinear gain: observer bound |x2 - x2_hat| (D, h6)");
+  positive(
+      "controller.bounds.eps2", [](Scenario& s) -> double& { return s.controller.bounds.eps2; }, "",
+      "paper", "attenuation level epsilon of eq. 29, step 1");
+  positive(
+      "controller.bounds.eps3", [](Scenario& s) -> double& { return s.controller.bounds.eps3; }, "",
+      "ours", "attenuation level, step 2");
+  network<2>(
+      "f2", [](Scenario& s) -> RbfNetworkParams<2>& { return s.controller.f2; }, {"x1", "x2"},
+      "rad/s^2", "f2_hat(x1, x2_hat)");
+  network<1>(
+      "b2", [](Scenario& s) -> RbfNetworkParams<1>& { return s.controller.b2; }, {"x1"}, "rad/s^2",
+      "b2_hat(x1)");
+  network<2>(
+      "f3", [](Scenario& s) -> RbfNetworkParams<2>& { return s.controller.f3; }, {"x2", "x3"},
+      "1/s", "f3_hat(x2_hat, x3)");
+  network<1>(
+      "b3", [](Scenario& s) -> RbfNetworkParams<1>& { return s.controller.b3; }, {"x1"}, "1/m^3",
+      "b3_hat(x1)");
 }
 
 const Registry& registry() {
@@ -407,7 +465,8 @@ void applyNode(Scenario& sc, const std::string& key, const toml::node& n) {
 
 void applyTable(Scenario& sc, const toml::table& t, const std::string& prefix) {
   for (auto&& [k, v] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = v.as_table()) {
       applyTable(sc, *sub, key);
     } else {
@@ -539,15 +598,16 @@ void validate(const Scenario& sc) {
                       "< simulation.duration_s = " + formatDouble(s.duration_s));
   }
   if (std::fabs(sc.initial.p_load_Pa) >= sc.plant.supply_pressure_Pa) {
-    throw ConfigError("plant.initial_pressure_Pa", formatDouble(sc.initial.p_load_Pa),
-                      "|p| < plant.supply_pressure_Pa = " + formatDouble(sc.plant.supply_pressure_Pa));
+    throw ConfigError(
+        "plant.initial_pressure_Pa", formatDouble(sc.initial.p_load_Pa),
+        "|p| < plant.supply_pressure_Pa = " + formatDouble(sc.plant.supply_pressure_Pa));
   }
   const auto axes = [](const std::string& net, const auto& p, const auto& names) {
     for (std::size_t d = 0; d < p.axes.size(); ++d) {
       if (!(p.axes[d].max > p.axes[d].min)) {
-        throw ConfigError("controller." + net + "." + names[d] + "_max", formatDouble(p.axes[d].max),
-                          "> controller." + net + "." + names[d] + "_min = " +
-                              formatDouble(p.axes[d].min));
+        throw ConfigError(
+            "controller." + net + "." + names[d] + "_max", formatDouble(p.axes[d].max),
+            "> controller." + net + "." + names[d] + "_min = " + formatDouble(p.axes[d].min));
       }
     }
     if (!(p.w_max > p.w_min)) {

@@ -32,7 +32,9 @@ std::string renderTimeseriesCsv(const Recording& rec) {
 }
 
 namespace {
-std::string jsonNumber(double v) { return std::isfinite(v) ? formatDouble(v) : "null"; }
+std::string jsonNumber(double v) {
+  return std::isfinite(v) ? formatDouble(v) : "null";
+}
 std::string jsonString(const std::string& s) {
   std::string o = "\"";
   for (char ch : s) {
@@ -61,7 +63,8 @@ std::string renderSummaryJson(const RunSummary& s, const RunInfo& info) {
   field("scenario", jsonString(info.scenario_name));
   field("rms_error_rad", jsonNumber(s.rms_error_rad));
   field("max_error_rad", jsonNumber(s.max_error_rad));
-  field("window_s", std::string("[") + jsonNumber(s.window_start_s) + ", " + jsonNumber(s.window_end_s) + "]");
+  field("window_s",
+        std::string("[") + jsonNumber(s.window_start_s) + ", " + jsonNumber(s.window_end_s) + "]");
   field("max_abs_u_V", jsonNumber(s.max_abs_u_V));
   field("u_total_variation_V_per_s", jsonNumber(s.u_total_variation_V_per_s));
   field("saturated_fraction", jsonNumber(s.saturated_fraction));

@@ -8,7 +8,9 @@
 namespace hydroarc {
 namespace {
 
-std::string axisName(int d) { return "axis " + std::to_string(d); }
+std::string axisName(int d) {
+  return "axis " + std::to_string(d);
+}
 
 // Solves G v = 1 for the 1-D Gaussian interpolation matrix of one axis.
 Eigen::VectorXd unitInterpolationWeights(int n, double step, double sigma) {
@@ -144,7 +146,8 @@ void RbfNetwork<D>::fitConstant(double value) {
 template <int D>
 double RbfNetwork<D>::weightNorm() const {
   double s = 0.0;
-  for (int j = 0; j < neurons_; ++j) s += w_[static_cast<std::size_t>(j)] * w_[static_cast<std::size_t>(j)];
+  for (int j = 0; j < neurons_; ++j)
+    s += w_[static_cast<std::size_t>(j)] * w_[static_cast<std::size_t>(j)];
   return std::sqrt(s);
 }
 

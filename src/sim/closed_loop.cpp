@@ -11,8 +11,12 @@ namespace {
 
 using Vec4 = Eigen::Matrix<double, 4, 1>;
 
-Vec4 toVec(const PlantState& x) { return Vec4(x.theta_rad, x.omega_rad_s, x.p_load_Pa, x.spool_V); }
-PlantState fromVec(const Vec4& v) { return PlantState{v(0), v(1), v(2), v(3)}; }
+Vec4 toVec(const PlantState& x) {
+  return Vec4(x.theta_rad, x.omega_rad_s, x.p_load_Pa, x.spool_V);
+}
+PlantState fromVec(const Vec4& v) {
+  return PlantState{v(0), v(1), v(2), v(3)};
+}
 
 }  // namespace
 

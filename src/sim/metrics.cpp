@@ -29,7 +29,8 @@ RunSummary summarize(const Recording& rec, double window_start_s) {
       sq += e * e;
       s.max_error_rad = std::max(s.max_error_rad, std::fabs(e));
       ++in_window;
-      if (prev != nullptr && (*prev)[kColT] >= window_start_s) tv += std::fabs(row[kColU] - (*prev)[kColU]);
+      if (prev != nullptr && (*prev)[kColT] >= window_start_s)
+        tv += std::fabs(row[kColU] - (*prev)[kColU]);
     }
     prev = &row;
   }

@@ -17,13 +17,13 @@ enum class RobustGainMode { kConstant, kNonlinear };
 /// Bounds behind the paper's nonlinear robust gain (eq. 29) and its step-2
 /// analogue; only used with RobustGainMode::kNonlinear.
 struct RobustBounds {
-  double f2_bound = 2000.0;   ///< |f2 + D2| bound on the operating box [rad/s^2]
-  double b2_error = 2000.0;   ///< |b2 - b2_hat| bound [rad/s^2]
-  double f3_bound = 5000.0;   ///< |f3 - f3_hat| bound [1/s]
-  double b3_error = 4e7;      ///< |b3 - b3_hat| bound [1/m^3]
-  double rate_error = 0.05;   ///< |x2 - x2_hat| bound after the observer transient [rad/s]
-  double eps2 = 1e4;          ///< attenuation levels epsilon_i of eq. 29, step 1
-  double eps3 = 1e4;          ///< same, step 2
+  double f2_bound = 2000.0;  ///< |f2 + D2| bound on the operating box [rad/s^2]
+  double b2_error = 2000.0;  ///< |b2 - b2_hat| bound [rad/s^2]
+  double f3_bound = 5000.0;  ///< |f3 - f3_hat| bound [1/s]
+  double b3_error = 4e7;     ///< |b3 - b3_hat| bound [1/m^3]
+  double rate_error = 0.05;  ///< |x2 - x2_hat| bound after the observer transient [rad/s]
+  double eps2 = 1e4;         ///< attenuation levels epsilon_i of eq. 29, step 1
+  double eps3 = 1e4;         ///< same, step 2
 };
 
 struct NnarcParams {

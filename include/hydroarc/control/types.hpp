@@ -26,9 +26,9 @@ struct ReferenceSample {
 /// Status flags of a controller step (bit set).
 enum ControlStatus : std::uint32_t {
   kStatusOk = 0u,
-  kStatusSaturated = 1u << 0,        ///< the command was clipped to +-u_max
-  kStatusAdaptationFrozen = 1u << 1, ///< no weight was updated this sample
-  kStatusNonFiniteCommand = 1u << 2, ///< the raw command was not finite; output 0 V
+  kStatusSaturated = 1u << 0,         ///< the command was clipped to +-u_max
+  kStatusAdaptationFrozen = 1u << 1,  ///< no weight was updated this sample
+  kStatusNonFiniteCommand = 1u << 2,  ///< the raw command was not finite; output 0 V
 };
 
 /// The controller's answer for one sample: held by the valve driver until the next.

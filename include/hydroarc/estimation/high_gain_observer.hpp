@@ -4,8 +4,12 @@
 //   dx1_hat = x2_hat + (h1/eps) (y - x1_hat)
 //   dx2_hat = (h2/eps^2) (y - x1_hat)
 // s^2 + h1 s + h2 must be Hurwitz; h1 = 2, h2 = 1 puts both poles at -1/eps.
-// Discretised exactly for a measurement held over each control period, so it is
-// stable for every period (a forward-Euler step would need T < ~eps).
+// Discretised exactly for a measurement that moves linearly between samples
+// (first-order hold, causal: the interval [t_{k-1}, t_k] is integrated once y_k
+// has arrived). It is stable for every period (forward Euler needs T < ~eps),
+// and, unlike a zero-order hold, it adds no T/2 delay: with eps^2 y'' as small
+// as the continuous error y - x1_hat is, a half-sample lag would dominate
+// dx2_hat = (h2/eps^2)(y - x1_hat), which the controller uses in d(alpha2)/dt.
 
 #include <Eigen/Core>
 
@@ -31,18 +35,21 @@ class HighGainObserver {
 
   /// Starts at x1_hat = y0, x2_hat = 0 (a bumpless start at rest).
   void reset(double y0);
-  /// The estimate at the current sample, given this sample's measurement y.
-  RateEstimate estimate(double y) const;
-  /// Propagates the filter over one period with y held (exact discretisation).
-  void update(double y);
+  /// Integrates the filter from the previous sample to this one (y linear in
+  /// between) and returns the estimate at this sample. The first call after
+  /// reset() only returns the initial estimate.
+  RateEstimate step(double y);
 
   const Eigen::Matrix2d& transition() const { return ad_; }
 
  private:
   HighGainObserverParams p_{};
   Eigen::Matrix2d ad_ = Eigen::Matrix2d::Identity();
-  Eigen::Vector2d bd_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d b0_ = Eigen::Vector2d::Zero();  ///< input at the interval start
+  Eigen::Vector2d b1_ = Eigen::Vector2d::Zero();  ///< input increment over the interval
   Eigen::Vector2d x_ = Eigen::Vector2d::Zero();
+  double y_prev_ = 0.0;
+  bool primed_ = false;
 };
 
 }  // namespace hydroarc

@@ -29,7 +29,7 @@ struct KeyInfo {
   std::string type;     ///< "real", "integer", "bool", "string" or "choice"
   std::string allowed;  ///< human-readable range or choices
   std::string unit;
-  std::string source;   ///< "paper", "notes" (design notes) or "ours"
+  std::string source;  ///< "paper", "notes" (design notes) or "ours"
   std::string doc;
   std::string default_value;
 };

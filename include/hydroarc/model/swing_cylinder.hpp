@@ -20,7 +20,7 @@ struct SwingCylinderParams {
   double leakage_m3_per_sPa = 0.0;          ///< C_m
   /// K_q*K_v [m^3/(s V sqrt(Pa))]: 5.27e-8 gives ~15 L/min at 1.5 V and 10 MPa.
   double valve_gain = 5.27e-8;
-  double u_max_V = 1.5;                     ///< valve command limit
+  double u_max_V = 1.5;  ///< valve command limit
   /// First-order spool lag; 0 means the paper's algebraic valve (eq. 7).
   double valve_time_constant_s = 0.0;
 };

@@ -31,7 +31,7 @@ struct RbfNetworkParams {
   double output_scale = 1.0;
   double w_min = -10.0;  ///< projection bounds on every weight (eq. 40)
   double w_max = 10.0;
-  double gamma = 1.0;    ///< adaptation gain Gamma (units depend on the law)
+  double gamma = 1.0;           ///< adaptation gain Gamma (units depend on the law)
   double initial_output = 0.0;  ///< the network starts as this constant (fitted at centres)
 };
 
@@ -55,8 +55,8 @@ class RbfNetwork {
   static_assert(D == 1 || D == 2, "RbfNetwork supports 1 or 2 inputs");
 
  public:
-  static constexpr int kMaxNeurons = D == 1 ? kMaxCentresPerAxis
-                                            : kMaxCentresPerAxis * kMaxCentresPerAxis;
+  static constexpr int kMaxNeurons =
+      D == 1 ? kMaxCentresPerAxis : kMaxCentresPerAxis * kMaxCentresPerAxis;
 
   RbfNetwork() = default;
   /// Throws std::invalid_argument with the offending value on a bad grid.

@@ -1,0 +1,1 @@
+"""hydroarc: Python tools for hydroarc run directories (figures and reports)."""

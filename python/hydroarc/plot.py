@@ -1,0 +1,425 @@
+"""Figures of hydroarc runs (the paper's Figs. 2 and 3) and of comparisons.
+
+Command line (PYTHONPATH=python, Debian's /usr/bin/python3)::
+
+    python3 -m hydroarc.plot DIR
+
+DIR is a run directory (``hydroarc run --out DIR``: timeseries.csv,
+summary.json, config.toml) or a comparison directory (comparison.csv). The
+figures and report.html are written into DIR. Exit code 2 if DIR holds neither.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import matplotlib
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+from matplotlib.ticker import ScalarFormatter
+
+from hydroarc import rundir
+
+#: Size and resolution of the run figures: 1080 x 960 pixels.
+RUN_FIGSIZE_IN = (9.0, 8.0)
+#: Size of each comparison bar chart: 1080 x 540 pixels.
+COMPARISON_FIGSIZE_IN = (9.0, 4.5)
+DPI = 120
+#: Points kept per plotted trace (min and max of each bucket, so no peak is lost).
+MAX_POINTS = 5000
+
+FIG2_NAME = "fig2_tracking"
+FIG3_NAME = "fig3_estimates"
+
+#: Comparison metrics: (title, axis label, log scale).
+METRIC_AXES: dict[str, tuple[str, str, bool]] = {
+    "rms_error_rad": ("RMS tracking error in the steady-state window", "RMS error [rad]", True),
+    "max_error_rad": ("Max |tracking error| in the steady-state window", "max |error| [rad]", True),
+    "max_abs_u_V": ("Max |valve command| over the run", "max |u| [V]", False),
+    "u_total_variation_V_per_s": ("Total variation of u per second in the window (chattering)",
+                                  "total variation [V/s]", False),
+    "saturated_fraction": ("Fraction of samples with saturated u", "saturated fraction [-]", False),
+}
+
+_STYLE = {
+    "font.size": 9.5,
+    "axes.titlesize": 10,
+    "axes.titleweight": "bold",
+    "axes.labelsize": 9.5,
+    "legend.fontsize": 8.5,
+    "legend.framealpha": 0.9,
+    "axes.grid": True,
+    "grid.alpha": 0.35,
+    "grid.linewidth": 0.6,
+    "lines.linewidth": 1.3,
+    "axes.formatter.use_mathtext": True,
+    "svg.hashsalt": "hydroarc",  # reproducible SVG ids
+}
+
+_TRUE = dict(color="C0", lw=1.6, label=None)
+_EST = dict(color="C1", lw=1.3, ls="--")
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def minmax_decimate(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS):
+    """At most ~max_points samples of (t, y) keeping each bucket's min and max.
+
+    The kept samples are real samples (their own times), in time order, and the
+    first and last samples are always kept; so the global extrema, and any
+    spike, survive. A NaN in a bucket is kept (it shows as a gap).
+    """
+    n = len(y)
+    if n <= max_points:
+        return t, y
+    k = int(math.ceil(n / (max_points // 2)))
+    m = (n // k) * k
+    yb = y[:m].reshape(-1, k)
+    base = np.arange(0, m, k)
+    idx = np.concatenate(
+        [base + yb.argmin(axis=1), base + yb.argmax(axis=1), np.arange(m, n), [0, n - 1]]
+    )
+    idx = np.unique(idx)
+    return t[idx], y[idx]
+
+
+def _sci(ax, axis: str = "y") -> None:
+    fmt = ScalarFormatter(useMathText=True)
+    fmt.set_powerlimits((-2, 3))
+    (ax.yaxis if axis == "y" else ax.xaxis).set_major_formatter(fmt)
+
+
+def _new_figure(figsize) -> Figure:
+    fig = Figure(figsize=figsize, dpi=DPI, layout="constrained")
+    FigureCanvasAgg(fig)  # Agg, whatever backend pyplot may be using
+    return fig
+
+
+def save_figure(fig: Figure, path: Path) -> Path:
+    """Saves fig to path (format from the suffix), atomically."""
+    path = Path(path)
+    fmt = path.suffix.lstrip(".").lower()
+    metadata = {"Date": None} if fmt == "svg" else None  # reproducible SVG
+    with rundir.atomic_output(path) as f:
+        fig.savefig(f, format=fmt, dpi=DPI, metadata=metadata)
+    return path
+
+
+def _save_both(fig: Figure, directory: Path, stem: str) -> list[Path]:
+    return [save_figure(fig, directory / f"{stem}.png"), save_figure(fig, directory / f"{stem}.svg")]
+
+
+def _fmt(v: Any, spec: str = ".3g") -> str:
+    if isinstance(v, (int, float)) and math.isfinite(v):
+        return format(v, spec)
+    return "n/a"
+
+
+def _scenario_name(run_dir: Path, summary: dict, config: dict) -> str:
+    name = summary.get("scenario") or config.get("scenario", {}).get("name")
+    return str(name) if name else run_dir.name
+
+
+def _window(summary: dict, t: np.ndarray) -> tuple[float, float] | None:
+    w = summary.get("window_s")
+    if isinstance(w, list) and len(w) == 2 and all(isinstance(x, (int, float)) for x in w):
+        return float(w[0]), float(w[1])
+    return None
+
+
+# --------------------------------------------------------------------------- run figures
+
+
+def tracking_figure(ts: dict[str, np.ndarray], summary: dict, config: dict,
+                    scenario: str = "") -> Figure:
+    """Fig. 2: theta_d and theta; tracking error; valve command u with +-u_max."""
+    t = ts["t"]
+    err = ts["theta"] - ts["theta_ref"]
+    u_max = rundir.u_max_from_config(config)
+    window = _window(summary, t)
+
+    with matplotlib.rc_context(_STYLE):
+        fig = _new_figure(RUN_FIGSIZE_IN)
+        ax_pos, ax_err, ax_u = fig.subplots(3, 1, sharex=True,
+                                            gridspec_kw={"height_ratios": [1.1, 1.0, 1.0]})
+        title = "Position tracking and control input"
+        fig.suptitle(f"{title} — scenario '{scenario}'" if scenario else title,
+                     fontweight="bold", fontsize=11.5)
+
+        # (a) position
+        ax_pos.plot(*minmax_decimate(t, ts["theta_ref"]), color="C1", lw=2.4, alpha=0.9,
+                    label=r"$\theta_d$ (reference)")
+        ax_pos.plot(*minmax_decimate(t, ts["theta"]), color="C0", lw=1.2, ls="--",
+                    label=r"$\theta$ (plant)")
+        ax_pos.set_ylabel(r"angle $\theta$ [rad]")
+        ax_pos.set_title("(a) angular position", loc="left")
+        _legend_above(ax_pos, ncol=2)
+
+        # (b) tracking error, on its own scale
+        ax_err.plot(*minmax_decimate(t, err), color="C0", lw=1.1,
+                    label=r"$e = \theta - \theta_d$ (min/max per plotted point)")
+        ax_err.axhline(0.0, color="0.3", lw=0.7)
+        ax_err.set_ylabel(r"error $e$ [rad]")
+        ax_err.set_title(r"(b) tracking error $e = \theta - \theta_d$", loc="left")
+        _sci(ax_err)
+        if window is not None:
+            rms, emax = summary.get("rms_error_rad"), summary.get("max_error_rad")
+            ax_err.axvspan(*window, color="C2", alpha=0.13, lw=0,
+                           label=f"steady-state window [{window[0]:g}, {window[1]:g}] s: "
+                                 f"RMS {_fmt(rms)} rad, max {_fmt(emax)} rad")
+        _limit_error_axis(ax_err, t, err, window)
+        _legend_above(ax_err, ncol=1)
+
+        # (c) valve command
+        u = ts["u"]
+        sat = (ts["status"].astype(np.int64) & rundir.STATUS_SATURATED) != 0
+        if sat.any():
+            ax_u.plot(*minmax_decimate(t, ts["u_unsat"]), color="0.55", lw=0.9,
+                      label=r"$u$ before saturation")
+        ax_u.plot(*minmax_decimate(t, u), color="C0", lw=1.3, label=r"$u$ (held command)")
+        ymax = np.nanmax(np.abs(u)) if np.isfinite(u).any() else 1.0
+        if u_max is not None:
+            for s in (1, -1):
+                ax_u.axhline(s * u_max, color="C3", ls="--", lw=1.2,
+                             label=rf"$\pm u_{{max}}$ = $\pm${u_max:g} V" if s > 0 else None)
+            ymax = max(ymax, u_max)
+        ax_u.set_ylim(-1.15 * ymax, 1.15 * ymax)
+        ax_u.set_ylabel(r"valve command $u$ [V]")
+        ax_u.set_xlabel(r"time $t$ [s]")
+        frac = float(sat.mean())
+        ax_u.set_title(f"(c) valve command (saturated {100 * frac:.2f} % of samples)", loc="left")
+        _legend_above(ax_u, ncol=3)
+        _set_time_axis(ax_u, t)
+    return fig
+
+
+def _legend_above(ax, ncol: int) -> None:
+    """Legend in the title row, right-aligned, so it never hides data."""
+    ax.legend(loc="lower right", bbox_to_anchor=(1.0, 1.0), ncol=ncol, borderaxespad=0.2,
+              frameon=False, handlelength=2.4)
+
+
+def _set_time_axis(ax, t: np.ndarray) -> None:
+    """Time limits with a small margin, so a spike at t = 0 is not hidden by the spine."""
+    pad = 0.008 * (t[-1] - t[0]) if t[-1] > t[0] else 1e-3
+    ax.set_xlim(t[0] - pad, t[-1] + pad)
+
+
+def _settle_time(t: np.ndarray, window=None) -> float:
+    """End of the start-up transient for axis scaling: 5 % of the run (or the window start)."""
+    settle = t[0] + 0.05 * (t[-1] - t[0])
+    return min(settle, window[0]) if window is not None else settle
+
+
+def _off_scale_note(ax, text: str) -> None:
+    ax.text(0.995, 0.965, text, transform=ax.transAxes, ha="right", va="top", fontsize=8,
+            bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.7", alpha=0.9), zorder=5)
+
+
+def _limit_error_axis(ax, t: np.ndarray, err: np.ndarray, window) -> None:
+    """Scales the error axis to the settled error; notes an off-scale start-up peak."""
+    finite = np.isfinite(err)
+    if not finite.any():
+        return
+    late = finite & (t >= _settle_time(t, window))
+    full = float(np.max(np.abs(err[finite])))
+    settled = float(np.max(np.abs(err[late]))) if late.any() else full
+    if settled > 0 and full > 2.0 * settled:
+        ax.set_ylim(-1.6 * settled, 1.6 * settled)
+        i = int(np.nanargmax(np.abs(np.where(finite, err, 0.0))))
+        _off_scale_note(ax, f"off scale: start-up transient, peak |e| = {full:.3g} rad "
+                            f"at t = {t[i]:.3g} s")
+    elif full > 0:
+        ax.set_ylim(-1.25 * full, 1.25 * full)
+
+
+def estimates_figure(ts: dict[str, np.ndarray], scenario: str = "") -> Figure:
+    """Fig. 3: the four RBF network estimates against the true functions."""
+    t = ts["t"]
+    panels = [
+        (r"(a) $\hat f_2$ vs. $f_2 + d_2$", ts["f2"] + ts["d2"], r"$f_2 + d_2$ (true; $d_2 = \tau_d/I$)",
+         ts["f2_hat"], r"$\hat f_2$ (network; estimates $f_2 + d_2$)", r"$f_2 + d_2$ [rad/s$^2$]", "rad/s²"),
+        (r"(b) $\hat b_2$ vs. $b_2$", ts["b2"], r"$b_2$ (true)", ts["b2_hat"], r"$\hat b_2$ (network)",
+         r"$b_2$ [rad/s$^2$ per unit $x_3$]", "rad/s² per unit x3"),
+        (r"(c) $\hat f_3$ vs. $f_3$", ts["f3"], r"$f_3$ (true)", ts["f3_hat"], r"$\hat f_3$ (network)",
+         r"$f_3$ [1/s]", "1/s"),
+        (r"(d) $\hat b_3$ vs. $b_3$", ts["b3"], r"$b_3$ (true)", ts["b3_hat"], r"$\hat b_3$ (network)",
+         r"$b_3$ [1/m$^3$]", "1/m³"),
+    ]
+    with matplotlib.rc_context(_STYLE):
+        fig = _new_figure(RUN_FIGSIZE_IN)
+        axes = fig.subplots(2, 2, sharex=True).ravel()
+        title = "Function estimates of the RBF networks vs. true functions"
+        fig.suptitle(f"{title} — scenario '{scenario}'" if scenario else title,
+                     fontweight="bold", fontsize=11.5)
+        for ax, (ttl, true, tl, est, el, yl, unit) in zip(axes, panels):
+            ax.plot(*minmax_decimate(t, true), color="C0", lw=1.8, label=tl)
+            ax.plot(*minmax_decimate(t, est), color="C1", lw=1.2, ls="--", label=el)
+            ax.set_title(ttl, loc="left")
+            ax.set_ylabel(yl)
+            _sci(ax)
+            _limit_estimate_axis(ax, t, true, est, unit)
+            ax.legend(loc="lower right", fontsize=8)
+        for ax in axes[2:]:
+            ax.set_xlabel(r"time $t$ [s]")
+        _set_time_axis(axes[0], t)
+    return fig
+
+
+def _range(*series: np.ndarray) -> tuple[float, float] | None:
+    vals = np.concatenate([s[np.isfinite(s)] for s in series])
+    return (float(vals.min()), float(vals.max())) if vals.size else None
+
+
+def _limit_estimate_axis(ax, t, true, est, unit: str) -> None:
+    """Y range of the settled part, with room for the legend below the data.
+
+    If the start-up transient goes off that scale, its range is added to the
+    legend (an entry without a line)."""
+    late = t >= _settle_time(t)
+    full = _range(true, est)
+    settled = _range(true[late], est[late]) or full
+    if full is None:
+        return
+    lo, hi = settled
+    span = hi - lo
+    if span <= 1e-9 * max(abs(lo), abs(hi), 1e-300):
+        span = max(abs(hi), 1.0) * 0.02
+    ylo, yhi = lo - 0.45 * span, hi + 0.1 * span
+    ax.set_ylim(ylo, yhi)
+    if full[0] < ylo or full[1] > yhi:
+        ax.plot([], [], " ", label="full range (start-up transient\noff scale): "
+                                   f"[{full[0]:.3g}, {full[1]:.3g}] {unit}")
+
+
+def plot_run(run_dir) -> list[Path]:
+    """Writes fig2_tracking.{png,svg} and fig3_estimates.{png,svg} into run_dir."""
+    run_dir = Path(run_dir)
+    ts = rundir.read_timeseries(run_dir / rundir.TIMESERIES)
+    summary = rundir.read_summary(run_dir / rundir.SUMMARY) if (run_dir / rundir.SUMMARY).is_file() else {}
+    config = rundir.read_config(run_dir / rundir.CONFIG) if (run_dir / rundir.CONFIG).is_file() else {}
+    scenario = _scenario_name(run_dir, summary, config)
+    out: list[Path] = []
+    out += _save_both(tracking_figure(ts, summary, config, scenario), run_dir, FIG2_NAME)
+    out += _save_both(estimates_figure(ts, scenario), run_dir, FIG3_NAME)
+    return out
+
+
+# --------------------------------------------------------------------------- comparison
+
+
+def comparison_figure(rows: list[dict[str, str]], metric: str) -> Figure:
+    """Grouped bars of one metric: a group per scenario, a bar per controller."""
+    scenarios, controllers, values = rundir.comparison_matrix(rows, metric)
+    title, label, log = METRIC_AXES.get(metric, (metric, metric, False))
+    with matplotlib.rc_context(_STYLE):
+        fig = _new_figure(COMPARISON_FIGSIZE_IN)
+        ax = fig.subplots()
+        ns, nc = len(scenarios), max(len(controllers), 1)
+        width = 0.8 / nc
+        x = np.arange(ns)
+        drawable = np.isfinite(values) & ((values > 0) if log else True)
+        if log:
+            ax.set_yscale("log")
+        pos = values[drawable]
+        if log and pos.size:
+            bottom = 10 ** math.floor(math.log10(pos.min()) - 0.3)
+            top = 10 ** math.ceil(math.log10(pos.max()) + 0.5)
+        else:
+            bottom, top = 0.0, (1.1 * float(np.nanmax(np.abs(values))) if drawable.any() else 1.0)
+            if top == 0.0:
+                top = 1.0
+        for j, ctrl in enumerate(controllers):
+            xs = x - 0.4 + width * (j + 0.5)
+            h = np.where(drawable[:, j], values[:, j], np.nan)
+            base = bottom if log else 0.0
+            ax.bar(xs, h - base if log else h, width * 0.92, bottom=base,
+                   color=f"C{j % 10}", label=ctrl, edgecolor="black", linewidth=0.5)
+            for xi, v, ok in zip(xs, values[:, j], drawable[:, j]):
+                if ok:
+                    ax.annotate(f"{v:.3g}", (xi, v), xytext=(0, 2), textcoords="offset points",
+                                ha="center", va="bottom", fontsize=7, rotation=90 if nc > 3 else 0)
+                else:
+                    txt = "n/a" if not math.isfinite(v) else f"{v:.3g}"
+                    ax.annotate(txt, (xi, bottom if log else 0.0), xytext=(0, 2),
+                                textcoords="offset points", ha="center", va="bottom",
+                                fontsize=7, color="0.35", rotation=90)
+        ax.set_ylim(bottom, top * (4 if log else 1.1))
+        ax.set_xlim(-0.5, ns - 0.5)
+        ax.set_xticks(x, scenarios, rotation=20 if ns > 4 else 0,
+                      ha="right" if ns > 4 else "center")
+        ax.set_xlabel("scenario")
+        ax.set_ylabel(label)
+        ax.grid(axis="x", visible=False)
+        ax.set_title(title + (" (log scale)" if log else ""), loc="left")
+        ax.legend(title="controller", loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    return fig
+
+
+def comparison_metrics(header: list[str]) -> list[str]:
+    return [m for m in rundir.COMPARISON_METRICS if m in header]
+
+
+def plot_comparison(comparison_dir) -> list[Path]:
+    """Writes comparison_<metric>.png for each metric of comparison.csv.
+
+    Returns [] if comparison_dir holds no comparison.csv.
+    """
+    comparison_dir = Path(comparison_dir)
+    path = comparison_dir / rundir.COMPARISON
+    if not path.is_file():
+        return []
+    header, rows = rundir.read_comparison(path)
+    out = []
+    for metric in comparison_metrics(header):
+        out.append(save_figure(comparison_figure(rows, metric),
+                               comparison_dir / f"comparison_{metric}.png"))
+    return out
+
+
+# --------------------------------------------------------------------------- command line
+
+
+def main(argv: list[str] | None = None) -> int:
+    matplotlib.use("Agg")
+    parser = argparse.ArgumentParser(
+        prog="python3 -m hydroarc.plot",
+        description="Figures and report.html for a hydroarc run directory "
+                    "(timeseries.csv) or comparison directory (comparison.csv).")
+    parser.add_argument("dir", type=Path, help="run or comparison directory")
+    parser.add_argument("--no-report", action="store_true", help="figures only")
+    args = parser.parse_args(argv)
+    d: Path = args.dir
+    run, comp = rundir.is_run_dir(d), rundir.is_comparison_dir(d)
+    if not (run or comp):
+        why = "does not exist" if not d.exists() else (
+            "is not a directory" if not d.is_dir() else
+            f"has neither {rundir.TIMESERIES} nor {rundir.COMPARISON}")
+        print(f"hydroarc.plot: error: '{d}' {why}", file=sys.stderr)
+        return 2
+    from hydroarc import report  # noqa: PLC0415  (report does not need matplotlib)
+
+    try:
+        written: list[Path] = []
+        if run:
+            written += plot_run(d)
+        if comp:
+            written += plot_comparison(d)
+        if not args.no_report:
+            written.append(report.write_report(d))
+    except (OSError, ValueError, KeyError) as e:
+        print(f"hydroarc.plot: error: {e}", file=sys.stderr)
+        return 1
+    for p in written:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

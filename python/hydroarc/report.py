@@ -1,0 +1,229 @@
+"""Self-contained HTML report of a hydroarc run or comparison directory.
+
+``write_report(DIR)`` writes DIR/report.html: the figures are embedded as
+base64 PNG (the report still works when moved on its own), and the SVG/PNG
+files beside it are linked. No external resources, no scripts.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import math
+from pathlib import Path
+from typing import Any
+
+from hydroarc import rundir
+
+REPORT = "report.html"
+
+FIGURES_RUN = (
+    ("fig2_tracking", "Fig. 2 — Position tracking and control input",
+     "(a) reference θ<sub>d</sub> and plant angle θ; (b) tracking error e = θ − θ<sub>d</sub> "
+     "on its own scale, with the steady-state window of the metrics shaded; (c) valve command u "
+     "(held from each control sample to the next) with the ±u<sub>max</sub> limits dashed. "
+     "Each plotted point keeps the minimum and maximum of its bucket of samples, so no peak is lost."),
+    ("fig3_estimates", "Fig. 3 — Function estimates of the RBF networks",
+     "True terms of eq. 10 (solid) and network outputs (dashed). The f<sub>2</sub> network "
+     "estimates the lumped f<sub>2</sub> + d<sub>2</sub>, where d<sub>2</sub> = τ<sub>d</sub>/I "
+     "is the disturbance, so it is compared with f<sub>2</sub> + d<sub>2</sub>."),
+)
+
+#: summary.json keys: (label, unit).
+SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
+    "scenario": ("scenario", ""),
+    "window_s": ("steady-state window", "s"),
+    "rms_error_rad": ("RMS tracking error in window", "rad"),
+    "max_error_rad": ("max |tracking error| in window", "rad"),
+    "max_abs_u_V": ("max |u| over the run", "V"),
+    "u_total_variation_V_per_s": ("total variation of u in window, per second", "V/s"),
+    "saturated_fraction": ("fraction of samples with saturated u", "–"),
+    "samples": ("control samples", "–"),
+    "non_finite_values": ("non-finite values", "–"),
+    "wall_time_s": ("wall time of the simulation", "s"),
+}
+
+COMPARISON_UNITS = {
+    "rms_error_rad": "rad", "max_error_rad": "rad", "max_abs_u_V": "V",
+    "u_total_variation_V_per_s": "V/s", "saturated_fraction": "–",
+}
+
+_CSS = """
+body { font-family: system-ui, -apple-system, "Segoe UI", "DejaVu Sans", sans-serif;
+       max-width: 1150px; margin: 2em auto; padding: 0 1em; color: #222; line-height: 1.45; }
+h1 { font-size: 1.5em; margin-bottom: .2em; }
+h2 { font-size: 1.2em; margin-top: 1.8em; border-bottom: 1px solid #ccc; padding-bottom: .2em; }
+table { border-collapse: collapse; margin: .6em 0; font-size: .93em; }
+th, td { border: 1px solid #ccc; padding: .25em .6em; text-align: left; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; font-family: ui-monospace, monospace; }
+th { background: #f0f0f0; }
+tr.warn td { background: #fde8e8; }
+td.best { font-weight: bold; background: #e8f5e8; }
+figure { margin: 1.2em 0; }
+figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
+figcaption { font-size: .92em; color: #444; margin-top: .3em; }
+details { margin: .8em 0; }
+summary { cursor: pointer; font-weight: bold; }
+pre { background: #f7f7f7; border: 1px solid #ddd; padding: .8em; overflow-x: auto; font-size: .85em; }
+.muted { color: #666; font-size: .9em; }
+"""
+
+
+def _e(s: Any) -> str:
+    return html.escape(str(s), quote=True)
+
+
+def _num(v: Any) -> str:
+    if isinstance(v, bool):
+        return str(v)
+    if isinstance(v, int):
+        return str(v)
+    if isinstance(v, float):
+        return format(v, ".4g") if math.isfinite(v) else str(v)
+    if v is None:
+        return "n/a"
+    return str(v)
+
+
+def _img(path: Path, alt: str) -> str:
+    data = base64.b64encode(path.read_bytes()).decode("ascii")
+    return f'<img src="data:image/png;base64,{data}" alt="{_e(alt)}">'
+
+
+def _figure(d: Path, stem: str, title: str, caption_html: str) -> str:
+    png, svg = d / f"{stem}.png", d / f"{stem}.svg"
+    if not png.is_file():
+        return (f'<p class="muted">{_e(title)}: {_e(png.name)} not found '
+                f"(make it with <code>python3 -m hydroarc.plot DIR</code>).</p>")
+    links = [f'<a href="{_e(p.name)}">{p.suffix[1:].upper()}</a>' for p in (svg, png) if p.is_file()]
+    return (f"<figure>{_img(png, title)}<figcaption><b>{_e(title)}.</b> {caption_html} "
+            f"Files: {' · '.join(links)}.</figcaption></figure>")
+
+
+def _summary_table(summary: dict[str, Any]) -> str:
+    rows = []
+    keys = [k for k in SUMMARY_FIELDS if k in summary] + [k for k in summary if k not in SUMMARY_FIELDS]
+    for k in keys:
+        label, unit = SUMMARY_FIELDS.get(k, (k, ""))
+        v = summary[k]
+        if k == "window_s" and isinstance(v, list):
+            value = "[" + ", ".join(_num(x) for x in v) + "]"
+        elif k == "saturated_fraction" and isinstance(v, (int, float)) and math.isfinite(v):
+            value = f"{_num(float(v))} ({100 * v:.2f} %)"
+        else:
+            value = _num(v)
+        warn = (k == "non_finite_values" and isinstance(v, int) and v > 0) or v is None
+        cls = ' class="warn"' if warn else ""
+        rows.append(f"<tr{cls}><td>{_e(label)}</td><td><code>{_e(k)}</code></td>"
+                    f'<td class="num">{_e(value)}</td><td>{_e(unit)}</td></tr>')
+    return ("<table><thead><tr><th>metric</th><th>key</th><th>value</th><th>unit</th></tr></thead>"
+            f"<tbody>{''.join(rows)}</tbody></table>")
+
+
+def _run_section(d: Path) -> tuple[str, str]:
+    summary = rundir.read_summary(d / rundir.SUMMARY) if (d / rundir.SUMMARY).is_file() else {}
+    config_text = (d / rundir.CONFIG).read_text(encoding="utf-8") if (d / rundir.CONFIG).is_file() else None
+    scenario = summary.get("scenario")
+    if not scenario and config_text is not None:
+        scenario = rundir.read_config(d / rundir.CONFIG).get("scenario", {}).get("name")
+    scenario = str(scenario or d.name)
+    parts = [f"<h2>Run: scenario <q>{_e(scenario)}</q></h2>"]
+    if summary:
+        parts.append("<h3>Metrics (summary.json)</h3>" + _summary_table(summary))
+    else:
+        parts.append(f'<p class="muted">{rundir.SUMMARY} not found.</p>')
+    if config_text is not None:
+        parts.append('<details><summary>Resolved scenario (config.toml)</summary>'
+                     f"<pre>{_e(config_text)}</pre></details>")
+    parts.append("<h3>Figures</h3>")
+    parts += [_figure(d, *f) for f in FIGURES_RUN]
+    return scenario, "\n".join(parts)
+
+
+def _comparison_section(d: Path) -> str:
+    header, rows = rundir.read_comparison(d / rundir.COMPARISON)
+    best_cols = [c for c in ("rms_error_rad", "max_error_rad") if c in header]
+    best: set[tuple[int, str]] = set()
+    for c in best_cols:  # lowest error per scenario
+        per: dict[str, tuple[float, int]] = {}
+        for i, r in enumerate(rows):
+            try:
+                v = float(r.get(c) or "nan")
+            except ValueError:
+                continue
+            if math.isfinite(v) and (r["scenario"] not in per or v < per[r["scenario"]][0]):
+                per[r["scenario"]] = (v, i)
+        best |= {(i, c) for _, i in per.values()}
+    head = "".join(
+        f"<th>{_e(c)}" + (f" [{_e(COMPARISON_UNITS[c])}]" if c in COMPARISON_UNITS else "") + "</th>"
+        for c in header)
+    body = []
+    for i, r in enumerate(rows):
+        cells = []
+        for c in header:
+            raw = r.get(c) or ""
+            try:
+                text, cls = _num(float(raw)), "num"
+            except ValueError:
+                text, cls = raw, ""
+            if (i, c) in best:
+                cls += " best"
+            cells.append(f'<td class="{cls.strip()}">{_e(text)}</td>' if cls.strip() else f"<td>{_e(text)}</td>")
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    parts = ["<h2>Comparison (comparison.csv)</h2>",
+             f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"]
+    if best_cols:
+        parts.append('<p class="muted">Highlighted: lowest tracking error of each scenario.</p>')
+    from_metrics = [c for c in rundir.COMPARISON_METRICS if c in header]
+    charts = [m for m in from_metrics if (d / f"comparison_{m}.png").is_file()]
+    if charts:
+        parts.append("<h3>Charts</h3>")
+    for m in charts:
+        png = d / f"comparison_{m}.png"
+        parts.append(f"<figure>{_img(png, m)}<figcaption><code>{_e(m)}</code>: one group per "
+                     f"scenario, one bar per controller"
+                     f"{' (log scale)' if m in ('rms_error_rad', 'max_error_rad') else ''}. "
+                     f'File: <a href="{_e(png.name)}">PNG</a>.</figcaption></figure>')
+    missing = [m for m in from_metrics if m not in charts]
+    if missing:
+        parts.append(f'<p class="muted">Charts not found for: {_e(", ".join(missing))} '
+                     "(make them with <code>python3 -m hydroarc.plot DIR</code>).</p>")
+    return "\n".join(parts)
+
+
+def write_report(dir) -> Path:
+    """Writes DIR/report.html for a run and/or comparison directory; returns its path.
+
+    Embeds the figures already in DIR (see hydroarc.plot). Raises
+    FileNotFoundError if DIR holds neither timeseries.csv nor comparison.csv.
+    """
+    d = Path(dir)
+    run, comp = rundir.is_run_dir(d), rundir.is_comparison_dir(d)
+    if not (run or comp):
+        raise FileNotFoundError(f"{d}: neither {rundir.TIMESERIES} nor {rundir.COMPARISON}")
+    sections, title = [], "hydroarc report"
+    if run:
+        scenario, sec = _run_section(d)
+        title = f"hydroarc run — {scenario}"
+        sections.append(sec)
+    if comp:
+        sections.append(_comparison_section(d))
+        if not run:
+            title = f"hydroarc comparison — {d.name}"
+    doc = f"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<meta name="viewport" content="width=device-width, initial-scale=1">
+<title>{_e(title)}</title>
+<style>{_CSS}</style>
+</head>
+<body>
+<h1>{_e(title)}</h1>
+<p class="muted">Neural-network adaptive robust control of a hydraulic swing cylinder.
+Generated by <code>hydroarc.report</code> from <code>{_e(d.name)}</code>; figures are embedded.</p>
+{chr(10).join(sections)}
+</body>
+</html>
+"""
+    return rundir.write_text_atomic(d / REPORT, doc)

@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# End-to-end checks of `hydroarc run`: the files it writes and, on bad input,
+# exit code 2 with a message naming the key, and no output at all.
+set -u
+bin=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+
+out="$tmp/run"
+"$bin" run "$src/configs/paper.toml" --out "$out" --set simulation.duration_s=1 \
+  --set simulation.window_start_s=0.5 > "$tmp/stdout" 2>&1
+check "good run exits 0" "[ $? -eq 0 ]"
+check "timeseries.csv written" "[ -s '$out/timeseries.csv' ]"
+check "summary.json written" "[ -s '$out/summary.json' ]"
+check "config.toml written" "[ -s '$out/config.toml' ]"
+check "one row per sample" "[ \$(wc -l < '$out/timeseries.csv') -eq 10001 ]"
+check "header has the required columns" \
+  "head -1 '$out/timeseries.csv' | grep -q '^t,theta_ref,theta,omega,omega_hat,p_load,u,'"
+for k in rms_error_rad max_error_rad window_s max_abs_u_V u_total_variation_V_per_s \
+  saturated_fraction wall_time_s; do
+  check "summary has $k" "grep -q '\"$k\"' '$out/summary.json'"
+done
+check "no temporary files left" "[ -z \"\$(ls -A '$out' | grep tmp)\" ]"
+check "summary table printed" "grep -q 'RMS tracking error' '$tmp/stdout'"
+
+# The resolved config reproduces the run bit for bit.
+"$bin" run "$out/config.toml" --out "$tmp/rerun" > /dev/null 2>&1
+check "resolved config reruns" "[ $? -eq 0 ]"
+check "rerun is bit-identical" "cmp -s '$out/timeseries.csv' '$tmp/rerun/timeseries.csv'"
+
+bad() {  # name, expected key, args...
+  local name=$1 key=$2
+  shift 2
+  local dir="$tmp/bad_$RANDOM"
+  "$bin" run "$@" --out "$dir" > "$tmp/bad_stdout" 2> "$tmp/bad_stderr"
+  local rc=$?
+  check "$name: exit 2" "[ $rc -eq 2 ]"
+  check "$name: message names $key" "grep -q -- '$key' '$tmp/bad_stderr'"
+  check "$name: no output" "[ ! -e '$dir' ]"
+}
+bad "unknown key" "plant.inertia" --set plant.inertia=1
+bad "out of range" "plant.inertia_kgm2" --set plant.inertia_kgm2=-1
+bad "non-finite" "observer.epsilon_s" --set observer.epsilon_s=inf
+bad "wrong type" "controller.adapt" --set controller.adapt=2
+bad "step ratio" "simulation.plant_step_s" --set simulation.plant_step_s=3e-5
+printf '[plant]\nbulk_modulus_Pa = "stiff"\n' > "$tmp/bad.toml"
+bad "bad file value" "plant.bulk_modulus_Pa" "$tmp/bad.toml"
+bad "missing file" "nope.toml" "$tmp/nope.toml"
+
+"$bin" run > /dev/null 2>&1
+check "missing --out exits 2" "[ $? -eq 2 ]"
+"$bin" keys | grep -q "controller.f2.gamma"
+check "keys lists the schema" "[ $? -eq 0 ]"
+
+exit $fail

@@ -1,0 +1,65 @@
+// Proves the real-time claim: after construction and reset, a controller step
+// performs no heap allocation. Every operator new in this binary is counted.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "hydroarc/control/nnarc.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+}
+
+void* operator new(std::size_t n) {
+  g_allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+  return operator new(n);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+
+using namespace hydroarc;
+
+TEST(RealTime, CounterSeesAllocations) {
+  const long before = g_allocations.load();
+  auto* v = new std::vector<double>(100);
+  delete v;
+  EXPECT_GT(g_allocations.load(), before);
+}
+
+TEST(RealTime, ControllerStepAndResetAllocateNothing) {
+  for (RobustGainMode mode : {RobustGainMode::kConstant, RobustGainMode::kNonlinear}) {
+    NnarcParams p;
+    p.robust_gain = mode;
+    NnarcController c(p);  // construction may allocate (matrix exponential, fits)
+    const long before = g_allocations.load();
+    c.reset(Measurement{0.0, 0.0, 0.0});
+    double sum = 0.0;
+    for (int k = 0; k < 20000; ++k) {
+      const double t = k * p.period_s;
+      const ReferenceSample r{0.5 * std::sin(1.5 * t), 0.75 * std::cos(1.5 * t),
+                              -1.125 * std::sin(1.5 * t), -1.6875 * std::cos(1.5 * t)};
+      // A plausible measurement, including saturation and a bad value.
+      const double theta = (k == 5000) ? std::nan("") : r.theta + 1e-3 * std::sin(0.01 * k);
+      sum += c.step(Measurement{t, theta, 1e6 * std::sin(0.003 * k)}, r).u_V;
+    }
+    EXPECT_EQ(g_allocations.load(), before);
+    EXPECT_TRUE(std::isfinite(sum));
+  }
+}

@@ -1,0 +1,123 @@
+// Scenario files and --set: every kind of bad input is an error naming the
+// key, the value and what is allowed; good input round-trips exactly.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "hydroarc/io/config.hpp"
+
+using namespace hydroarc;
+
+namespace {
+// Expects a ConfigError whose key is `key` and whose message contains `value`.
+void expectError(const std::string& toml, const std::string& key, const std::string& value) {
+  try {
+    loadScenarioString(toml);
+    ADD_FAILURE() << "no error for: " << toml;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(value), std::string::npos) << e.what();
+    EXPECT_FALSE(e.allowed().empty());
+  }
+}
+void expectOverrideError(const std::string& set, const std::string& key) {
+  Scenario sc;
+  try {
+    applyOverride(sc, set);
+    ADD_FAILURE() << "no error for --set " << set;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), key) << e.what();
+  }
+}
+}  // namespace
+
+TEST(Config, PaperFileLoadsWithPaperValues) {
+  const Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/paper.toml");
+  EXPECT_EQ(sc.name, "paper");
+  EXPECT_DOUBLE_EQ(sc.plant.inertia_kgm2, 0.022);
+  EXPECT_DOUBLE_EQ(sc.plant.supply_pressure_Pa, 10e6);
+  EXPECT_DOUBLE_EQ(sc.disturbance.offset_Nm, 30.0);
+  EXPECT_DOUBLE_EQ(sc.controller.observer.epsilon_s, 1e-3);
+  EXPECT_TRUE(sc.controller.adapt);
+}
+
+TEST(Config, UnknownKeyIsRejected) {
+  expectError("[plant]\ninertia = 0.03\n", "plant.inertia", "0.03");
+  expectError("[nonsense]\nx = 1\n", "nonsense.x", "1");
+}
+
+TEST(Config, WrongTypeIsRejected) {
+  expectError("[plant]\ninertia_kgm2 = \"heavy\"\n", "plant.inertia_kgm2", "heavy");
+  expectError("[controller]\nadapt = 1\n", "controller.adapt", "1");
+  expectError("[controller.f2]\nx1_centres = 4.5\n", "controller.f2.x1_centres", "4.5");
+  expectError("[plant]\ninertia_kgm2 = [1, 2]\n", "plant.inertia_kgm2", "array");
+  expectError("[controller]\nrobust_gain = \"adaptive\"\n", "controller.robust_gain", "adaptive");
+}
+
+TEST(Config, NonFiniteIsRejected) {
+  expectError("[plant]\ninertia_kgm2 = nan\n", "plant.inertia_kgm2", "nan");
+  expectError("[disturbance]\noffset_Nm = inf\n", "disturbance.offset_Nm", "inf");
+}
+
+TEST(Config, OutOfRangeIsRejected) {
+  expectError("[plant]\ninertia_kgm2 = -0.022\n", "plant.inertia_kgm2", "-0.022");
+  expectError("[observer]\nepsilon_s = 0\n", "observer.epsilon_s", "0");
+  expectError("[controller.f3]\nx3_centres = 40\n", "controller.f3.x3_centres", "40");
+  expectError("[simulation]\ncontrol_period_s = 1.0\n", "simulation.control_period_s", "1");
+}
+
+TEST(Config, RelationsBetweenKeysAreChecked) {
+  expectError("[simulation]\nplant_step_s = 3e-5\n", "simulation.plant_step_s", "3e-05");
+  expectError("[simulation]\nwindow_start_s = 20\n", "simulation.window_start_s", "20");
+  expectError("[controller.b2]\nx1_min = 1.0\nx1_max = -1.0\n", "controller.b2.x1_max", "-1");
+  expectError("[plant]\ninitial_pressure_Pa = 2e7\n", "plant.initial_pressure_Pa", "2e+07");
+}
+
+TEST(Config, UnparsableTomlNamesTheFile) {
+  try {
+    loadScenarioString("[plant\ninertia_kgm2 = 1", "broken.toml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "broken.toml");
+  }
+  EXPECT_THROW(loadScenarioFile("/nonexistent/file.toml"), ConfigError);
+}
+
+TEST(Config, OverridesUseTheSameValidation) {
+  Scenario sc;
+  applyOverride(sc, "controller.adapt=false");
+  EXPECT_FALSE(sc.controller.adapt);
+  applyOverride(sc, "plant.inertia_kgm2 = 0.03");
+  EXPECT_DOUBLE_EQ(sc.plant.inertia_kgm2, 0.03);
+  applyOverride(sc, "controller.robust_gain=nonlinear");
+  EXPECT_EQ(sc.controller.robust_gain, RobustGainMode::kNonlinear);
+  applyOverride(sc, "scenario.name=my run");
+  EXPECT_EQ(sc.name, "my run");
+  expectOverrideError("plant.inertia_kgm2=-1", "plant.inertia_kgm2");
+  expectOverrideError("plant.inertia_kgm2=abc", "plant.inertia_kgm2");
+  expectOverrideError("plant.inertia_kgm2=nan", "plant.inertia_kgm2");
+  expectOverrideError("plant.inertia=1", "plant.inertia");
+  expectOverrideError("controller.adapt=yes", "controller.adapt");
+  expectOverrideError("noequals", "--set");
+  expectOverrideError("=3", "--set");
+}
+
+TEST(Config, ResolvedTomlRoundTripsExactly) {
+  Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/paper.toml");
+  applyOverride(sc, "plant.inertia_kgm2=0.0123456789012345");
+  applyOverride(sc, "controller.robust_gain=nonlinear");
+  const std::string once = toToml(sc);
+  const Scenario back = loadScenarioString(once);
+  EXPECT_EQ(toToml(back), once);
+  EXPECT_EQ(back.plant.inertia_kgm2, 0.0123456789012345);
+}
+
+TEST(Config, SchemaDocumentsEveryKey) {
+  const auto keys = schema();
+  EXPECT_GT(keys.size(), 60u);
+  for (const auto& k : keys) {
+    EXPECT_FALSE(k.doc.empty()) << k.key;
+    EXPECT_FALSE(k.source.empty()) << k.key;
+    EXPECT_FALSE(k.default_value.empty()) << k.key;
+  }
+}

@@ -1,0 +1,117 @@
+// NNARC controller pieces: the exact derivative of alpha2, bounds on the
+// estimates, anti-windup, and that the controller only needs measurements.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hydroarc/control/nnarc.hpp"
+
+using namespace hydroarc;
+
+namespace {
+ReferenceSample sineRef(double t) {
+  const double a = 0.5, w = 1.3;
+  return ReferenceSample{a * std::sin(w * t), a * w * std::cos(w * t), -a * w * w * std::sin(w * t),
+                         -a * w * w * w * std::cos(w * t)};
+}
+
+NnarcController trainedController(NnarcParams p) {
+  // Give the networks non-trivial weights so every term of alpha2 matters.
+  NnarcController c(p);
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  return c;
+}
+}  // namespace
+
+TEST(Nnarc, Alpha2DerivativesMatchCentralDifferences) {
+  for (RobustGainMode mode : {RobustGainMode::kConstant, RobustGainMode::kNonlinear}) {
+    NnarcParams p;
+    p.robust_gain = mode;
+    p.f2.initial_output = 300.0;
+    NnarcController c = trainedController(p);
+    // Perturb weights deterministically so the gradients are not trivial.
+    auto& f2 = const_cast<RbfNetwork<2>&>(c.f2Net());
+    for (int j = 0; j < f2.neurons(); ++j) f2.setWeight(j, 0.3 * std::sin(0.37 * j));
+    auto& b2 = const_cast<RbfNetwork<1>&>(c.b2Net());
+    for (int j = 0; j < b2.neurons(); ++j) b2.setWeight(j, 0.8 + 0.1 * std::cos(0.9 * j));
+
+    const double x1 = 0.21, x2 = -0.4, t = 0.7;
+    const auto a = c.alpha2(x1, x2, sineRef(t));
+    const double h = 1e-6;
+    const double dx1 =
+        (c.alpha2(x1 + h, x2, sineRef(t)).value - c.alpha2(x1 - h, x2, sineRef(t)).value) / (2 * h);
+    const double dx2 =
+        (c.alpha2(x1, x2 + h, sineRef(t)).value - c.alpha2(x1, x2 - h, sineRef(t)).value) / (2 * h);
+    const double dt =
+        (c.alpha2(x1, x2, sineRef(t + h)).value - c.alpha2(x1, x2, sineRef(t - h)).value) / (2 * h);
+    EXPECT_NEAR(a.d_x1, dx1, 1e-5 * std::fabs(dx1) + 1e-8) << "mode " << static_cast<int>(mode);
+    EXPECT_NEAR(a.d_x2hat, dx2, 1e-5 * std::fabs(dx2) + 1e-8);
+    EXPECT_NEAR(a.d_t, dt, 1e-5 * std::fabs(dt) + 1e-8);
+  }
+}
+
+TEST(Nnarc, EstimatesStayAboveDeclaredLowerBounds) {
+  NnarcParams p;
+  p.b2.initial_output = 0.0;  // network says 0: the controller must still use b2_min
+  p.b3.initial_output = 0.0;
+  NnarcController c(p);
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  const ValveCommand cmd = c.step(Measurement{0.0, 0.01, 1e5}, sineRef(0.0));
+  EXPECT_TRUE(std::isfinite(cmd.u_V));
+  EXPECT_DOUBLE_EQ(c.estimates().b2_hat, p.b2_min);
+  EXPECT_DOUBLE_EQ(c.estimates().b3_hat, p.b3_min);
+}
+
+TEST(Nnarc, SaturationFreezesAdaptation) {
+  NnarcParams p;
+  p.u_max_V = 1e-3;  // every command saturates
+  NnarcController c(p);
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  const double w_before = c.f2Net().weight(40);
+  const ValveCommand cmd = c.step(Measurement{0.0, 0.2, 0.0}, sineRef(0.0));
+  EXPECT_TRUE(cmd.status & kStatusSaturated);
+  EXPECT_TRUE(cmd.status & kStatusAdaptationFrozen);
+  EXPECT_DOUBLE_EQ(std::fabs(cmd.u_V), 1e-3);
+  EXPECT_EQ(c.f2Net().weight(40), w_before);
+
+  // Unsaturated, the same error moves the weights.
+  p.u_max_V = 1e3;
+  NnarcController c2(p);
+  c2.reset(Measurement{0.0, 0.0, 0.0});
+  const ValveCommand cmd2 = c2.step(Measurement{0.0, 0.2, 0.0}, sineRef(0.0));
+  EXPECT_FALSE(cmd2.status & kStatusAdaptationFrozen);
+  EXPECT_NE(c2.f2Net().weight(40), w_before);
+}
+
+TEST(Nnarc, AdaptOffKeepsInitialWeights) {
+  NnarcParams p;
+  p.adapt = false;
+  NnarcController c(p);
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  const double w = c.f2Net().weight(40);
+  for (int k = 0; k < 100; ++k) {
+    const double t = k * p.period_s;
+    c.step(Measurement{t, 0.1, 1e5}, sineRef(t));
+  }
+  EXPECT_EQ(c.f2Net().weight(40), w);
+}
+
+TEST(Nnarc, FlowToVoltageInvertsTheOrificeLaw) {
+  // With all networks and gains neutral the command is q / (K_q K_v sqrt(P_s - sgn(q) p_L)).
+  NnarcParams p;
+  NnarcController c(p);
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  const ValveCommand cmd = c.step(Measurement{0.0, 0.05, 2e6}, sineRef(0.0));
+  const double q = c.signals().q;
+  const double drop = q > 0 ? p.supply_pressure_Pa - 2e6 : p.supply_pressure_Pa + 2e6;
+  EXPECT_NEAR(cmd.u_unsat_V, q / (p.valve_gain * std::sqrt(drop)), 1e-12);
+}
+
+TEST(Nnarc, RejectsNonPositiveBounds) {
+  NnarcParams p;
+  p.b2_min = 0.0;
+  EXPECT_THROW(NnarcController{p}, std::invalid_argument);
+  p = NnarcParams{};
+  p.b3_min = -1.0;
+  EXPECT_THROW(NnarcController{p}, std::invalid_argument);
+}
