@@ -65,7 +65,15 @@ int runCommand(const std::string& config, const std::string& out_dir,
   return 0;
 }
 
-int keysCommand() {
+int keysCommand(bool markdown) {
+  if (markdown) {
+    std::printf("| key | type | default | allowed | source | meaning |\n|---|---|---|---|---|---|\n");
+    for (const auto& k : hydroarc::schema()) {
+      std::printf("| `%s` | %s | `%s` | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(),
+                  k.default_value.c_str(), k.allowed.c_str(), k.source.c_str(), k.doc.c_str());
+    }
+    return 0;
+  }
   for (const auto& k : hydroarc::schema()) {
     std::printf("%-36s %-8s default %-14s allowed %s (%s) - %s\n", k.key.c_str(), k.type.c_str(),
                 k.default_value.c_str(), k.allowed.c_str(), k.source.c_str(), k.doc.c_str());
@@ -87,7 +95,10 @@ int main(int argc, char** argv) {
   run->add_option("--out,-o", out_dir, "output directory")->required();
   run->add_option("--set", sets, "override a key: --set key=value (repeatable)");
 
-  app.add_subcommand("keys", "list every scenario key with its range, unit and source");
+  bool markdown = false;
+  CLI::App* keys =
+      app.add_subcommand("keys", "list every scenario key with its range, unit and source");
+  keys->add_flag("--markdown", markdown, "print a Markdown table");
 
   try {
     app.parse(argc, argv);
@@ -96,7 +107,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (run->parsed()) return runCommand(config, out_dir, sets);
-    return keysCommand();
+    return keysCommand(markdown);
   } catch (const hydroarc::ConfigError& e) {
     std::fprintf(stderr, "hydroarc: error: %s\n", e.what());
     return kExitBadInput;

@@ -55,4 +55,8 @@ check "missing --out exits 2" "[ $? -eq 2 ]"
 "$bin" keys | grep -q "controller.f2.gamma"
 check "keys lists the schema" "[ $? -eq 0 ]"
 
+# The parameter reference in docs/ is generated from the schema: it must be current.
+"$bin" keys --markdown | cmp -s - "$src/docs/parameters.md"
+check "docs/parameters.md matches 'hydroarc keys --markdown'" "[ $? -eq 0 ]"
+
 exit $fail

@@ -1,0 +1,86 @@
+// Controller-step latency and closed-loop throughput (Google Benchmark).
+//   make bench
+// NnarcStepLatency times each of 10^6 steps on its own (steady_clock, its own
+// overhead ~20 ns included) and reports the median, 99th and 99.9th
+// percentiles as counters [ns]. PaperScenario reports the real-time factor.
+
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/sim/closed_loop.hpp"
+
+using namespace hydroarc;
+
+namespace {
+
+ReferenceSample ref(double t) {
+  const double a = 0.5, w = 1.5707963267948966;
+  return ReferenceSample{a * std::sin(w * t), a * w * std::cos(w * t), -a * w * w * std::sin(w * t),
+                         -a * w * w * w * std::cos(w * t)};
+}
+
+void NnarcStepMean(benchmark::State& state) {
+  NnarcParams p;
+  NnarcController c(p);
+  c.reset(Measurement{});
+  long k = 0;
+  for (auto _ : state) {
+    const double t = static_cast<double>(k++) * p.period_s;
+    const ReferenceSample r = ref(t);
+    benchmark::DoNotOptimize(c.step(Measurement{t, r.theta + 1e-5, -8e5}, r));
+  }
+}
+BENCHMARK(NnarcStepMean);
+
+void NnarcStepLatency(benchmark::State& state) {
+  const long n = state.range(0);
+  std::vector<double> ns(static_cast<std::size_t>(n));
+  // Inputs precomputed so only the step is timed.
+  std::vector<ReferenceSample> refs(static_cast<std::size_t>(n));
+  NnarcParams p;
+  for (long k = 0; k < n; ++k) refs[static_cast<std::size_t>(k)] = ref(static_cast<double>(k) * p.period_s);
+  for (auto _ : state) {
+    NnarcController c(p);
+    c.reset(Measurement{});
+    for (long k = 0; k < n; ++k) {
+      const auto i = static_cast<std::size_t>(k);
+      const Measurement m{static_cast<double>(k) * p.period_s, refs[i].theta + 1e-5, -8e5};
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(c.step(m, refs[i]));
+      const auto t1 = std::chrono::steady_clock::now();
+      ns[i] = std::chrono::duration<double, std::nano>(t1 - t0).count();
+    }
+  }
+  std::sort(ns.begin(), ns.end());
+  const auto pct = [&](double q) {
+    return ns[static_cast<std::size_t>(q * static_cast<double>(n - 1))];
+  };
+  state.counters["p50_ns"] = pct(0.5);
+  state.counters["p99_ns"] = pct(0.99);
+  state.counters["p999_ns"] = pct(0.999);
+  state.counters["max_ns"] = ns.back();
+  state.counters["steps"] = static_cast<double>(n);
+}
+BENCHMARK(NnarcStepLatency)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void PaperScenario(benchmark::State& state) {
+  Scenario sc;  // the built-in defaults are the paper scenario
+  sc.controller.period_s = sc.simulation.control_period_s;
+  for (auto _ : state) {
+    NnarcController c(sc.controller);
+    benchmark::DoNotOptimize(simulate(sc, c));
+  }
+  state.counters["real_time_factor"] = benchmark::Counter(
+      sc.simulation.duration_s * static_cast<double>(state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(PaperScenario)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
