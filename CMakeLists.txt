@@ -26,6 +26,7 @@ add_library(hydroarc
   src/nn/rbf_network.cpp
   src/estimation/high_gain_observer.cpp
   src/control/nnarc.cpp
+  src/control/measurement_guard.cpp
   src/sim/closed_loop.cpp
   src/sim/metrics.cpp
   src/io/config.cpp

@@ -8,6 +8,7 @@ add_executable(hydroarc_tests
   test_nnarc.cpp
   test_closed_loop.cpp
   test_config.cpp
+  test_faults.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})

@@ -79,6 +79,9 @@ NnarcController::NnarcController(const NnarcParams& params) : p_(params) {
   requireNonNegative("controller.k3s1", p_.k3s1);
   requireNonNegative("controller.k3s2", p_.k3s2);
   observer_ = HighGainObserver(p_.observer, p_.period_s);
+  GuardParams g = p_.guard;
+  g.period_s = p_.period_s;
+  guard_ = MeasurementGuard(g);
   f2_init_ = RbfNetwork<2>(p_.f2);
   b2_init_ = RbfNetwork<1>(p_.b2);
   f3_init_ = RbfNetwork<2>(p_.f3);
@@ -90,7 +93,8 @@ NnarcController::NnarcController(const NnarcParams& params) : p_(params) {
 }
 
 void NnarcController::reset(const Measurement& m0) {
-  observer_.reset(m0.theta_rad);
+  observer_.reset(std::isfinite(m0.theta_rad) ? m0.theta_rad : 0.0);
+  guard_.reset(m0, ReferenceSample{});
   f2_ = f2_init_;
   b2_ = b2_init_;
   f3_ = f3_init_;
@@ -156,9 +160,23 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
 
 ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& r) noexcept {
   if (!started_) reset(m);
+  ValveCommand cmd;
+  // Run-time checks first: a bad input never reaches the estimators or the law.
+  const GuardVerdict guard = guard_.check(m, r);
+  cmd.status |= guard.status;
+  if (guard.reinit) observer_.reset(m.theta_rad);
+  if (!guard.control) {
+    // Safe state: valve centred (hydraulic lock). While recovering, the
+    // observer already runs on the good samples so that it has converged
+    // (~5 eps) when control resumes.
+    if (guard.status & kStatusRecovering) sig_.rate = observer_.step(m.theta_rad, guard.dt_s);
+    cmd.u_V = 0.0;
+    cmd.u_unsat_V = 0.0;
+    return cmd;
+  }
   const double x1 = m.theta_rad;
   const double x3 = m.p_load_Pa / p_.pressure_scale_Pa;
-  const RateEstimate est = observer_.step(x1);
+  const RateEstimate est = observer_.step(x1, guard.dt_s);
   const double x2h = est.omega_hat;
 
   // Step 1: virtual control alpha2 for x3 (eqs. 20-29).
@@ -183,12 +201,14 @@ ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& 
   }
   const double q = a3a - (k3 / p_.b3_min) * z3;
 
-  // Flow to voltage: eq. 8 inverted with the nominal P_s and K_q K_v.
+  // Flow to voltage: eq. 8 inverted with K_q K_v nominal and P_s measured when
+  // the power unit reports it, nominal otherwise.
+  const double ps =
+      (std::isfinite(m.p_supply_Pa) && m.p_supply_Pa > 0.0) ? m.p_supply_Pa : p_.supply_pressure_Pa;
   const double sgn = (q > 0.0) ? 1.0 : ((q < 0.0) ? -1.0 : 0.0);
-  const double drop = std::max(p_.supply_pressure_Pa - sgn * m.p_load_Pa, p_.pressure_floor_Pa);
+  const double drop = std::max(ps - sgn * m.p_load_Pa, p_.pressure_floor_Pa);
   const double u_raw = q / (p_.valve_gain * std::sqrt(drop));
 
-  ValveCommand cmd;
   cmd.u_unsat_V = u_raw;
   if (!std::isfinite(u_raw)) {
     cmd.u_V = 0.0;
@@ -202,9 +222,9 @@ ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& 
   // Adaptation (eqs. 36-39 with tuning functions, projection inside adapt()).
   // Anti-windup: while the valve is saturated the loop is open, so no weight
   // moves (conditional integration); so does a non-finite step.
-  const bool learn = p_.adapt && !saturated && std::isfinite(u_raw);
+  const bool learn = p_.adapt && guard.adapt && !saturated && std::isfinite(u_raw);
   if (learn) {
-    const double dt = p_.period_s;
+    const double dt = guard.dt_s;
     f2_.adapt(a2.s_hat, dt);                      // Gamma phi_f2 s_hat
     b2_.adapt(a2.s_hat * (a2.alpha2a + z3), dt);  // Gamma phi_b2 s_hat (alpha2a + z3)
     f3_.adapt(z3, dt);                            // Gamma phi_f3 z3

@@ -9,7 +9,7 @@
 namespace hydroarc {
 
 HighGainObserver::HighGainObserver(const HighGainObserverParams& params, double period_s)
-    : p_(params) {
+    : p_(params), period_s_(period_s) {
   if (!(p_.epsilon_s > 0.0) || !std::isfinite(p_.epsilon_s)) {
     throw std::invalid_argument("observer epsilon_s = " + std::to_string(p_.epsilon_s) +
                                 ", allowed > 0");
@@ -45,6 +45,34 @@ RateEstimate HighGainObserver::step(double y) {
   if (primed_) x_ = ad_ * x_ + b0_ * y_prev_ + b1_ * (y - y_prev_);
   primed_ = true;
   y_prev_ = y;
+  return estimateAt(y);
+}
+
+RateEstimate HighGainObserver::step(double y, double dt) {
+  if (!primed_ || !(dt > 0.0) || std::fabs(dt - period_s_) <= 1e-9 * period_s_) return step(y);
+  const double e = p_.epsilon_s;
+  const double k1 = p_.h1 / e, k2 = p_.h2 / (e * e);
+  const auto f = [&](double tau, const Eigen::Vector2d& x) {
+    const double yy = y_prev_ + (y - y_prev_) * (tau / dt);
+    return Eigen::Vector2d(x(1) + k1 * (yy - x(0)), k2 * (yy - x(0)));
+  };
+  constexpr int kMaxSub = 64;
+  int n = static_cast<int>(std::ceil(dt / (0.25 * e)));
+  n = n < 1 ? 1 : (n > kMaxSub ? kMaxSub : n);
+  const double h = dt / static_cast<double>(n);
+  for (int i = 0; i < n; ++i) {
+    const double tau = static_cast<double>(i) * h;
+    const Eigen::Vector2d a1 = f(tau, x_);
+    const Eigen::Vector2d a2 = f(tau + 0.5 * h, x_ + 0.5 * h * a1);
+    const Eigen::Vector2d a3 = f(tau + 0.5 * h, x_ + 0.5 * h * a2);
+    const Eigen::Vector2d a4 = f(tau + h, x_ + h * a3);
+    x_ += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+  }
+  y_prev_ = y;
+  return estimateAt(y);
+}
+
+RateEstimate HighGainObserver::estimateAt(double y) const {
   RateEstimate r;
   r.theta_hat = x_(0);
   r.omega_hat = x_(1);

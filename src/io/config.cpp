@@ -128,6 +128,19 @@ class Registry {
     real(key, std::move(ref), -kInf, kInf, false, unit, source, doc);
   }
 
+  void integer(const std::string& key, std::function<int&(Scenario&)> ref, double lo, double hi,
+               const std::string& source, const std::string& doc) {
+    Spec s;
+    s.key = key;
+    s.type = Type::kInt;
+    s.lo = lo;
+    s.hi = hi;
+    s.source = source;
+    s.doc = doc;
+    s.integer = std::move(ref);
+    add(std::move(s));
+  }
+
   template <int D, class Get>
   void network(const std::string& name, Get get, const std::array<const char*, D>& axis_names,
                const std::string& unit, const std::string& doc) {
@@ -371,6 +384,39 @@ void Registry::build() {
   positive(
       "controller.bounds.eps3", [](Scenario& s) -> double& { return s.controller.bounds.eps3; }, "",
       "ours", "attenuation level, step 2");
+  // Run-time input checks (measurement guard).
+  positive(
+      "controller.guard.theta_limit_rad",
+      [](Scenario& s) -> double& { return s.controller.guard.theta_limit_rad; }, "rad", "ours",
+      "an angle reading beyond this is implausible: safe state");
+  positive(
+      "controller.guard.p_limit_Pa",
+      [](Scenario& s) -> double& { return s.controller.guard.p_limit_Pa; }, "Pa", "ours",
+      "a load-pressure reading beyond this is implausible: safe state");
+  integer(
+      "controller.guard.frozen_samples",
+      [](Scenario& s) -> int& { return s.controller.guard.frozen_samples; }, 2, 1e7, "ours",
+      "identical angle readings, while the reference moves, that mean a frozen encoder");
+  positive(
+      "controller.guard.frozen_ref_motion_rad",
+      [](Scenario& s) -> double& { return s.controller.guard.frozen_ref_motion_rad; }, "rad",
+      "ours", "reference motion during frozen_samples that makes a stuck angle a fault");
+  integer(
+      "controller.guard.pressure_frozen_samples",
+      [](Scenario& s) -> int& { return s.controller.guard.pressure_frozen_samples; }, 2, 1e7,
+      "ours", "identical load-pressure readings that mean a stuck transducer");
+  real(
+      "controller.guard.max_interval_factor",
+      [](Scenario& s) -> double& { return s.controller.guard.max_interval_factor; }, 1.0, 1000.0,
+      true, "", "ours", "a sample interval above this many periods is a clock fault");
+  integer(
+      "controller.guard.recover_samples",
+      [](Scenario& s) -> int& { return s.controller.guard.recover_samples; }, 1, 1e7, "ours",
+      "good samples, after a fault, before control resumes (hysteresis)");
+  positive(
+      "controller.guard.supply_min_Pa",
+      [](Scenario& s) -> double& { return s.controller.guard.supply_min_Pa; }, "Pa", "ours",
+      "a measured supply pressure below this raises the low-supply flag");
   network<2>(
       "f2", [](Scenario& s) -> RbfNetworkParams<2>& { return s.controller.f2; }, {"x1", "x2"},
       "rad/s^2", "f2_hat(x1, x2_hat)");

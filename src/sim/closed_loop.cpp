@@ -29,6 +29,13 @@ long substepsPerSample(const SimulationParams& sim) {
 }
 
 Recording simulate(const Scenario& sc, Controller& controller) {
+  Recording rec;
+  rec.rows.reserve(static_cast<std::size_t>(sampleCount(sc.simulation)));
+  simulate(sc, controller, [&rec](const Row& row) { rec.rows.push_back(row); });
+  return rec;
+}
+
+void simulate(const Scenario& sc, Controller& controller, const RowSink& sink) {
   const SwingCylinder plant(sc.plant);
   const long n = sampleCount(sc.simulation);
   const long m = substepsPerSample(sc.simulation);
@@ -36,8 +43,6 @@ Recording simulate(const Scenario& sc, Controller& controller) {
   const double h = T / static_cast<double>(m);
   const double scale = sc.controller.pressure_scale_Pa;
 
-  Recording rec;
-  rec.rows.reserve(static_cast<std::size_t>(n));
   Vec4 x = toVec(sc.initial);
   if (sc.plant.valve_time_constant_s <= 0.0) x(3) = 0.0;
 
@@ -76,7 +81,7 @@ Recording simulate(const Scenario& sc, Controller& controller) {
     row[kColB3] = truth.b3;
     row[kColB3Hat] = est.b3_hat;
     row[kColStatus] = static_cast<double>(cmd.status);
-    rec.rows.push_back(row);
+    sink(row);
 
     // Zero-order hold of the command over [t, t + T).
     const double u = cmd.u_V;
@@ -85,7 +90,6 @@ Recording simulate(const Scenario& sc, Controller& controller) {
       x = rk4Step([&](double tt, const Vec4& v) { return rhs(tt, v, u); }, ti, x, h);
     }
   }
-  return rec;
 }
 
 }  // namespace hydroarc

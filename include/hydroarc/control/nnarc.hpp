@@ -7,6 +7,7 @@
 // input q is the load flow [m^3/s]. Gains: lambda, k2, k3 in [1/s].
 
 #include "hydroarc/control/controller.hpp"
+#include "hydroarc/control/measurement_guard.hpp"
 #include "hydroarc/estimation/high_gain_observer.hpp"
 #include "hydroarc/nn/rbf_network.hpp"
 
@@ -50,6 +51,7 @@ struct NnarcParams {
   bool adapt = true;  ///< false: every network keeps its initial weights
 
   HighGainObserverParams observer{};
+  GuardParams guard{};       ///< run-time input checks (guard.period_s follows period_s)
   RbfNetworkParams<2> f2{};  ///< f2_hat(x1, x2_hat) [rad/s^2]
   RbfNetworkParams<1> b2{};  ///< b2_hat(x1)
   RbfNetworkParams<2> f3{};  ///< f3_hat(x2_hat, x3) [1/s]
@@ -93,6 +95,7 @@ class NnarcController final : public Controller {
  private:
   NnarcParams p_;
   HighGainObserver observer_;
+  MeasurementGuard guard_;
   RbfNetwork<2> f2_;
   RbfNetwork<1> b2_;
   RbfNetwork<2> f3_;

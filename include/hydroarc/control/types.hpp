@@ -5,6 +5,7 @@
 // reaches it: not the true rate, not the disturbance, not the true parameters.
 
 #include <cstdint>
+#include <limits>
 
 namespace hydroarc {
 
@@ -13,6 +14,9 @@ struct Measurement {
   double t_s = 0.0;        ///< sample time [s]
   double theta_rad = 0.0;  ///< joint angle from the encoder [rad]
   double p_load_Pa = 0.0;  ///< load pressure p_A - p_B from the transducers [Pa]
+  /// Supply pressure from the power unit's transducer [Pa]; NaN = not measured
+  /// (the paper's case: the controller then uses its nominal P_s).
+  double p_supply_Pa = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The desired trajectory and its first three time derivatives, analytic.
@@ -29,6 +33,16 @@ enum ControlStatus : std::uint32_t {
   kStatusSaturated = 1u << 0,         ///< the command was clipped to +-u_max
   kStatusAdaptationFrozen = 1u << 1,  ///< no weight was updated this sample
   kStatusNonFiniteCommand = 1u << 2,  ///< the raw command was not finite; output 0 V
+  /// Safe state: valve centred (0 V, the ports blocked: hydraulic lock), no
+  /// adaptation, until the inputs have been good for recover_samples samples.
+  kStatusSafeState = 1u << 3,
+  kFaultNonFinite = 1u << 4,    ///< a measurement was NaN or infinite
+  kFaultOutOfRange = 1u << 5,   ///< a measurement outside its declared plausible range
+  kFaultFrozen = 1u << 6,       ///< a sensor value stuck while it should move
+  kFaultTimestamp = 1u << 7,    ///< the sample time did not advance, or jumped too far
+  kStatusRecovering = 1u << 8,  ///< inputs good again; waiting out the hysteresis
+  kStatusJitter = 1u << 9,      ///< sample interval differs from the period (handled)
+  kStatusLowSupply = 1u << 10,  ///< measured supply pressure below its declared minimum
 };
 
 /// The controller's answer for one sample: held by the valve driver until the next.

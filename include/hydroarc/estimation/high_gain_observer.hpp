@@ -39,11 +39,17 @@ class HighGainObserver {
   /// between) and returns the estimate at this sample. The first call after
   /// reset() only returns the initial estimate.
   RateEstimate step(double y);
+  /// The same for an interval dt that may differ from the period (sample-time
+  /// jitter): the exact transition when dt == period, otherwise RK4 sub-steps of
+  /// at most eps/4 on the same first-order-hold input (no heap).
+  RateEstimate step(double y, double dt);
 
   const Eigen::Matrix2d& transition() const { return ad_; }
 
  private:
   HighGainObserverParams p_{};
+  double period_s_ = 0.0;
+  RateEstimate estimateAt(double y) const;
   Eigen::Matrix2d ad_ = Eigen::Matrix2d::Identity();
   Eigen::Vector2d b0_ = Eigen::Vector2d::Zero();  ///< input at the interval start
   Eigen::Vector2d b1_ = Eigen::Vector2d::Zero();  ///< input increment over the interval

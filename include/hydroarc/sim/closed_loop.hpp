@@ -5,6 +5,7 @@
 // Measurement and ValveCommand.
 
 #include <array>
+#include <functional>
 #include <string_view>
 #include <vector>
 
@@ -42,13 +43,20 @@ inline constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
     "t",  "theta_ref", "theta", "omega",  "omega_hat", "p_load", "u",  "u_unsat", "f2",
     "d2", "f2_hat",    "b2",    "b2_hat", "f3",        "f3_hat", "b3", "b3_hat",  "status"};
 
+using Row = std::array<double, kColumnCount>;
+
 struct Recording {
-  std::vector<std::array<double, kColumnCount>> rows;
+  std::vector<Row> rows;
 };
+
+/// Receives each row as it is produced (streaming runs of any length).
+using RowSink = std::function<void(const Row&)>;
 
 /// Runs the scenario with the given controller (reset from the first
 /// measurement). Deterministic: no clocks, no randomness.
 Recording simulate(const Scenario& sc, Controller& controller);
+/// The same run, handing every row to `sink` instead of storing it.
+void simulate(const Scenario& sc, Controller& controller, const RowSink& sink);
 
 /// Number of control samples of the scenario, and plant steps per sample.
 long sampleCount(const SimulationParams& sim);

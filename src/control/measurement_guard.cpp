@@ -1,0 +1,92 @@
+#include "hydroarc/control/measurement_guard.hpp"
+
+#include <cmath>
+
+namespace hydroarc {
+
+void MeasurementGuard::reset(const Measurement& m0, const ReferenceSample& r0) {
+  state_ = GuardState::kNormal;
+  have_last_ = false;
+  same_theta_ = 0;
+  same_p_ = 0;
+  good_run_ = 0;
+  frozen_ref_start_ = r0.theta;
+  (void)m0;
+}
+
+GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample& r) noexcept {
+  GuardVerdict v;
+  std::uint32_t fault = 0;
+  if (!std::isfinite(m.t_s) || !std::isfinite(m.theta_rad) || !std::isfinite(m.p_load_Pa)) {
+    fault |= kFaultNonFinite;
+  } else if (std::fabs(m.theta_rad) > p_.theta_limit_rad ||
+             std::fabs(m.p_load_Pa) > p_.p_limit_Pa) {
+    fault |= kFaultOutOfRange;
+  }
+  double dt = p_.period_s;
+  if (fault == 0 && have_last_) {
+    dt = m.t_s - last_t_;
+    if (!(dt > 0.0) || dt > p_.max_interval_factor * p_.period_s) fault |= kFaultTimestamp;
+  }
+  if (fault == 0 && have_last_) {
+    // Stuck values: counted on bit-identical readings.
+    if (m.theta_rad == last_theta_) {
+      ++same_theta_;
+    } else {
+      same_theta_ = 0;
+      frozen_ref_start_ = r.theta;
+    }
+    same_p_ = (m.p_load_Pa == last_p_) ? same_p_ + 1 : 0;
+    const bool theta_frozen = same_theta_ >= p_.frozen_samples &&
+                              std::fabs(r.theta - frozen_ref_start_) > p_.frozen_ref_motion_rad;
+    const bool p_frozen = same_p_ >= p_.pressure_frozen_samples;
+    if (theta_frozen || p_frozen) fault |= kFaultFrozen;
+  }
+  // The clock is re-based on every finite time stamp, so a stall or a jump is
+  // one fault, not a fault for ever after.
+  if (std::isfinite(m.t_s)) last_t_ = m.t_s;
+  if ((fault & (kFaultNonFinite | kFaultOutOfRange)) == 0) {
+    last_theta_ = m.theta_rad;
+    last_p_ = m.p_load_Pa;
+    have_last_ = true;
+  }
+  if (std::isfinite(m.p_supply_Pa) && m.p_supply_Pa < p_.supply_min_Pa) {
+    v.status |= kStatusLowSupply;
+  }
+  // Time stamps carry rounding: within 1 ppm the interval is the period itself.
+  if (fault == 0 && std::fabs(dt - p_.period_s) > 1e-6 * p_.period_s) {
+    v.status |= kStatusJitter;
+  } else {
+    dt = p_.period_s;
+  }
+  v.dt_s = dt;
+
+  if (fault != 0) {
+    state_ = GuardState::kSafe;
+    good_run_ = 0;
+    v.status |= fault | kStatusSafeState | kStatusAdaptationFrozen;
+    v.control = false;
+    v.adapt = false;
+    return v;
+  }
+  if (state_ == GuardState::kSafe) {
+    state_ = GuardState::kRecovering;
+    good_run_ = 0;
+    v.reinit = true;
+  }
+  if (state_ == GuardState::kRecovering) {
+    if (++good_run_ >= p_.recover_samples) {
+      state_ = GuardState::kNormal;
+    } else {
+      // Estimators run on the good data, the valve stays centred.
+      v.status |= kStatusRecovering | kStatusSafeState | kStatusAdaptationFrozen;
+      v.control = false;
+      v.adapt = false;
+      return v;
+    }
+  }
+  if (v.status & kStatusLowSupply) v.adapt = false;  // the plant just changed: do not learn it
+  return v;
+}
+
+}  // namespace hydroarc
