@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(hydroarc VERSION 0.1.0 LANGUAGES CXX)
+project(hydroarc VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -28,6 +28,7 @@ add_library(hydroarc
   src/control/nnarc.cpp
   src/control/measurement_guard.cpp
   src/sim/closed_loop.cpp
+  src/sim/plant_simulator.cpp
   src/sim/metrics.cpp
   src/io/config.cpp
   src/io/output.cpp
@@ -38,6 +39,18 @@ target_include_directories(hydroarc PUBLIC
 target_link_libraries(hydroarc PUBLIC Eigen3::Eigen PRIVATE tomlplusplus::tomlplusplus)
 target_compile_options(hydroarc PRIVATE ${HYDROARC_WARNINGS})
 set_target_properties(hydroarc PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# C API: one shared library, loadable from C drivers and from Python's ctypes.
+add_library(hydroarc_c SHARED src/capi/hydroarc_c.cpp)
+target_link_libraries(hydroarc_c PRIVATE hydroarc)
+target_include_directories(hydroarc_c PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_compile_options(hydroarc_c PRIVATE ${HYDROARC_WARNINGS})
+
+add_executable(c_loop examples/c_loop.c)
+set_target_properties(c_loop PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
+target_link_libraries(c_loop PRIVATE hydroarc_c m)
+target_compile_options(c_loop PRIVATE ${HYDROARC_WARNINGS})
 
 add_executable(hydroarc_cli apps/hydroarc_main.cpp)
 set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)

@@ -26,6 +26,7 @@ build: configure
 
 run: build
 	$(BUILD_DIR)/hydroarc run $(CONFIG) --out $(OUT)
+	PYTHONPATH=python $(PYTHON) -m hydroarc.plot $(OUT)
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

@@ -9,8 +9,9 @@ add_executable(hydroarc_tests
   test_closed_loop.cpp
   test_config.cpp
   test_faults.cpp
+  test_capi.cpp
 )
-target_link_libraries(hydroarc_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
+target_link_libraries(hydroarc_tests PRIVATE hydroarc hydroarc_c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_tests DISCOVERY_TIMEOUT 60)
@@ -25,3 +26,15 @@ gtest_discover_tests(hydroarc_alloc_tests DISCOVERY_TIMEOUT 60)
 add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
+
+# The example C program: runs the controller against the plant through the C API.
+add_test(NAME capi.c_loop_example COMMAND c_loop)
+set_tests_properties(capi.c_loop_example PROPERTIES PASS_REGULAR_EXPRESSION "bad commands 0")
+
+# Python side (figures, report; Debian's python3-pytest), against this build's binary.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME python.pytest
+  COMMAND ${CMAKE_COMMAND} -E env HYDROARC_BIN=$<TARGET_FILE:hydroarc_cli>
+          PYTHONPATH=${PROJECT_SOURCE_DIR}/python
+          ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})

@@ -13,7 +13,8 @@
 namespace hydroarc {
 
 ConfigError::ConfigError(std::string key, std::string value, std::string allowed)
-    : std::runtime_error("config key '" + key + "' = " + value + ": allowed " + allowed),
+    : std::runtime_error("config key '" + key + "' = " + value + ": " +
+                         (allowed.rfind("no such key", 0) == 0 ? allowed : "allowed " + allowed)),
       key_(std::move(key)),
       value_(std::move(value)),
       allowed_(std::move(allowed)) {}

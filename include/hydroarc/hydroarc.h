@@ -1,0 +1,88 @@
+/* hydroarc C API: the NNARC controller core for embedding in a fixed-rate loop
+ * beside drivers written in C.
+ *
+ * A controller is created from a scenario TOML text or file (the [controller]
+ * and [observer] tables and simulation.control_period_s are used; every other
+ * table is validated too). After creation, hydroarc_controller_step performs no
+ * heap allocation, throws nothing and does no I/O. Status bits are those of
+ * HYDROARC_STATUS_* below.
+ *
+ * The plant functions are a simulator of the swing cylinder for examples and
+ * tests; a real arm replaces them with its sensors and valve driver. */
+#ifndef HYDROARC_HYDROARC_H
+#define HYDROARC_HYDROARC_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define HYDROARC_STATUS_SATURATED (1u << 0)
+#define HYDROARC_STATUS_ADAPTATION_FROZEN (1u << 1)
+#define HYDROARC_STATUS_NONFINITE_COMMAND (1u << 2)
+#define HYDROARC_STATUS_SAFE_STATE (1u << 3)
+#define HYDROARC_FAULT_NONFINITE (1u << 4)
+#define HYDROARC_FAULT_OUT_OF_RANGE (1u << 5)
+#define HYDROARC_FAULT_FROZEN (1u << 6)
+#define HYDROARC_FAULT_TIMESTAMP (1u << 7)
+#define HYDROARC_STATUS_RECOVERING (1u << 8)
+#define HYDROARC_STATUS_JITTER (1u << 9)
+#define HYDROARC_STATUS_LOW_SUPPLY (1u << 10)
+
+typedef struct hydroarc_controller hydroarc_controller;
+typedef struct hydroarc_plant hydroarc_plant;
+
+typedef struct {
+  double t_s;         /* sample time [s] */
+  double theta_rad;   /* joint angle [rad] */
+  double p_load_Pa;   /* load pressure [Pa] */
+  double p_supply_Pa; /* supply pressure [Pa], NaN if not measured */
+} hydroarc_measurement;
+
+typedef struct {
+  double theta, dtheta, ddtheta, d3theta; /* theta_d [rad] and its derivatives */
+} hydroarc_reference;
+
+typedef struct {
+  double u_V;       /* valve command after saturation [V] */
+  double u_unsat_V; /* before saturation [V] */
+  uint32_t status;  /* HYDROARC_STATUS_* / HYDROARC_FAULT_* bits */
+} hydroarc_command;
+
+typedef struct {
+  double omega_hat, f2_hat, b2_hat, f3_hat, b3_hat;
+} hydroarc_estimates;
+
+/* Returns NULL on failure and writes a message (key, value, what is allowed)
+ * into err (if err_size > 0; always NUL-terminated). */
+hydroarc_controller* hydroarc_controller_create(const char* toml_text, char* err, size_t err_size);
+hydroarc_controller* hydroarc_controller_create_from_file(const char* path, char* err,
+                                                          size_t err_size);
+/* Re-initialises the observer, weights and fault state from a first measurement. */
+int hydroarc_controller_reset(hydroarc_controller* c, const hydroarc_measurement* m0);
+/* One sample. Returns 0, or -1 if an argument is NULL. */
+int hydroarc_controller_step(hydroarc_controller* c, const hydroarc_measurement* m,
+                             const hydroarc_reference* r, hydroarc_command* out);
+int hydroarc_controller_estimates(const hydroarc_controller* c, hydroarc_estimates* out);
+double hydroarc_controller_period(const hydroarc_controller* c);
+void hydroarc_controller_destroy(hydroarc_controller* c);
+
+hydroarc_plant* hydroarc_plant_create(const char* toml_text, char* err, size_t err_size);
+/* Ideal sensors' reading at the current time (p_supply_Pa = NaN). */
+int hydroarc_plant_measure(const hydroarc_plant* p, hydroarc_measurement* out);
+/* The scenario's reference at the plant's current time. */
+int hydroarc_plant_reference(const hydroarc_plant* p, hydroarc_reference* out);
+/* Holds u_V for one control period. */
+int hydroarc_plant_advance(hydroarc_plant* p, double u_V);
+/* True joint rate [rad/s] (for logging only; never give it to a controller). */
+double hydroarc_plant_true_rate(const hydroarc_plant* p);
+void hydroarc_plant_destroy(hydroarc_plant* p);
+
+const char* hydroarc_version(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

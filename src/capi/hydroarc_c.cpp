@@ -1,0 +1,144 @@
+// C linkage around the C++ core. No exception crosses this boundary.
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <string>
+
+#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/hydroarc.h"
+#include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/plant_simulator.hpp"
+
+struct hydroarc_controller {
+  hydroarc::NnarcController impl;
+};
+struct hydroarc_plant {
+  hydroarc::PlantSimulator impl;
+};
+
+namespace {
+
+void writeError(char* err, size_t n, const std::string& msg) {
+  if (err == nullptr || n == 0) return;
+  std::snprintf(err, n, "%s", msg.c_str());
+}
+
+template <class Make>
+auto guarded(char* err, size_t n, Make make) -> decltype(make()) {
+  try {
+    writeError(err, n, "");
+    return make();
+  } catch (const std::exception& e) {
+    writeError(err, n, e.what());
+  } catch (...) {
+    writeError(err, n, "unknown error");
+  }
+  return nullptr;
+}
+
+hydroarc::Scenario resolved(hydroarc::Scenario sc) {
+  sc.controller.period_s = sc.simulation.control_period_s;
+  return sc;
+}
+
+hydroarc::Scenario scenarioFromText(const char* text) {
+  if (text == nullptr) throw std::invalid_argument("toml_text is NULL");
+  return resolved(hydroarc::loadScenarioString(text, "<toml_text>"));
+}
+
+hydroarc::Measurement toCpp(const hydroarc_measurement& m) {
+  hydroarc::Measurement out{m.t_s, m.theta_rad, m.p_load_Pa};
+  out.p_supply_Pa = m.p_supply_Pa;
+  return out;
+}
+
+}  // namespace
+
+extern "C" {
+
+hydroarc_controller* hydroarc_controller_create(const char* toml_text, char* err, size_t n) {
+  return guarded(err, n, [&] {
+    return new hydroarc_controller{
+        hydroarc::NnarcController(scenarioFromText(toml_text).controller)};
+  });
+}
+
+hydroarc_controller* hydroarc_controller_create_from_file(const char* path, char* err, size_t n) {
+  return guarded(err, n, [&]() -> hydroarc_controller* {
+    if (path == nullptr) throw std::invalid_argument("path is NULL");
+    return new hydroarc_controller{
+        hydroarc::NnarcController(resolved(hydroarc::loadScenarioFile(path)).controller)};
+  });
+}
+
+int hydroarc_controller_reset(hydroarc_controller* c, const hydroarc_measurement* m0) {
+  if (c == nullptr || m0 == nullptr) return -1;
+  c->impl.reset(toCpp(*m0));
+  return 0;
+}
+
+int hydroarc_controller_step(hydroarc_controller* c, const hydroarc_measurement* m,
+                             const hydroarc_reference* r, hydroarc_command* out) {
+  if (c == nullptr || m == nullptr || r == nullptr || out == nullptr) return -1;
+  const hydroarc::ValveCommand cmd = c->impl.step(
+      toCpp(*m), hydroarc::ReferenceSample{r->theta, r->dtheta, r->ddtheta, r->d3theta});
+  out->u_V = cmd.u_V;
+  out->u_unsat_V = cmd.u_unsat_V;
+  out->status = cmd.status;
+  return 0;
+}
+
+int hydroarc_controller_estimates(const hydroarc_controller* c, hydroarc_estimates* out) {
+  if (c == nullptr || out == nullptr) return -1;
+  const hydroarc::ControllerEstimates e = c->impl.estimates();
+  *out = hydroarc_estimates{e.omega_hat, e.f2_hat, e.b2_hat, e.f3_hat, e.b3_hat};
+  return 0;
+}
+
+double hydroarc_controller_period(const hydroarc_controller* c) {
+  return c == nullptr ? 0.0 : c->impl.params().period_s;
+}
+
+void hydroarc_controller_destroy(hydroarc_controller* c) {
+  delete c;
+}
+
+hydroarc_plant* hydroarc_plant_create(const char* toml_text, char* err, size_t n) {
+  return guarded(err, n, [&] {
+    return new hydroarc_plant{hydroarc::PlantSimulator(scenarioFromText(toml_text))};
+  });
+}
+
+int hydroarc_plant_measure(const hydroarc_plant* p, hydroarc_measurement* out) {
+  if (p == nullptr || out == nullptr) return -1;
+  const hydroarc::Measurement m = p->impl.measure();
+  *out = hydroarc_measurement{m.t_s, m.theta_rad, m.p_load_Pa, m.p_supply_Pa};
+  return 0;
+}
+
+int hydroarc_plant_reference(const hydroarc_plant* p, hydroarc_reference* out) {
+  if (p == nullptr || out == nullptr) return -1;
+  const hydroarc::ReferenceSample r = p->impl.reference();
+  *out = hydroarc_reference{r.theta, r.dtheta, r.ddtheta, r.d3theta};
+  return 0;
+}
+
+int hydroarc_plant_advance(hydroarc_plant* p, double u_V) {
+  if (p == nullptr) return -1;
+  p->impl.advance(u_V);
+  return 0;
+}
+
+double hydroarc_plant_true_rate(const hydroarc_plant* p) {
+  return p == nullptr ? 0.0 : p->impl.state().omega_rad_s;
+}
+
+void hydroarc_plant_destroy(hydroarc_plant* p) {
+  delete p;
+}
+
+const char* hydroarc_version(void) {
+  return "0.1.0";
+}
+
+}  // extern "C"

@@ -1,0 +1,72 @@
+// The C API: creation errors, NULL safety, and the same numbers as the C++ core.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/hydroarc.h"
+#include "hydroarc/sim/plant_simulator.hpp"
+
+TEST(CApi, BadTomlGivesNullAndAMessageNamingTheKey) {
+  char err[256];
+  EXPECT_EQ(hydroarc_controller_create("[observer]\nepsilon_s = -1\n", err, sizeof err), nullptr);
+  EXPECT_NE(std::string(err).find("observer.epsilon_s"), std::string::npos) << err;
+  EXPECT_EQ(hydroarc_controller_create(nullptr, err, sizeof err), nullptr);
+  EXPECT_EQ(hydroarc_controller_create_from_file("/nonexistent.toml", err, sizeof err), nullptr);
+  EXPECT_EQ(hydroarc_plant_create("[[", err, sizeof err), nullptr);
+  char tiny[8];
+  EXPECT_EQ(hydroarc_controller_create("[plant]\nx = 1\n", tiny, sizeof tiny), nullptr);
+  EXPECT_EQ(std::strlen(tiny), 7u);  // truncated, terminated
+  EXPECT_EQ(hydroarc_controller_create("[plant]\nx = 1\n", nullptr, 0), nullptr);
+}
+
+TEST(CApi, NullArgumentsAreRefused) {
+  hydroarc_command u{};
+  hydroarc_measurement m{};
+  hydroarc_reference r{};
+  EXPECT_EQ(hydroarc_controller_step(nullptr, &m, &r, &u), -1);
+  EXPECT_EQ(hydroarc_controller_reset(nullptr, &m), -1);
+  EXPECT_EQ(hydroarc_controller_estimates(nullptr, nullptr), -1);
+  EXPECT_EQ(hydroarc_plant_advance(nullptr, 0.0), -1);
+  hydroarc_controller_destroy(nullptr);
+  hydroarc_plant_destroy(nullptr);
+}
+
+TEST(CApi, SameBitsAsTheCppController) {
+  char err[256];
+  hydroarc_controller* c = hydroarc_controller_create("", err, sizeof err);
+  hydroarc_plant* p = hydroarc_plant_create("", err, sizeof err);
+  ASSERT_NE(c, nullptr) << err;
+  ASSERT_NE(p, nullptr) << err;
+  EXPECT_DOUBLE_EQ(hydroarc_controller_period(c), 1e-4);
+
+  hydroarc::Scenario sc;
+  sc.controller.period_s = sc.simulation.control_period_s;
+  hydroarc::NnarcController cpp(sc.controller);
+  hydroarc::PlantSimulator plant(sc);
+
+  hydroarc_measurement m{};
+  hydroarc_plant_measure(p, &m);
+  hydroarc_controller_reset(c, &m);
+  cpp.reset(plant.measure());
+  for (int k = 0; k < 5000; ++k) {
+    hydroarc_reference r{};
+    hydroarc_command u{};
+    hydroarc_plant_measure(p, &m);
+    hydroarc_plant_reference(p, &r);
+    ASSERT_EQ(hydroarc_controller_step(c, &m, &r, &u), 0);
+    const hydroarc::ValveCommand v = cpp.step(plant.measure(), plant.reference());
+    ASSERT_EQ(u.u_V, v.u_V) << k;
+    ASSERT_EQ(u.status, v.status);
+    hydroarc_plant_advance(p, u.u_V);
+    plant.advance(v.u_V);
+  }
+  hydroarc_estimates e{};
+  ASSERT_EQ(hydroarc_controller_estimates(c, &e), 0);
+  EXPECT_EQ(e.b2_hat, cpp.estimates().b2_hat);
+  EXPECT_TRUE(std::isfinite(hydroarc_plant_true_rate(p)));
+  hydroarc_controller_destroy(c);
+  hydroarc_plant_destroy(p);
+}
