@@ -58,12 +58,7 @@ _STYLE = {
     "grid.linewidth": 0.6,
     "lines.linewidth": 1.3,
     "axes.formatter.use_mathtext": True,
-    "svg.hashsalt": "hydroarc",  # reproducible SVG ids
 }
-
-_TRUE = dict(color="C0", lw=1.6, label=None)
-_EST = dict(color="C1", lw=1.3, ls="--")
-
 
 # --------------------------------------------------------------------------- helpers
 
@@ -78,14 +73,8 @@ def minmax_decimate(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS):
     n = len(y)
     if n <= max_points:
         return t, y
-    k = int(math.ceil(n / (max_points // 2)))
-    m = (n // k) * k
-    yb = y[:m].reshape(-1, k)
-    base = np.arange(0, m, k)
-    idx = np.concatenate(
-        [base + yb.argmin(axis=1), base + yb.argmax(axis=1), np.arange(m, n), [0, n - 1]]
-    )
-    idx = np.unique(idx)
+    k = math.ceil(n / (max_points // 2))
+    idx = np.union1d(rundir.minmax_indices(y, k), [0, n - 1])
     return t[idx], y[idx]
 
 
@@ -105,8 +94,9 @@ def save_figure(fig: Figure, path: Path) -> Path:
     """Saves fig to path (format from the suffix), atomically."""
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower()
-    metadata = {"Date": None} if fmt == "svg" else None  # reproducible SVG
-    with rundir.atomic_output(path) as f:
+    metadata = {"Date": None} if fmt == "svg" else None
+    # reproducible SVG: no date, fixed salt for the element ids
+    with rundir.atomic_output(path) as f, matplotlib.rc_context({"svg.hashsalt": "hydroarc"}):
         fig.savefig(f, format=fmt, dpi=DPI, metadata=metadata)
     return path
 
@@ -126,7 +116,7 @@ def _scenario_name(run_dir: Path, summary: dict, config: dict) -> str:
     return str(name) if name else run_dir.name
 
 
-def _window(summary: dict, t: np.ndarray) -> tuple[float, float] | None:
+def _window(summary: dict) -> tuple[float, float] | None:
     w = summary.get("window_s")
     if isinstance(w, list) and len(w) == 2 and all(isinstance(x, (int, float)) for x in w):
         return float(w[0]), float(w[1])
@@ -136,13 +126,20 @@ def _window(summary: dict, t: np.ndarray) -> tuple[float, float] | None:
 # --------------------------------------------------------------------------- run figures
 
 
-def tracking_figure(ts: dict[str, np.ndarray], summary: dict, config: dict,
-                    scenario: str = "") -> Figure:
-    """Fig. 2: theta_d and theta; tracking error; valve command u with +-u_max."""
-    t = ts["t"]
-    err = ts["theta"] - ts["theta_ref"]
+def _as_traces(data) -> rundir.Traces:
+    if isinstance(data, rundir.Traces):
+        return data
+    return rundir.Traces.from_columns(data, MAX_POINTS)
+
+
+def tracking_figure(data, summary: dict, config: dict, scenario: str = "") -> Figure:
+    """Fig. 2: theta_d and theta; tracking error; valve command u with +-u_max.
+
+    data: a rundir.Traces (see rundir.load_traces) or a dict of full columns."""
+    tr = _as_traces(data)
     u_max = rundir.u_max_from_config(config)
-    window = _window(summary, t)
+    window = _window(summary)
+    settle = _settle_time(tr, window)
 
     with matplotlib.rc_context(_STYLE):
         fig = _new_figure(RUN_FIGSIZE_IN)
@@ -153,16 +150,19 @@ def tracking_figure(ts: dict[str, np.ndarray], summary: dict, config: dict,
                      fontweight="bold", fontsize=11.5)
 
         # (a) position
-        ax_pos.plot(*minmax_decimate(t, ts["theta_ref"]), color="C1", lw=2.4, alpha=0.9,
-                    label=r"$\theta_d$ (reference)")
-        ax_pos.plot(*minmax_decimate(t, ts["theta"]), color="C0", lw=1.2, ls="--",
-                    label=r"$\theta$ (plant)")
+        ax_pos.plot(*tr["theta_ref"], color="C1", lw=2.4, alpha=0.9, label=r"$\theta_d$ (reference)")
+        ax_pos.plot(*tr["theta"], color="C0", lw=1.2, ls="--", label=r"$\theta$ (plant)")
         ax_pos.set_ylabel(r"angle $\theta$ [rad]")
+        if tr.non_finite_rows:
+            ax_pos.text(0.99, 0.04, f"non-finite values in {tr.non_finite_rows} samples, "
+                                    f"from t = {tr.first_non_finite_t:.4g} s (gaps)",
+                        transform=ax_pos.transAxes, ha="right", va="bottom", fontsize=8.5,
+                        color="C3", bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="C3"))
         ax_pos.set_title("(a) angular position", loc="left")
         _legend_above(ax_pos, ncol=2)
 
         # (b) tracking error, on its own scale
-        ax_err.plot(*minmax_decimate(t, err), color="C0", lw=1.1,
+        ax_err.plot(*tr["e"], color="C0", lw=1.1,
                     label=r"$e = \theta - \theta_d$ (min/max per plotted point)")
         ax_err.axhline(0.0, color="0.3", lw=0.7)
         ax_err.set_ylabel(r"error $e$ [rad]")
@@ -173,30 +173,40 @@ def tracking_figure(ts: dict[str, np.ndarray], summary: dict, config: dict,
             ax_err.axvspan(*window, color="C2", alpha=0.13, lw=0,
                            label=f"steady-state window [{window[0]:g}, {window[1]:g}] s: "
                                  f"RMS {_fmt(rms)} rad, max {_fmt(emax)} rad")
-        _limit_error_axis(ax_err, t, err, window)
+        _limit_error_axis(ax_err, *tr["e"], settle)
         _legend_above(ax_err, ncol=1)
 
         # (c) valve command
-        u = ts["u"]
-        sat = (ts["status"].astype(np.int64) & rundir.STATUS_SATURATED) != 0
-        if sat.any():
-            ax_u.plot(*minmax_decimate(t, ts["u_unsat"]), color="0.55", lw=0.9,
-                      label=r"$u$ before saturation")
-        ax_u.plot(*minmax_decimate(t, u), color="C0", lw=1.3, label=r"$u$ (held command)")
-        ymax = np.nanmax(np.abs(u)) if np.isfinite(u).any() else 1.0
+        tu, u = tr["u"]
+        lim = _finite_absmax(u, default=1.0)
+        if u_max is not None:
+            lim = max(lim, u_max)
+        if lim == 0.0:
+            lim = 1.0
+        if tr.saturated_rows:
+            tuu, uu = tr["u_unsat"]
+            big = _finite_absmax(uu, default=0.0)
+            lim = max(lim, min(big, 2.0 * lim))  # the unsaturated command may be off scale
+            ax_u.plot(tuu, uu, color="0.6", lw=0.9, label=r"$u$ before saturation")
+        ax_u.plot(tu, u, color="C0", lw=1.3,
+                  label=rf"$u$ ({100 * tr.saturated_fraction:.3g} % of samples saturated)")
         if u_max is not None:
             for s in (1, -1):
                 ax_u.axhline(s * u_max, color="C3", ls="--", lw=1.2,
                              label=rf"$\pm u_{{max}}$ = $\pm${u_max:g} V" if s > 0 else None)
-            ymax = max(ymax, u_max)
-        ax_u.set_ylim(-1.15 * ymax, 1.15 * ymax)
+        n_entries = len(ax_u.get_legend_handles_labels()[0])
+        ax_u.set_ylim(-1.12 * lim, 1.12 * lim)
         ax_u.set_ylabel(r"valve command $u$ [V]")
         ax_u.set_xlabel(r"time $t$ [s]")
-        frac = float(sat.mean())
-        ax_u.set_title(f"(c) valve command (saturated {100 * frac:.2f} % of samples)", loc="left")
-        _legend_above(ax_u, ncol=3)
-        _set_time_axis(ax_u, t)
+        ax_u.set_title("(c) valve command", loc="left")
+        _legend_above(ax_u, ncol=n_entries)
+        _set_time_axis(ax_u, tr)
     return fig
+
+
+def _finite_absmax(y: np.ndarray, default: float) -> float:
+    f = np.abs(y[np.isfinite(y)])
+    return float(f.max()) if f.size else default
 
 
 def _legend_above(ax, ncol: int) -> None:
@@ -205,15 +215,16 @@ def _legend_above(ax, ncol: int) -> None:
               frameon=False, handlelength=2.4)
 
 
-def _set_time_axis(ax, t: np.ndarray) -> None:
+def _set_time_axis(ax, tr: rundir.Traces) -> None:
     """Time limits with a small margin, so a spike at t = 0 is not hidden by the spine."""
-    pad = 0.008 * (t[-1] - t[0]) if t[-1] > t[0] else 1e-3
-    ax.set_xlim(t[0] - pad, t[-1] + pad)
+    t0, t1 = tr.t_first, tr.t_last
+    pad = 0.008 * (t1 - t0) if t1 > t0 else 1e-3
+    ax.set_xlim(t0 - pad, t1 + pad)
 
 
-def _settle_time(t: np.ndarray, window=None) -> float:
+def _settle_time(tr: rundir.Traces, window=None) -> float:
     """End of the start-up transient for axis scaling: 5 % of the run (or the window start)."""
-    settle = t[0] + 0.05 * (t[-1] - t[0])
+    settle = tr.t_first + 0.05 * (tr.t_last - tr.t_first)
     return min(settle, window[0]) if window is not None else settle
 
 
@@ -222,12 +233,12 @@ def _off_scale_note(ax, text: str) -> None:
             bbox=dict(boxstyle="round,pad=0.25", fc="white", ec="0.7", alpha=0.9), zorder=5)
 
 
-def _limit_error_axis(ax, t: np.ndarray, err: np.ndarray, window) -> None:
+def _limit_error_axis(ax, t: np.ndarray, err: np.ndarray, settle: float) -> None:
     """Scales the error axis to the settled error; notes an off-scale start-up peak."""
     finite = np.isfinite(err)
     if not finite.any():
         return
-    late = finite & (t >= _settle_time(t, window))
+    late = finite & (t >= settle)
     full = float(np.max(np.abs(err[finite])))
     settled = float(np.max(np.abs(err[late]))) if late.any() else full
     if settled > 0 and full > 2.0 * settled:
@@ -239,19 +250,22 @@ def _limit_error_axis(ax, t: np.ndarray, err: np.ndarray, window) -> None:
         ax.set_ylim(-1.25 * full, 1.25 * full)
 
 
-def estimates_figure(ts: dict[str, np.ndarray], scenario: str = "") -> Figure:
-    """Fig. 3: the four RBF network estimates against the true functions."""
-    t = ts["t"]
+def estimates_figure(data, scenario: str = "") -> Figure:
+    """Fig. 3: the four RBF network estimates against the true functions.
+
+    data: a rundir.Traces (see rundir.load_traces) or a dict of full columns."""
+    tr = _as_traces(data)
     panels = [
-        (r"(a) $\hat f_2$ vs. $f_2 + d_2$", ts["f2"] + ts["d2"], r"$f_2 + d_2$ (true; $d_2 = \tau_d/I$)",
-         ts["f2_hat"], r"$\hat f_2$ (network; estimates $f_2 + d_2$)", r"$f_2 + d_2$ [rad/s$^2$]", "rad/s²"),
-        (r"(b) $\hat b_2$ vs. $b_2$", ts["b2"], r"$b_2$ (true)", ts["b2_hat"], r"$\hat b_2$ (network)",
+        (r"(a) $\hat f_2$ vs. $f_2 + d_2$", "f2_plus_d2", r"$f_2 + d_2$ (true; $d_2 = \tau_d/I$)",
+         "f2_hat", r"$\hat f_2$ (network; estimates $f_2 + d_2$)", r"$f_2 + d_2$ [rad/s$^2$]", "rad/s²"),
+        (r"(b) $\hat b_2$ vs. $b_2$", "b2", r"$b_2$ (true)", "b2_hat", r"$\hat b_2$ (network)",
          r"$b_2$ [rad/s$^2$ per unit $x_3$]", "rad/s² per unit x3"),
-        (r"(c) $\hat f_3$ vs. $f_3$", ts["f3"], r"$f_3$ (true)", ts["f3_hat"], r"$\hat f_3$ (network)",
+        (r"(c) $\hat f_3$ vs. $f_3$", "f3", r"$f_3$ (true)", "f3_hat", r"$\hat f_3$ (network)",
          r"$f_3$ [1/s]", "1/s"),
-        (r"(d) $\hat b_3$ vs. $b_3$", ts["b3"], r"$b_3$ (true)", ts["b3_hat"], r"$\hat b_3$ (network)",
+        (r"(d) $\hat b_3$ vs. $b_3$", "b3", r"$b_3$ (true)", "b3_hat", r"$\hat b_3$ (network)",
          r"$b_3$ [1/m$^3$]", "1/m³"),
     ]
+    settle = _settle_time(tr)
     with matplotlib.rc_context(_STYLE):
         fig = _new_figure(RUN_FIGSIZE_IN)
         axes = fig.subplots(2, 2, sharex=True).ravel()
@@ -259,16 +273,16 @@ def estimates_figure(ts: dict[str, np.ndarray], scenario: str = "") -> Figure:
         fig.suptitle(f"{title} — scenario '{scenario}'" if scenario else title,
                      fontweight="bold", fontsize=11.5)
         for ax, (ttl, true, tl, est, el, yl, unit) in zip(axes, panels):
-            ax.plot(*minmax_decimate(t, true), color="C0", lw=1.8, label=tl)
-            ax.plot(*minmax_decimate(t, est), color="C1", lw=1.2, ls="--", label=el)
+            ax.plot(*tr[true], color="C0", lw=1.8, label=tl)
+            ax.plot(*tr[est], color="C1", lw=1.2, ls="--", label=el)
             ax.set_title(ttl, loc="left")
             ax.set_ylabel(yl)
             _sci(ax)
-            _limit_estimate_axis(ax, t, true, est, unit)
+            _limit_estimate_axis(ax, tr[true], tr[est], settle, unit)
             ax.legend(loc="lower right", fontsize=8)
         for ax in axes[2:]:
             ax.set_xlabel(r"time $t$ [s]")
-        _set_time_axis(axes[0], t)
+        _set_time_axis(axes[0], tr)
     return fig
 
 
@@ -277,14 +291,14 @@ def _range(*series: np.ndarray) -> tuple[float, float] | None:
     return (float(vals.min()), float(vals.max())) if vals.size else None
 
 
-def _limit_estimate_axis(ax, t, true, est, unit: str) -> None:
+def _limit_estimate_axis(ax, true, est, settle: float, unit: str) -> None:
     """Y range of the settled part, with room for the legend below the data.
 
-    If the start-up transient goes off that scale, its range is added to the
-    legend (an entry without a line)."""
-    late = t >= _settle_time(t)
-    full = _range(true, est)
-    settled = _range(true[late], est[late]) or full
+    true, est: (t, y) pairs. If the start-up transient goes off that scale, the
+    full range is added to the legend (an entry without a line)."""
+    (tt, yt), (te, ye) = true, est
+    full = _range(yt, ye)
+    settled = _range(yt[tt >= settle], ye[te >= settle]) or full
     if full is None:
         return
     lo, hi = settled
@@ -301,13 +315,13 @@ def _limit_estimate_axis(ax, t, true, est, unit: str) -> None:
 def plot_run(run_dir) -> list[Path]:
     """Writes fig2_tracking.{png,svg} and fig3_estimates.{png,svg} into run_dir."""
     run_dir = Path(run_dir)
-    ts = rundir.read_timeseries(run_dir / rundir.TIMESERIES)
+    tr = rundir.load_traces(run_dir / rundir.TIMESERIES, MAX_POINTS)
     summary = rundir.read_summary(run_dir / rundir.SUMMARY) if (run_dir / rundir.SUMMARY).is_file() else {}
     config = rundir.read_config(run_dir / rundir.CONFIG) if (run_dir / rundir.CONFIG).is_file() else {}
     scenario = _scenario_name(run_dir, summary, config)
     out: list[Path] = []
-    out += _save_both(tracking_figure(ts, summary, config, scenario), run_dir, FIG2_NAME)
-    out += _save_both(estimates_figure(ts, scenario), run_dir, FIG3_NAME)
+    out += _save_both(tracking_figure(tr, summary, config, scenario), run_dir, FIG2_NAME)
+    out += _save_both(estimates_figure(tr, scenario), run_dir, FIG3_NAME)
     return out
 
 

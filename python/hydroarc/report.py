@@ -45,7 +45,7 @@ SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
 
 COMPARISON_UNITS = {
     "rms_error_rad": "rad", "max_error_rad": "rad", "max_abs_u_V": "V",
-    "u_total_variation_V_per_s": "V/s", "saturated_fraction": "–",
+    "u_total_variation_V_per_s": "V/s", "saturated_fraction": "–", "wall_time_s": "s",
 }
 
 _CSS = """
@@ -106,16 +106,20 @@ def _summary_table(summary: dict[str, Any]) -> str:
     for k in keys:
         label, unit = SUMMARY_FIELDS.get(k, (k, ""))
         v = summary[k]
+        numeric = isinstance(v, (int, float)) and not isinstance(v, bool)
         if k == "window_s" and isinstance(v, list):
-            value = "[" + ", ".join(_num(x) for x in v) + "]"
+            value = "[" + ", ".join(format(x, ".6g") if isinstance(x, (int, float)) else _num(x)
+                                    for x in v) + "]"
+            numeric = True
         elif k == "saturated_fraction" and isinstance(v, (int, float)) and math.isfinite(v):
             value = f"{_num(float(v))} ({100 * v:.2f} %)"
         else:
             value = _num(v)
         warn = (k == "non_finite_values" and isinstance(v, int) and v > 0) or v is None
         cls = ' class="warn"' if warn else ""
+        vcls = ' class="num"' if numeric else ""
         rows.append(f"<tr{cls}><td>{_e(label)}</td><td><code>{_e(k)}</code></td>"
-                    f'<td class="num">{_e(value)}</td><td>{_e(unit)}</td></tr>')
+                    f"<td{vcls}>{_e(value)}</td><td>{_e(unit)}</td></tr>")
     return ("<table><thead><tr><th>metric</th><th>key</th><th>value</th><th>unit</th></tr></thead>"
             f"<tbody>{''.join(rows)}</tbody></table>")
 

@@ -1,0 +1,513 @@
+"""Tests of hydroarc.plot and hydroarc.report (figures, report.html, command line).
+
+Run from anywhere with Debian's interpreter:
+
+    /usr/bin/python3 -m pytest tests/python
+
+The run-directory tests use the hydroarc binary named by $HYDROARC_BIN
+(default: build/hydroarc in the repository root); they are skipped if the
+default binary has not been built, and fail if $HYDROARC_BIN names a missing one.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import html.parser
+import json
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import warnings
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+PYDIR = REPO / "python"
+sys.path.insert(0, str(PYDIR))
+
+import matplotlib  # noqa: E402
+
+matplotlib.use("Agg")
+import matplotlib.image  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from hydroarc import plot, report, rundir  # noqa: E402
+
+RUN_PX = (round(plot.RUN_FIGSIZE_IN[0] * plot.DPI), round(plot.RUN_FIGSIZE_IN[1] * plot.DPI))
+CMP_PX = (round(plot.COMPARISON_FIGSIZE_IN[0] * plot.DPI),
+          round(plot.COMPARISON_FIGSIZE_IN[1] * plot.DPI))
+RUN_FILES = ("fig2_tracking.png", "fig2_tracking.svg", "fig3_estimates.png",
+             "fig3_estimates.svg", "report.html")
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+# --------------------------------------------------------------------------- helpers
+
+
+def hydroarc_bin() -> Path:
+    env = os.environ.get("HYDROARC_BIN")
+    if env:
+        p = Path(env)
+        if not p.is_absolute() and not p.exists():
+            p = REPO / p
+        if not p.is_file():
+            pytest.fail(f"HYDROARC_BIN={env}: no such file")
+        return p
+    p = REPO / "build" / "hydroarc"
+    if not p.is_file():
+        pytest.skip(f"{p} not built (cmake --build build), and HYDROARC_BIN not set")
+    return p
+
+
+def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([str(PYDIR)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
+    env["MPLBACKEND"] = "Agg"
+    return subprocess.run([sys.executable, "-m", "hydroarc.plot", *args], env=env,
+                          cwd=cwd or REPO, capture_output=True, text=True, timeout=300)
+
+
+def png_size(path_or_bytes) -> tuple[int, int]:
+    data = path_or_bytes if isinstance(path_or_bytes, bytes) else Path(path_or_bytes).read_bytes()[:32]
+    assert data[:8] == PNG_SIGNATURE, "not a PNG"
+    assert data[12:16] == b"IHDR"
+    return struct.unpack(">II", data[16:24])
+
+
+def load_rgb(path: Path) -> np.ndarray:
+    img = matplotlib.image.imread(path)  # float in [0, 1], H x W x (3|4)
+    return img[..., :3]
+
+
+def colored_mask(rgb: np.ndarray) -> np.ndarray:
+    """Pixels of a clearly coloured line (not white, grey grid, black text, or light shading)."""
+    return (rgb.max(axis=2) - rgb.min(axis=2)) > 0.3
+
+
+def assert_not_blank(rgb: np.ndarray) -> None:
+    gray = rgb.mean(axis=2)
+    assert gray.std() > 0.05, f"image looks blank (std {gray.std():.4f})"
+    assert (gray < 0.9).mean() > 0.01, "almost no ink"
+
+
+def assert_axes_have_data(fig: Figure, rgb: np.ndarray, min_span: float = 0.6) -> None:
+    """Each axes' interior (from the in-process figure's layout) holds coloured curve
+    pixels spread over at least min_span of its width."""
+    fig.canvas.draw()
+    height = rgb.shape[0]
+    axes = [ax for ax in fig.axes if ax.get_visible()]
+    assert axes
+    for ax in axes:
+        bb = ax.get_window_extent()
+        x0, x1 = int(bb.x0) + 3, int(bb.x1) - 3
+        r0, r1 = height - int(bb.y1) + 3, height - int(bb.y0) - 3
+        region = rgb[r0:r1, x0:x1]
+        assert region.size, f"empty axes region for {ax.get_title(loc='left')!r}"
+        mask = colored_mask(region)
+        assert mask.sum() > 200, f"no data drawn in axes {ax.get_title(loc='left')!r}"
+        cols = np.flatnonzero(mask.any(axis=0))
+        span = (cols.max() - cols.min()) / region.shape[1]
+        assert span >= min_span, f"data of {ax.get_title(loc='left')!r} spans only {span:.0%}"
+
+
+class HtmlCollector(html.parser.HTMLParser):
+    VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta",
+            "source", "track", "wbr"}
+
+    def __init__(self) -> None:
+        super().__init__(convert_charrefs=True)
+        self.stack: list[str] = []
+        self.errors: list[str] = []
+        self.imgs: list[dict] = []
+        self.hrefs: list[str] = []
+        self.tags: list[str] = []
+        self.doctype = None
+        self.text: list[str] = []
+
+    def handle_decl(self, decl):
+        self.doctype = decl
+
+    def handle_starttag(self, tag, attrs):
+        a = dict(attrs)
+        self.tags.append(tag)
+        if tag == "img":
+            self.imgs.append(a)
+        if "href" in a:
+            self.hrefs.append(a["href"])
+        if tag in ("script", "link", "iframe", "object", "embed"):
+            self.errors.append(f"unexpected <{tag}>")
+        if "src" in a and tag != "img":
+            self.errors.append(f"<{tag} src=...>")
+        if tag not in self.VOID:
+            self.stack.append(tag)
+
+    def handle_startendtag(self, tag, attrs):
+        self.handle_starttag(tag, attrs)
+        if tag not in self.VOID:
+            self.stack.pop()
+
+    def handle_endtag(self, tag):
+        if tag in self.VOID:
+            self.errors.append(f"end tag for void <{tag}>")
+        elif not self.stack or self.stack[-1] != tag:
+            self.errors.append(f"</{tag}> closes <{self.stack[-1] if self.stack else None}>")
+        else:
+            self.stack.pop()
+
+    def handle_data(self, data):
+        self.text.append(data)
+
+
+def check_report(d: Path) -> HtmlCollector:
+    """report.html: valid-looking HTML5, embedded PNGs decode, local links resolve."""
+    path = d / report.REPORT
+    assert path.is_file()
+    text = path.read_text(encoding="utf-8")
+    assert text.lstrip().lower().startswith("<!doctype html>")
+    p = HtmlCollector()
+    p.feed(text)
+    p.close()
+    assert p.doctype and p.doctype.lower() == "doctype html"
+    assert not p.errors, p.errors
+    assert not p.stack, f"unclosed tags {p.stack}"
+    for tag in ("html", "head", "title", "body", "meta"):
+        assert tag in p.tags
+    assert "http://" not in text and "https://" not in text, "external resource"
+    assert p.imgs, "no figures embedded"
+    for img in p.imgs:
+        src = img.get("src", "")
+        assert src.startswith("data:image/png;base64,"), src[:40]
+        data = base64.b64decode(src.split(",", 1)[1], validate=True)
+        assert data[:8] == PNG_SIGNATURE
+        png_size(data)
+        assert img.get("alt"), "img without alt text"
+    for href in p.hrefs:
+        assert not href.startswith(("http:", "https:", "//")), href
+        if href.startswith(("#", "data:")):
+            continue
+        assert (d / href).is_file(), f"broken link {href}"
+    return p
+
+
+def no_temporaries(d: Path) -> None:
+    left = [p.name for p in d.iterdir() if p.name.endswith(".tmp")]
+    assert not left, f"temporary files left: {left}"
+
+
+# --------------------------------------------------------------------------- run directory
+
+
+@pytest.fixture(scope="module")
+def run_dir(tmp_path_factory) -> Path:
+    exe = hydroarc_bin()
+    d = tmp_path_factory.mktemp("run") / "short"
+    sim = subprocess.run(
+        [str(exe), "run", "--out", str(d), "--set", "simulation.duration_s=2",
+         "--set", "simulation.window_start_s=1"],
+        capture_output=True, text=True, timeout=300)
+    assert sim.returncode == 0, sim.stderr
+    res = run_cli(str(d))
+    assert res.returncode == 0, res.stderr
+    d.joinpath("cli_stdout.txt").write_text(res.stdout)
+    return d
+
+
+@pytest.fixture(scope="module")
+def run_data(run_dir):
+    tr = rundir.load_traces(run_dir / rundir.TIMESERIES, plot.MAX_POINTS)  # as the CLI does
+    summary = rundir.read_summary(run_dir / rundir.SUMMARY)
+    config = rundir.read_config(run_dir / rundir.CONFIG)
+    return tr, summary, config
+
+
+def test_cli_writes_figures_and_report(run_dir):
+    for name in RUN_FILES:
+        assert (run_dir / name).is_file(), name
+        assert (run_dir / name).stat().st_size > 1000, name
+    printed = (run_dir / "cli_stdout.txt").read_text().split()
+    assert {Path(p).name for p in printed} >= set(RUN_FILES)
+    no_temporaries(run_dir)
+
+
+@pytest.mark.parametrize("stem", ["fig2_tracking", "fig3_estimates"])
+def test_png_size_and_content(run_dir, run_data, stem):
+    png = run_dir / f"{stem}.png"
+    assert png_size(png) == RUN_PX
+    rgb = load_rgb(png)
+    assert rgb.shape[:2] == (RUN_PX[1], RUN_PX[0])
+    assert_not_blank(rgb)
+    tr, summary, config = run_data
+    fig = (plot.tracking_figure(tr, summary, config, summary["scenario"]) if stem == "fig2_tracking"
+           else plot.estimates_figure(tr, summary["scenario"]))
+    assert len(fig.axes) == (3 if stem == "fig2_tracking" else 4)
+    assert_axes_have_data(fig, rgb)
+    for ax in fig.axes:
+        assert ax.get_ylabel() and "[" in ax.get_ylabel(), "y label with unit"
+    assert any("[s]" in ax.get_xlabel() for ax in fig.axes)
+
+
+def test_outputs_are_reproducible(run_dir, tmp_path):
+    """Same run, same bytes: no dates or random ids in the figures or the report."""
+    for name in (rundir.TIMESERIES, rundir.SUMMARY, rundir.CONFIG):
+        shutil.copy(run_dir / name, tmp_path / name)
+    plot.plot_run(tmp_path)
+    report.write_report(tmp_path)
+    for name in RUN_FILES:
+        same = (tmp_path / name).read_bytes() == (run_dir / name).read_bytes()
+        if name == report.REPORT:  # names its directory, else identical
+            same = ((tmp_path / name).read_text().replace(tmp_path.name, run_dir.name)
+                    == (run_dir / name).read_text())
+        assert same, name
+
+
+@pytest.mark.parametrize("stem", ["fig2_tracking", "fig3_estimates"])
+def test_svg_is_xml(run_dir, stem):
+    root = ET.parse(run_dir / f"{stem}.svg").getroot()
+    assert root.tag.endswith("svg")
+    paths = [e for e in root.iter() if e.tag.endswith("path")]
+    assert len(paths) > 50
+
+
+def test_tracking_error_on_its_own_scale(run_data):
+    tr, summary, config = run_data
+    fig = plot.tracking_figure(tr, summary, config)
+    ax_pos, ax_err, ax_u = fig.axes
+    lo, hi = ax_err.get_ylim()
+    emax = summary["max_error_rad"]
+    # the settled error fills the axis: not squashed by the angle scale or the start-up peak
+    assert hi >= emax and -lo >= emax
+    assert hi < 10 * emax
+    assert ax_pos.get_ylim()[1] > 100 * hi
+    # the steady-state window is shaded over [start, end]
+    spans = [p for p in ax_err.patches if p.get_label().startswith("steady-state window")]
+    assert len(spans) == 1
+    xs = spans[0].get_xy()[:, 0] if hasattr(spans[0], "get_xy") else None
+    if xs is not None:
+        assert min(xs) == pytest.approx(summary["window_s"][0])
+        assert max(xs) == pytest.approx(summary["window_s"][1])
+    # dashed limit lines at +-u_max of the resolved scenario
+    u_max = config["controller"]["u_max_V"]
+    levels = sorted({round(float(ln.get_ydata()[0]), 12) for ln in ax_u.get_lines()
+                     if ln.get_linestyle() == "--" and np.ptp(ln.get_ydata()) == 0})
+    assert levels == [-u_max, u_max]
+
+
+def test_estimates_figure_compares_f2_hat_with_f2_plus_d2(run_data):
+    tr, _, _ = run_data
+    fig = plot.estimates_figure(tr)
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert any("f_2 + d_2" in s and "true" in s for s in labels)
+    assert any(r"\hat f_2" in s for s in labels)
+
+
+def test_report_for_run(run_dir, run_data):
+    _, summary, config = run_data
+    p = check_report(run_dir)
+    text = (run_dir / report.REPORT).read_text(encoding="utf-8")
+    assert len(p.imgs) == 2
+    assert {"fig2_tracking.svg", "fig3_estimates.svg"} <= set(p.hrefs)
+    assert summary["scenario"] in "".join(p.text)
+    for key in summary:
+        assert f"<code>{key}</code>" in text, key
+    assert format(summary["rms_error_rad"], ".4g") in text
+    assert "<details>" in text and "u_max_V" in text  # the resolved scenario
+    # still complete when moved on its own: the figures are embedded
+    moved = run_dir.parent / "moved"
+    moved.mkdir(exist_ok=True)
+    shutil.copy(run_dir / report.REPORT, moved / report.REPORT)
+    q = HtmlCollector()
+    q.feed((moved / report.REPORT).read_text(encoding="utf-8"))
+    for img in q.imgs:
+        assert png_size(base64.b64decode(img["src"].split(",", 1)[1])) == RUN_PX
+
+
+# --------------------------------------------------------------------------- errors, atomicity
+
+
+def test_bad_directory_exit_code_2(tmp_path):
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    res = run_cli(str(empty))
+    assert res.returncode == 2
+    assert "neither timeseries.csv nor comparison.csv" in res.stderr
+    assert "Traceback" not in res.stderr
+    assert list(empty.iterdir()) == []
+    res = run_cli(str(tmp_path / "missing"))
+    assert res.returncode == 2 and "does not exist" in res.stderr
+    assert run_cli().returncode == 2  # no argument: usage error
+
+
+def test_malformed_csv_is_an_error_not_a_traceback(tmp_path):
+    (tmp_path / rundir.TIMESERIES).write_text("t,theta\n0,0\n")
+    res = run_cli(str(tmp_path))
+    assert res.returncode == 1
+    assert "lacks column" in res.stderr and "Traceback" not in res.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == [rundir.TIMESERIES]
+
+
+def test_failed_save_leaves_no_partial_file(tmp_path, monkeypatch):
+    target = tmp_path / "fig.png"
+    target.write_bytes(b"old")
+    fig = Figure()
+
+    def broken(self, f, **kw):
+        f.write(b"half a PNG")
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(Figure, "savefig", broken)
+    with pytest.raises(RuntimeError):
+        plot.save_figure(fig, target)
+    assert target.read_bytes() == b"old"
+    assert [p.name for p in tmp_path.iterdir()] == ["fig.png"]
+    with pytest.raises(RuntimeError):
+        plot.save_figure(fig, tmp_path / "new.svg")
+    assert [p.name for p in tmp_path.iterdir()] == ["fig.png"]
+
+
+def test_minmax_decimation_keeps_extrema():
+    rng = np.random.default_rng(1)
+    n = 100_000
+    t = np.arange(n) * 1e-4
+    y = rng.normal(0.0, 1e-5, n)
+    y[12_345], y[67_891] = 5e-3, -7e-3
+    td, yd = plot.minmax_decimate(t, y)
+    assert len(yd) <= plot.MAX_POINTS + 100
+    assert yd.max() == y.max() and yd.min() == y.min()
+    assert np.all(np.diff(td) > 0)
+    assert td[0] == t[0] and td[-1] == t[-1]
+    assert np.isin(td, t).all()
+    short_t, short_y = plot.minmax_decimate(t[:100], y[:100])
+    assert len(short_y) == 100
+
+
+@pytest.mark.parametrize("chunk_rows", [200_000, 3_001])
+def test_streamed_traces_keep_extrema_and_counts(run_dir, chunk_rows):
+    full = rundir.read_timeseries(run_dir / rundir.TIMESERIES)
+    tr = rundir.load_traces(run_dir / rundir.TIMESERIES, plot.MAX_POINTS, chunk_rows=chunk_rows)
+    n = len(full["t"])
+    assert tr.rows == n and tr.t_first == full["t"][0] and tr.t_last == full["t"][-1]
+    assert tr.saturated_rows == int(((full["status"].astype(int) & 1) != 0).sum())
+    assert tr.non_finite_rows == 0 and tr.first_non_finite_t is None
+    derived = {"e": full["theta"] - full["theta_ref"], "f2_plus_d2": full["f2"] + full["d2"]}
+    for name in [c for c in rundir.TIMESERIES_COLUMNS if c != "status"] + list(derived):
+        y_full = derived.get(name, full.get(name))
+        t, y = tr[name]
+        assert len(y) <= plot.MAX_POINTS + 2 * (n // chunk_rows + 2), name
+        assert np.all(np.diff(t) > 0), name
+        assert y.min() == y_full.min() and y.max() == y_full.max(), name
+        assert t[0] == full["t"][0] and t[-1] == full["t"][-1]
+    # full columns are accepted too
+    assert len(plot.tracking_figure(full, {}, {}).axes) == 3
+
+
+def test_u_max_from_config():
+    assert rundir.u_max_from_config({"controller": {"u_max_V": 1.5}, "plant": {"u_max_V": 2}}) == 1.5
+    assert rundir.u_max_from_config({"plant": {"u_max_V": 2}}) == 2.0
+    assert rundir.u_max_from_config({}) is None
+
+
+# --------------------------------------------------------------------------- comparison
+
+
+COMPARISON_ROWS = [
+    # controller, scenario, rms, max, max|u|, TV, saturated
+    ("nnarc", "paper", "1.12e-05", "1.55e-05", "0.567", "0.244", "0"),
+    ("pid", "paper", "3.4e-03", "5.1e-03", "1.5", "12.5", "0.12"),
+    ("arc", "paper", "2.2e-04", "3.0e-04", "0.9", "1.1", "0"),
+    ("nnarc", "step", "4.5e-05", "9.0e-05", "1.5", "0.8", "0.02"),
+    ("pid", "step", "", "nan", "1.5", "30", "0.4"),      # missing / non-finite values
+    ("arc", "step", "0", "1e-04", "1.2", "2.0", "0.01"),  # zero on a log axis
+    ("nnarc", "no_disturbance", "8e-06", "1.2e-05", "0.4", "0.2", "0"),  # pairs missing
+]
+
+
+@pytest.fixture()
+def comparison_dir(tmp_path) -> Path:
+    d = tmp_path / "cmp"
+    d.mkdir()
+    with open(d / rundir.COMPARISON, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(["controller", "scenario", *rundir.COMPARISON_METRICS, "notes"])
+        for r in COMPARISON_ROWS:
+            w.writerow([*r, "a <b> & 'c'"])
+    return d
+
+
+def test_comparison_charts_and_report(comparison_dir):
+    res = run_cli(str(comparison_dir))
+    assert res.returncode == 0, res.stderr
+    rows = rundir.read_comparison(comparison_dir / rundir.COMPARISON)[1]
+    for metric in rundir.COMPARISON_METRICS:
+        png = comparison_dir / f"comparison_{metric}.png"
+        assert png.is_file(), metric
+        assert png_size(png) == CMP_PX
+        rgb = load_rgb(png)
+        assert_not_blank(rgb)
+        fig = plot.comparison_figure(rows, metric)
+        assert_axes_have_data(fig, rgb, min_span=0.3)
+        ax = fig.axes[0]
+        assert ax.get_yscale() == ("log" if metric.endswith("error_rad") else "linear")
+        assert [t.get_text() for t in ax.get_xticklabels()] == ["paper", "step", "no_disturbance"]
+        assert [t.get_text() for t in ax.get_legend().get_texts()] == ["nnarc", "pid", "arc"]
+    no_temporaries(comparison_dir)
+    p = check_report(comparison_dir)
+    assert len(p.imgs) == len(rundir.COMPARISON_METRICS)
+    text = (comparison_dir / report.REPORT).read_text(encoding="utf-8")
+    assert text.count("<tr>") >= len(COMPARISON_ROWS) + 1
+    assert "a &lt;b&gt; &amp; &#x27;c&#x27;" in text  # escaped, not markup
+    assert "timeseries.csv" not in text
+
+
+def test_plot_comparison_function(comparison_dir, tmp_path):
+    written = plot.plot_comparison(comparison_dir)
+    assert sorted(p.name for p in written) == sorted(
+        f"comparison_{m}.png" for m in rundir.COMPARISON_METRICS)
+    assert plot.plot_comparison(tmp_path / "nowhere") == []
+    out = report.write_report(comparison_dir)
+    assert out == comparison_dir / report.REPORT and out.is_file()
+
+
+def test_comparison_with_only_some_metrics(tmp_path):
+    (tmp_path / rundir.COMPARISON).write_text(
+        "scenario,controller,rms_error_rad\npaper,nnarc,1e-5\npaper,pid,1e-3\n")
+    written = plot.plot_comparison(tmp_path)
+    assert [p.name for p in written] == ["comparison_rms_error_rad.png"]
+    report.write_report(tmp_path)
+    check_report(tmp_path)
+
+
+def test_diverged_run_still_plots(tmp_path, run_dir):
+    """Non-finite values (a diverged run) become gaps, not an exception."""
+    shutil.copy(run_dir / rundir.CONFIG, tmp_path / rundir.CONFIG)
+    shutil.copy(run_dir / rundir.SUMMARY, tmp_path / rundir.SUMMARY)
+    lines = (run_dir / rundir.TIMESERIES).read_text().splitlines()
+    cut = len(lines) * 3 // 4
+    for i in range(cut, len(lines)):
+        f = lines[i].split(",")
+        f[1:-1] = ["nan" if i % 2 else ("inf" if k % 2 else "-inf") for k in range(len(f) - 2)]
+        lines[i] = ",".join(f)
+    (tmp_path / rundir.TIMESERIES).write_text("\n".join(lines) + "\n")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # not even a RuntimeWarning
+        written = plot.plot_run(tmp_path)
+    assert sorted(p.name for p in written) == sorted(RUN_FILES[:4])
+    assert_not_blank(load_rgb(tmp_path / "fig2_tracking.png"))
+
+
+def test_summary_with_nulls_renders(tmp_path, run_dir):
+    """A diverged run: summary.json has null metrics; the report marks them n/a."""
+    for name in (rundir.TIMESERIES, rundir.CONFIG, *RUN_FILES[:4]):
+        shutil.copy(run_dir / name, tmp_path / name)
+    s = json.loads((run_dir / rundir.SUMMARY).read_text())
+    s.update(rms_error_rad=None, non_finite_values=3)
+    (tmp_path / rundir.SUMMARY).write_text(json.dumps(s))
+    assert report.write_report(tmp_path) == tmp_path / report.REPORT
+    text = (tmp_path / report.REPORT).read_text(encoding="utf-8")
+    assert "n/a" in text and 'class="warn"' in text
+    check_report(tmp_path)
