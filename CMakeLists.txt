@@ -32,6 +32,7 @@ add_library(hydroarc
   src/sim/metrics.cpp
   src/io/config.cpp
   src/io/output.cpp
+  src/io/progress.cpp
 )
 add_library(hydroarc::hydroarc ALIAS hydroarc)
 target_include_directories(hydroarc PUBLIC
@@ -57,9 +58,35 @@ set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
 target_link_libraries(hydroarc_cli PRIVATE hydroarc CLI11::CLI11)
 target_compile_options(hydroarc_cli PRIVATE ${HYDROARC_WARNINGS})
 
+# Python package: build/python/hydroarc = the pure-Python modules + the _core extension.
+option(HYDROARC_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)
+if(HYDROARC_BUILD_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(hydroarc_python NO_EXTRAS src/python/bindings.cpp)
+  target_link_libraries(hydroarc_python PRIVATE hydroarc)
+  target_compile_options(hydroarc_python PRIVATE -Wall -Wextra)
+  set(HYDROARC_PYDIR ${CMAKE_BINARY_DIR}/python/hydroarc)
+  set_target_properties(hydroarc_python PROPERTIES OUTPUT_NAME _core
+    LIBRARY_OUTPUT_DIRECTORY ${HYDROARC_PYDIR})
+  file(GLOB HYDROARC_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/hydroarc/*.py)
+  add_custom_target(hydroarc_python_files ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${HYDROARC_PYDIR}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${HYDROARC_PY_SOURCES} ${HYDROARC_PYDIR}
+    DEPENDS ${HYDROARC_PY_SOURCES}
+    COMMENT "Copying the Python package into ${HYDROARC_PYDIR}")
+endif()
+
 if(HYDROARC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# libFuzzer targets (clang only): make fuzz
+option(HYDROARC_FUZZ "Build the libFuzzer targets" OFF)
+if(HYDROARC_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 
 option(HYDROARC_BUILD_BENCH "Build the benchmarks (Google Benchmark)" ON)

@@ -9,7 +9,7 @@ PYTHON ?= /usr/bin/python3
 CONFIG ?= configs/paper.toml
 OUT ?= results/paper
 
-.PHONY: all deps configure build run test bench format clean
+.PHONY: all deps configure build run test bench sanitize fuzz format clean
 
 all: build
 
@@ -33,6 +33,34 @@ test: build
 
 bench: build
 	$(BUILD_DIR)/hydroarc_bench
+
+# The whole C++ test suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+SAN_FLAGS = -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+sanitize: deps
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_C_FLAGS="$(SAN_FLAGS)" -DCMAKE_CXX_FLAGS="$(SAN_FLAGS)" \
+	  -DCMAKE_EXE_LINKER_FLAGS="$(SAN_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SAN_FLAGS)" \
+	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_BUILD_BENCH=OFF
+	cmake --build build-asan -j $(JOBS)
+	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
+	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE long
+
+# libFuzzer campaigns on the scenario loader and the --set parser (clang-14).
+# FUZZ_SECONDS per target; the seed corpus in fuzz/corpus is read, never written.
+FUZZ_SECONDS ?= 30
+FUZZ_FLAGS = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+fuzz: deps
+	cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
+	  -DCMAKE_C_FLAGS="$(FUZZ_FLAGS)" -DCMAKE_CXX_FLAGS="$(FUZZ_FLAGS)" \
+	  -DHYDROARC_FUZZ=ON -DHYDROARC_BUILD_TESTS=OFF -DHYDROARC_BUILD_BENCH=OFF \
+	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_WARNINGS_AS_ERRORS=OFF
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_config fuzz_set
+	for t in config set; do \
+	  mkdir -p build-fuzz/corpus/$$t && \
+	  build-fuzz/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
+	    -print_final_stats=1 build-fuzz/corpus/$$t fuzz/corpus/$$t || exit 1; \
+	done
 
 format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp' '*.h')

@@ -10,6 +10,7 @@ add_executable(hydroarc_tests
   test_config.cpp
   test_faults.cpp
   test_capi.cpp
+  test_progress.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc hydroarc_c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
@@ -22,6 +23,14 @@ target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc GTest::gtest GTest::
 target_compile_options(hydroarc_alloc_tests PRIVATE ${HYDROARC_WARNINGS})
 gtest_discover_tests(hydroarc_alloc_tests DISCOVERY_TIMEOUT 60)
 
+# One hour of simulated time (~80 s of wall time): its own binary, so it runs
+# beside the rest of the suite under ctest -j.
+add_executable(hydroarc_long_tests test_long_run.cpp)
+target_link_libraries(hydroarc_long_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
+target_compile_options(hydroarc_long_tests PRIVATE ${HYDROARC_WARNINGS})
+target_compile_definitions(hydroarc_long_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(hydroarc_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 1200)
+
 # The command line as a user meets it: outputs, exit codes, no partial files.
 add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
@@ -31,10 +40,13 @@ add_test(NAME cli.end_to_end
 add_test(NAME capi.c_loop_example COMMAND c_loop)
 set_tests_properties(capi.c_loop_example PROPERTIES PASS_REGULAR_EXPRESSION "bad commands 0")
 
-# Python side (figures, report; Debian's python3-pytest), against this build's binary.
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
-add_test(NAME python.pytest
-  COMMAND ${CMAKE_COMMAND} -E env HYDROARC_BIN=$<TARGET_FILE:hydroarc_cli>
-          PYTHONPATH=${PROJECT_SOURCE_DIR}/python
-          ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
-  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# Python side (bindings, ctypes, figures, report; Debian's python3-pytest), against
+# this build's binary and libraries. Not in sanitizer builds (no Python extension there).
+if(HYDROARC_BUILD_PYTHON)
+  add_test(NAME python.pytest
+    COMMAND ${CMAKE_COMMAND} -E env HYDROARC_BIN=$<TARGET_FILE:hydroarc_cli>
+            HYDROARC_CAPI=$<TARGET_FILE:hydroarc_c>
+            PYTHONPATH=${CMAKE_BINARY_DIR}/python
+            ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,1 +1,36 @@
-"""hydroarc: Python tools for hydroarc run directories (figures and reports)."""
+"""hydroarc: observer-based NN adaptive robust control of a hydraulic swing cylinder.
+
+After `make`, put `build/python` on PYTHONPATH:
+
+    import hydroarc
+    sc = hydroarc.Scenario.from_file("configs/paper.toml")
+    sc.set("controller.adapt", False)
+    result = hydroarc.run(sc)          # {'columns': {name: ndarray}, 'summary': {...}}
+
+The figures and report (hydroarc.plot, hydroarc.report) need only numpy and
+matplotlib, so they also work from the source tree (PYTHONPATH=python) without
+the compiled core.
+"""
+
+try:
+    from ._core import (  # noqa: F401
+        ConfigError,
+        Controller,
+        Plant,
+        Scenario,
+        columns,
+        keys,
+        run,
+        STATUS_SATURATED,
+        STATUS_SAFE_STATE,
+    )
+except ImportError as _err:  # pure-Python use (plotting) from the source tree
+    _core_error = _err
+
+    def __getattr__(name):
+        raise AttributeError(
+            f"hydroarc.{name} needs the compiled core (build/python on PYTHONPATH after "
+            f"`make`): {_core_error}"
+        )
+
+__version__ = "0.1.0"

@@ -1,0 +1,27 @@
+// libFuzzer target: the --set parser on arbitrary "key=value" text, applied to
+// the paper scenario, then validated and (if valid) used to build the
+// controller. Only ConfigError may escape the loader; the controller must
+// accept every scenario that validation accepted.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/io/config.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  hydroarc::Scenario sc;
+  try {
+    hydroarc::applyOverride(sc, text);
+    hydroarc::validate(sc);
+  } catch (const hydroarc::ConfigError&) {
+    return 0;
+  }
+  sc.controller.period_s = sc.simulation.control_period_s;
+  hydroarc::NnarcController c(sc.controller);  // must not throw for a valid scenario
+  c.reset(hydroarc::Measurement{});
+  const hydroarc::ValveCommand cmd = c.step(hydroarc::Measurement{}, hydroarc::ReferenceSample{});
+  if (!(cmd.u_V == cmd.u_V)) __builtin_trap();  // NaN command
+  return 0;
+}

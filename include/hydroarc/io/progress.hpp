@@ -1,0 +1,43 @@
+#pragma once
+// Progress of long commands (compare, tune, sweeps). On a terminal: one bar
+// redrawn in place with an estimate of the time left; otherwise (CI logs,
+// pipes): a plain line at every 10 % step. Thread-safe: workers call advance().
+
+#include <chrono>
+#include <cstdio>
+#include <mutex>
+#include <string>
+
+namespace hydroarc {
+
+class Progress {
+ public:
+  /// `tty` < 0 detects whether `out` is a terminal; 0 / 1 force plain / bar.
+  Progress(std::string label, long total, std::FILE* out = stderr, int tty = -1);
+  ~Progress();
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+
+  void advance(long n = 1);
+  /// Prints the final line (idempotent; also done by the destructor).
+  void finish();
+
+  /// "1m05s" style; exposed for tests.
+  static std::string formatSeconds(double s);
+
+ private:
+  void print(bool final_line);
+
+  std::string label_;
+  long total_;
+  long done_ = 0;
+  std::FILE* out_;
+  bool tty_;
+  bool finished_ = false;
+  int last_decile_ = 0;
+  std::chrono::steady_clock::time_point start_;
+  std::chrono::steady_clock::time_point last_draw_{};
+  std::mutex mu_;
+};
+
+}  // namespace hydroarc

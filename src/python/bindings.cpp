@@ -1,0 +1,260 @@
+// Python bindings (pybind11): scenarios, runs as numpy arrays, and a controller
+// and a plant to step in a Python loop. Errors in a scenario raise
+// hydroarc.ConfigError with .key, .value and .allowed.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+#include <string>
+
+#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/io/config.hpp"
+#include "hydroarc/io/output.hpp"
+#include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/metrics.hpp"
+#include "hydroarc/sim/plant_simulator.hpp"
+
+namespace py = pybind11;
+using namespace hydroarc;
+
+namespace {
+
+// A Python value as the TOML text of a --set override, so the same parser and
+// the same validation apply as on the command line.
+std::string tomlLiteral(const py::handle& v) {
+  if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
+  if (py::isinstance<py::int_>(v)) return std::to_string(v.cast<long long>());
+  if (py::isinstance<py::float_>(v)) {
+    const double d = v.cast<double>();
+    if (std::isnan(d)) return "nan";
+    if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
+    std::string s = formatDouble(d);
+    if (s.find_first_of(".en") == std::string::npos) s += ".0";
+    return s;
+  }
+  if (py::isinstance<py::str>(v)) {
+    std::string s = v.cast<std::string>();
+    std::string q = "\"";
+    for (char c : s) {
+      if (c == '"' || c == '\\') q += '\\';
+      q += c;
+    }
+    return q + "\"";
+  }
+  return "(" + py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>() + ")";
+}
+
+void applyDict(Scenario& sc, const py::dict& d, const std::string& prefix) {
+  for (const auto& [k, v] : d) {
+    const std::string key = prefix.empty() ? py::str(k).cast<std::string>()
+                                           : prefix + "." + py::str(k).cast<std::string>();
+    if (py::isinstance<py::dict>(v)) {
+      applyDict(sc, v.cast<py::dict>(), key);
+    } else {
+      applyOverride(sc, key + "=" + tomlLiteral(v));
+    }
+  }
+}
+
+Scenario finish(Scenario sc) {
+  validate(sc);
+  sc.controller.period_s = sc.simulation.control_period_s;
+  return sc;
+}
+
+py::dict summaryDict(const RunSummary& s, double wall) {
+  py::dict d;
+  d["rms_error_rad"] = s.rms_error_rad;
+  d["max_error_rad"] = s.max_error_rad;
+  d["window_s"] = py::make_tuple(s.window_start_s, s.window_end_s);
+  d["max_abs_u_V"] = s.max_abs_u_V;
+  d["u_total_variation_V_per_s"] = s.u_total_variation_V_per_s;
+  d["saturated_fraction"] = s.saturated_fraction;
+  d["samples"] = s.samples;
+  d["non_finite_values"] = s.non_finite_values;
+  d["wall_time_s"] = wall;
+  return d;
+}
+
+py::dict measurementDict(const Measurement& m) {
+  py::dict d;
+  d["t_s"] = m.t_s;
+  d["theta_rad"] = m.theta_rad;
+  d["p_load_Pa"] = m.p_load_Pa;
+  d["p_supply_Pa"] = m.p_supply_Pa;
+  return d;
+}
+
+Measurement measurementFrom(const py::dict& d) {
+  Measurement m;
+  m.t_s = d["t_s"].cast<double>();
+  m.theta_rad = d["theta_rad"].cast<double>();
+  m.p_load_Pa = d["p_load_Pa"].cast<double>();
+  if (d.contains("p_supply_Pa")) m.p_supply_Pa = d["p_supply_Pa"].cast<double>();
+  return m;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, mod) {
+  mod.doc() = "hydroarc core: swing-cylinder plant, NNARC controller, closed-loop runs";
+
+  static py::exception<ConfigError> config_error(mod, "ConfigError", PyExc_ValueError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ConfigError& e) {
+      // An instance carrying the structured fields, raised as ConfigError.
+      py::object inst = py::reinterpret_borrow<py::object>(config_error.ptr())(e.what());
+      inst.attr("key") = e.key();
+      inst.attr("value") = e.value();
+      inst.attr("allowed") = e.allowed();
+      PyErr_SetObject(config_error.ptr(), inst.ptr());
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    }
+  });
+
+  py::class_<Scenario>(mod, "Scenario", "A validated scenario (defaults: the paper's)")
+      .def(py::init([]() { return finish(Scenario{}); }))
+      .def_static(
+          "from_file", [](const std::string& path) { return finish(loadScenarioFile(path)); },
+          py::arg("path"), "Load a scenario TOML file (raises ConfigError)")
+      .def_static(
+          "from_toml", [](const std::string& text) { return finish(loadScenarioString(text)); },
+          py::arg("text"))
+      .def_static(
+          "from_dict",
+          [](const py::dict& d) {
+            Scenario sc;
+            applyDict(sc, d, "");
+            return finish(sc);
+          },
+          py::arg("values"), "Defaults overridden by a nested or dotted-key dict")
+      .def(
+          "set",
+          [](Scenario& sc, const std::string& key, const py::object& value) {
+            applyOverride(sc, key + "=" + tomlLiteral(value));
+          },
+          py::arg("key"), py::arg("value"),
+          "Override one key (type and range checked now, as --set; relations between keys "
+          "when the scenario is used)")
+      .def(
+          "update",
+          [](Scenario& sc, const py::dict& d) {
+            Scenario next = sc;
+            applyDict(next, d, "");
+            sc = next;
+          },
+          py::arg("values"))
+      .def("validate", [](const Scenario& sc) { validate(sc); })
+      .def("to_toml", [](const Scenario& sc) { return toToml(sc); })
+      .def_property_readonly("name", [](const Scenario& sc) { return sc.name; })
+      .def("__repr__", [](const Scenario& sc) { return "<hydroarc.Scenario '" + sc.name + "'>"; });
+
+  mod.def(
+      "run",
+      [](const Scenario& sc_in) {
+        const Scenario sc = finish(sc_in);
+        NnarcController c(sc.controller);
+        Recording rec;
+        double wall = 0.0;
+        {
+          py::gil_scoped_release release;
+          const auto t0 = std::chrono::steady_clock::now();
+          rec = simulate(sc, c);
+          wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        }
+        const RunSummary s = summarize(rec, sc.simulation.window_start_s);
+        const auto n = static_cast<py::ssize_t>(rec.rows.size());
+        py::array_t<double> all({n, static_cast<py::ssize_t>(kColumnCount)});
+        std::memcpy(all.mutable_data(), rec.rows.data(), rec.rows.size() * sizeof(Row));
+        py::dict cols;
+        for (int c2 = 0; c2 < kColumnCount; ++c2) {
+          cols[py::str(std::string(kColumnNames[static_cast<std::size_t>(c2)]))] =
+              all[py::make_tuple(py::slice(0, n, 1), c2)];
+        }
+        py::dict out;
+        out["columns"] = cols;
+        out["summary"] = summaryDict(s, wall);
+        return out;
+      },
+      py::arg("scenario"),
+      "Run a scenario; returns {'columns': {name: numpy array}, 'summary': {...}}");
+
+  mod.def(
+      "keys",
+      []() {
+        py::list out;
+        for (const KeyInfo& k : schema()) {
+          py::dict d;
+          d["key"] = k.key;
+          d["type"] = k.type;
+          d["default"] = k.default_value;
+          d["allowed"] = k.allowed;
+          d["unit"] = k.unit;
+          d["source"] = k.source;
+          d["doc"] = k.doc;
+          out.append(d);
+        }
+        return out;
+      },
+      "Every scenario key with its type, default, range, unit and source");
+
+  mod.attr("columns") = [] {
+    py::list l;
+    for (auto n : kColumnNames) l.append(std::string(n));
+    return l;
+  }();
+
+  py::class_<NnarcController>(mod, "Controller",
+                              "The NNARC controller of a scenario, to step in your own loop")
+      .def(py::init([](const Scenario& sc) { return NnarcController(finish(sc).controller); }),
+           py::arg("scenario"))
+      .def("reset", [](NnarcController& c, const py::dict& m0) { c.reset(measurementFrom(m0)); })
+      .def(
+          "step",
+          [](NnarcController& c, const py::dict& m, const py::dict& r) {
+            const ReferenceSample ref{r["theta"].cast<double>(), r["dtheta"].cast<double>(),
+                                      r["ddtheta"].cast<double>(), r["d3theta"].cast<double>()};
+            const ValveCommand cmd = c.step(measurementFrom(m), ref);
+            return py::make_tuple(cmd.u_V, cmd.status);
+          },
+          py::arg("measurement"), py::arg("reference"), "One sample: returns (u_V, status bits)")
+      .def("estimates", [](const NnarcController& c) {
+        const ControllerEstimates e = c.estimates();
+        py::dict d;
+        d["omega_hat"] = e.omega_hat;
+        d["f2_hat"] = e.f2_hat;
+        d["b2_hat"] = e.b2_hat;
+        d["f3_hat"] = e.f3_hat;
+        d["b3_hat"] = e.b3_hat;
+        return d;
+      });
+
+  py::class_<PlantSimulator>(mod, "Plant", "The scenario's simulated swing cylinder")
+      .def(py::init([](const Scenario& sc) { return PlantSimulator(finish(sc)); }),
+           py::arg("scenario"))
+      .def("measure", [](const PlantSimulator& p) { return measurementDict(p.measure()); })
+      .def("reference",
+           [](const PlantSimulator& p) {
+             const ReferenceSample r = p.reference();
+             py::dict d;
+             d["theta"] = r.theta;
+             d["dtheta"] = r.dtheta;
+             d["ddtheta"] = r.ddtheta;
+             d["d3theta"] = r.d3theta;
+             return d;
+           })
+      .def("advance", &PlantSimulator::advance, py::arg("u_V"), "Hold u_V for one period")
+      .def_property_readonly("time", &PlantSimulator::time)
+      .def_property_readonly("true_rate",
+                             [](const PlantSimulator& p) { return p.state().omega_rad_s; });
+
+  mod.attr("STATUS_SATURATED") = static_cast<unsigned>(kStatusSaturated);
+  mod.attr("STATUS_SAFE_STATE") = static_cast<unsigned>(kStatusSafeState);
+}
