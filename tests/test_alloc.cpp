@@ -2,6 +2,10 @@
 // performs no heap allocation. Every operator new in this binary is counted.
 #include <gtest/gtest.h>
 
+// The replaced operator new/delete below pair malloc with free; GCC's
+// -Wmismatched-new-delete cannot see that once they are inlined (-O2).
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
