@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "hydroarc/control/nnarc.hpp"
@@ -17,6 +18,13 @@
 using namespace hydroarc;
 
 namespace {
+
+// A plausible, changing measurement: the controller's guard would (rightly)
+// flag a bit-identical pressure as a stuck transducer and time only its
+// safe-state path.
+Measurement meas(double t, const ReferenceSample& r) {
+  return Measurement{t, r.theta + 1e-5 * std::sin(300.0 * t), -8e5 + 2e4 * std::sin(7.0 * t)};
+}
 
 ReferenceSample ref(double t) {
   const double a = 0.5, w = 1.5707963267948966;
@@ -29,11 +37,15 @@ void NnarcStepMean(benchmark::State& state) {
   NnarcController c(p);
   c.reset(Measurement{});
   long k = 0;
+  std::uint32_t status = 0;
   for (auto _ : state) {
     const double t = static_cast<double>(k++) * p.period_s;
     const ReferenceSample r = ref(t);
-    benchmark::DoNotOptimize(c.step(Measurement{t, r.theta + 1e-5, -8e5}, r));
+    const ValveCommand cmd = c.step(meas(t, r), r);
+    status |= cmd.status;
+    benchmark::DoNotOptimize(cmd);
   }
+  if (status & kStatusSafeState) state.SkipWithError("the benchmark hit the safe state");
 }
 BENCHMARK(NnarcStepMean);
 
@@ -43,19 +55,28 @@ void NnarcStepLatency(benchmark::State& state) {
   // Inputs precomputed so only the step is timed.
   std::vector<ReferenceSample> refs(static_cast<std::size_t>(n));
   NnarcParams p;
-  for (long k = 0; k < n; ++k) refs[static_cast<std::size_t>(k)] = ref(static_cast<double>(k) * p.period_s);
+  for (long k = 0; k < n; ++k)
+    refs[static_cast<std::size_t>(k)] = ref(static_cast<double>(k) * p.period_s);
+  std::vector<Measurement> ms(static_cast<std::size_t>(n));
+  for (long k = 0; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    ms[i] = meas(static_cast<double>(k) * p.period_s, refs[i]);
+  }
+  std::uint32_t status = 0;
   for (auto _ : state) {
     NnarcController c(p);
     c.reset(Measurement{});
     for (long k = 0; k < n; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      const Measurement m{static_cast<double>(k) * p.period_s, refs[i].theta + 1e-5, -8e5};
       const auto t0 = std::chrono::steady_clock::now();
-      benchmark::DoNotOptimize(c.step(m, refs[i]));
+      const ValveCommand cmd = c.step(ms[i], refs[i]);
       const auto t1 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(cmd);
+      status |= cmd.status;
       ns[i] = std::chrono::duration<double, std::nano>(t1 - t0).count();
     }
   }
+  if (status & kStatusSafeState) state.SkipWithError("the benchmark hit the safe state");
   std::sort(ns.begin(), ns.end());
   const auto pct = [&](double q) {
     return ns[static_cast<std::size_t>(q * static_cast<double>(n - 1))];
@@ -75,9 +96,9 @@ void PaperScenario(benchmark::State& state) {
     NnarcController c(sc.controller);
     benchmark::DoNotOptimize(simulate(sc, c));
   }
-  state.counters["real_time_factor"] = benchmark::Counter(
-      sc.simulation.duration_s * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate);
+  state.counters["real_time_factor"] =
+      benchmark::Counter(sc.simulation.duration_s * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate);
 }
 BENCHMARK(PaperScenario)->Unit(benchmark::kMillisecond);
 
