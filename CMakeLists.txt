@@ -23,9 +23,19 @@ endif()
 # The library: model, networks, estimation, control, simulation, io.
 add_library(hydroarc
   src/model/swing_cylinder.cpp
+  src/model/signals.cpp
+  src/model/sensors.cpp
   src/nn/rbf_network.cpp
   src/estimation/high_gain_observer.cpp
   src/control/nnarc.cpp
+  src/control/nominal_model.cpp
+  src/control/pid.cpp
+  src/control/arc.cpp
+  src/control/nnarc_state.cpp
+  src/eval/controller_factory.cpp
+  src/eval/parallel.cpp
+  src/eval/tuning.cpp
+  src/eval/comparison.cpp
   src/control/measurement_guard.cpp
   src/sim/closed_loop.cpp
   src/sim/plant_simulator.cpp

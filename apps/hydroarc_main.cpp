@@ -1,16 +1,22 @@
 // hydroarc command line: config -> scenario -> closed loop -> recorder -> files.
-//   hydroarc run [CONFIG] --out DIR [--set key=value ...]
+//   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
+//   hydroarc tune [--controller NAME|all] --out DIR     (configs/tuned/<name>.toml)
+//   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
 //   hydroarc keys                      (every scenario key, its range, unit and source)
 // Exit codes: 0 success, 2 bad input (nothing written), 1 other failure.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <string>
 #include <vector>
 
-#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/eval/comparison.hpp"
+#include "hydroarc/eval/controller_factory.hpp"
+#include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
@@ -20,10 +26,11 @@ namespace {
 
 constexpr int kExitBadInput = 2;
 
-hydroarc::Scenario resolveScenario(const std::string& config,
+hydroarc::Scenario resolveScenario(const std::string& config, const std::vector<std::string>& withs,
                                    const std::vector<std::string>& sets) {
   hydroarc::Scenario sc =
       config.empty() ? hydroarc::Scenario{} : hydroarc::loadScenarioFile(config);
+  for (const auto& w : withs) hydroarc::applyScenarioFile(sc, w);
   for (const auto& s : sets) hydroarc::applyOverride(sc, s);
   hydroarc::validate(sc);
   sc.controller.period_s = sc.simulation.control_period_s;
@@ -31,12 +38,13 @@ hydroarc::Scenario resolveScenario(const std::string& config,
 }
 
 int runCommand(const std::string& config, const std::string& out_dir,
-               const std::vector<std::string>& sets) {
-  const hydroarc::Scenario sc = resolveScenario(config, sets);
-  hydroarc::NnarcController controller(sc.controller);
+               const std::vector<std::string>& withs, const std::vector<std::string>& sets) {
+  const hydroarc::Scenario sc = resolveScenario(config, withs, sets);
+  // controller.type picks the controller; only nnarc_state gets the true rate.
+  hydroarc::BuiltController built = hydroarc::makeController(sc);
 
   const auto t0 = std::chrono::steady_clock::now();
-  const hydroarc::Recording rec = hydroarc::simulate(sc, controller);
+  const hydroarc::Recording rec = hydroarc::simulate(sc, *built.controller, built.true_rate);
   const auto t1 = std::chrono::steady_clock::now();
   const hydroarc::RunSummary sum = hydroarc::summarize(rec, sc.simulation.window_start_s);
   hydroarc::RunInfo info;
@@ -47,7 +55,9 @@ int runCommand(const std::string& config, const std::string& out_dir,
                                            {"summary.json", hydroarc::renderSummaryJson(sum, info)},
                                            {"config.toml", hydroarc::toToml(sc)}});
 
-  std::printf("hydroarc run: scenario '%s', %ld samples, results in %s\n", sc.name.c_str(),
+  std::printf("hydroarc run: scenario '%s', controller '%s'%s, %ld samples, results in %s\n",
+              sc.name.c_str(), std::string(hydroarc::controllerName(sc.controller_type)).c_str(),
+              hydroarc::isUpperBound(sc.controller_type) ? " (UPPER BOUND: true rate)" : "",
               sum.samples, out_dir.c_str());
   std::printf("  %-28s %s\n", "metric", "value");
   std::printf("  %-28s [%g, %g] s\n", "steady-state window", sum.window_start_s, sum.window_end_s);
@@ -65,9 +75,107 @@ int runCommand(const std::string& config, const std::string& out_dir,
   return 0;
 }
 
+std::vector<hydroarc::ControllerType> controllerList(const std::vector<std::string>& names) {
+  std::vector<hydroarc::ControllerType> out;
+  for (const auto& n : names) {
+    if (n == "all") {
+      out.assign(hydroarc::kAllControllerTypes.begin(), hydroarc::kAllControllerTypes.end());
+      return out;
+    }
+    const auto t = hydroarc::parseControllerName(n);
+    if (!t) {
+      std::string allowed = "one of";
+      for (auto c : hydroarc::kAllControllerTypes) {
+        allowed += " \"" + std::string(hydroarc::controllerName(c)) + "\"";
+      }
+      throw hydroarc::ConfigError("--controller", "\"" + n + "\"", allowed + " or \"all\"");
+    }
+    if (std::find(out.begin(), out.end(), *t) == out.end()) out.push_back(*t);
+  }
+  if (out.empty())
+    out.assign(hydroarc::kAllControllerTypes.begin(), hydroarc::kAllControllerTypes.end());
+  return out;
+}
+
+int tuneCommand(const std::vector<std::string>& names, const std::string& config,
+                const std::string& out_dir, int budget, unsigned threads,
+                const std::vector<std::string>& sets) {
+  const auto types = controllerList(names);
+  const hydroarc::Scenario tuning = resolveScenario(config, {}, sets);
+  if (budget < 1)
+    throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  hydroarc::TuningOptions opt;
+  opt.budget = budget;
+  std::string source = config;
+  for (const auto& s : sets) source += " --set " + s;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<hydroarc::TuningResult> results(types.size());
+  hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
+    results[i] = hydroarc::tuneController(tuning, types[i], opt);
+  });
+  const auto t1 = std::chrono::steady_clock::now();
+
+  std::vector<std::pair<std::string, std::string>> files;
+  for (const auto& r : results) {
+    files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
+                       hydroarc::renderTunedToml(r, opt, source));
+  }
+  hydroarc::writeFilesAtomically(out_dir, files);
+  std::printf(
+      "hydroarc tune: scenario '%s', budget %d simulations per controller, %u threads, "
+      "%.1f s; files in %s\n",
+      tuning.name.c_str(), budget, hydroarc::resolveThreads(threads),
+      std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
+  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J default", "J tuned", "rms tuned",
+              "sims");
+  for (const auto& r : results) {
+    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
+                (std::string(hydroarc::controllerName(r.type)) +
+                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
+                    .c_str(),
+                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
+  }
+  return 0;
+}
+
+int compareCommand(const std::vector<std::string>& names, const std::string& suite,
+                   const std::string& tuned, const std::string& out_dir, unsigned threads,
+                   const std::vector<std::string>& sets) {
+  hydroarc::CompareOptions opt;
+  opt.suite_dir = suite;
+  opt.tuned_dir = tuned;
+  opt.threads = threads;
+  opt.overrides = sets;
+  opt.controllers = controllerList(names);
+  const auto t0 = std::chrono::steady_clock::now();
+  const hydroarc::Comparison c = hydroarc::runComparison(opt);
+  const auto t1 = std::chrono::steady_clock::now();
+  hydroarc::writeFilesAtomically(out_dir,
+                                 {{"comparison.csv", hydroarc::renderComparisonCsv(c)},
+                                  {"comparison.md", hydroarc::renderComparisonMarkdown(c)}});
+  std::printf(
+      "hydroarc compare: %zu scenarios x %zu controllers, %u threads, %.1f s; results in "
+      "%s\n",
+      c.scenarios.size(), c.controllers.size(), hydroarc::resolveThreads(threads),
+      std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
+  for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
+    std::printf("  %s:", c.scenarios[s].c_str());
+    for (std::size_t k = 0; k < c.controllers.size(); ++k) {
+      const auto& e = c.at(s, k);
+      std::printf(" %s %.2e%s%s", std::string(hydroarc::controllerName(e.type)).c_str(),
+                  e.summary.rms_error_rad, e.unstable ? " (unstable)" : "",
+                  e.best ? " (best)" : "");
+    }
+    std::printf("\n");
+  }
+  return 0;
+}
+
 int keysCommand(bool markdown) {
   if (markdown) {
-    std::printf("| key | type | default | allowed | source | meaning |\n|---|---|---|---|---|---|\n");
+    std::printf(
+        "| key | type | default | allowed | source | meaning |\n|---|---|---|---|---|---|\n");
     for (const auto& k : hydroarc::schema()) {
       std::printf("| `%s` | %s | `%s` | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(),
                   k.default_value.c_str(), k.allowed.c_str(), k.source.c_str(), k.doc.c_str());
@@ -90,10 +198,39 @@ int main(int argc, char** argv) {
   std::string config;
   std::string out_dir;
   std::vector<std::string> sets;
+  std::vector<std::string> withs;
   CLI::App* run = app.add_subcommand("run", "run one scenario and write its results");
   run->add_option("config", config, "scenario TOML file (default: built-in paper scenario)");
   run->add_option("--out,-o", out_dir, "output directory")->required();
+  run->add_option("--with", withs,
+                  "apply a TOML fragment after CONFIG, e.g. configs/tuned/pid.toml (repeatable)");
   run->add_option("--set", sets, "override a key: --set key=value (repeatable)");
+
+  std::vector<std::string> names;
+  std::string tune_config = "configs/tuning.toml";
+  int budget = 200;
+  unsigned threads = 0;
+  CLI::App* tune = app.add_subcommand(
+      "tune", "tune controllers' gains on the tuning scenario with one procedure and budget");
+  tune->add_option("--controller", names, "a controller name or all (repeatable; default all)");
+  tune->add_option("--config", tune_config, "tuning scenario (default configs/tuning.toml)");
+  tune->add_option("--budget", budget, "closed-loop simulations per controller (default 200)");
+  tune->add_option("--out,-o", out_dir, "output directory, e.g. configs/tuned")->required();
+  tune->add_option("--threads", threads, "worker threads (default: all cores)");
+  tune->add_option("--set", sets, "override a key of the tuning scenario (repeatable)");
+
+  std::string suite = "configs/suite";
+  std::string tuned_dir = "configs/tuned";
+  CLI::App* compare =
+      app.add_subcommand("compare", "run every controller on every scenario of a suite");
+  compare->add_option("--suite", suite, "directory of scenario files (default configs/suite)");
+  compare->add_option("--tuned", tuned_dir,
+                      "directory of tuned gains <controller>.toml (default configs/tuned; "
+                      "\"\" = defaults)");
+  compare->add_option("--controller", names, "a controller name or all (repeatable; default all)");
+  compare->add_option("--out,-o", out_dir, "output directory")->required();
+  compare->add_option("--threads", threads, "worker threads (default: all cores)");
+  compare->add_option("--set", sets, "override a key in every run (repeatable)");
 
   bool markdown = false;
   CLI::App* keys =
@@ -106,7 +243,9 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
   try {
-    if (run->parsed()) return runCommand(config, out_dir, sets);
+    if (run->parsed()) return runCommand(config, out_dir, withs, sets);
+    if (tune->parsed()) return tuneCommand(names, tune_config, out_dir, budget, threads, sets);
+    if (compare->parsed()) return compareCommand(names, suite, tuned_dir, out_dir, threads, sets);
     return keysCommand(markdown);
   } catch (const hydroarc::ConfigError& e) {
     std::fprintf(stderr, "hydroarc: error: %s\n", e.what());

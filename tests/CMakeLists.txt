@@ -8,6 +8,10 @@ add_executable(hydroarc_tests
   test_nnarc.cpp
   test_closed_loop.cpp
   test_config.cpp
+  test_signals.cpp
+  test_plant_effects.cpp
+  test_sensors.cpp
+  test_suite.cpp
   test_faults.cpp
   test_capi.cpp
   test_progress.cpp
@@ -16,6 +20,20 @@ target_link_libraries(hydroarc_tests PRIVATE hydroarc hydroarc_c GTest::gtest GT
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_tests DISCOVERY_TIMEOUT 60)
+
+# Baseline controllers (pid, arc, nnarc_state), the controller factory, tuning
+# and the comparison.
+add_executable(hydroarc_baseline_tests
+  test_pid.cpp
+  test_arc.cpp
+  test_nnarc_state.cpp
+  test_comparison.cpp
+)
+target_link_libraries(hydroarc_baseline_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
+target_compile_options(hydroarc_baseline_tests PRIVATE ${HYDROARC_WARNINGS})
+target_compile_definitions(hydroarc_baseline_tests PRIVATE
+  HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(hydroarc_baseline_tests DISCOVERY_TIMEOUT 60)
 
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(hydroarc_alloc_tests test_alloc.cpp)
@@ -31,6 +49,11 @@ target_compile_options(hydroarc_long_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_long_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 1200)
 
+# hydroarc tune and compare end to end (short runs).
+add_test(NAME cli.tune_and_compare
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_compare_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})
+
 # The command line as a user meets it: outputs, exit codes, no partial files.
 add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
@@ -43,10 +66,10 @@ set_tests_properties(capi.c_loop_example PROPERTIES PASS_REGULAR_EXPRESSION "bad
 # Python side (bindings, ctypes, figures, report; Debian's python3-pytest), against
 # this build's binary and libraries. Not in sanitizer builds (no Python extension there).
 if(HYDROARC_BUILD_PYTHON)
-  add_test(NAME python.pytest
-    COMMAND ${CMAKE_COMMAND} -E env HYDROARC_BIN=$<TARGET_FILE:hydroarc_cli>
-            HYDROARC_CAPI=$<TARGET_FILE:hydroarc_c>
-            PYTHONPATH=${CMAKE_BINARY_DIR}/python
-            ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+add_test(NAME python.pytest
+  COMMAND ${CMAKE_COMMAND} -E env HYDROARC_BIN=$<TARGET_FILE:hydroarc_cli>
+          HYDROARC_CAPI=$<TARGET_FILE:hydroarc_c>
+          PYTHONPATH=${CMAKE_BINARY_DIR}/python
+          ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
+  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()

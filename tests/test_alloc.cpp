@@ -11,7 +11,10 @@
 #include <cstdlib>
 #include <new>
 
+#include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/control/nnarc_state.hpp"
+#include "hydroarc/control/pid.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -66,4 +69,30 @@ TEST(RealTime, ControllerStepAndResetAllocateNothing) {
     EXPECT_EQ(g_allocations.load(), before);
     EXPECT_TRUE(std::isfinite(sum));
   }
+}
+
+// The baselines under the same discipline: pid, arc and the upper bound
+// nnarc_state (drc is NnarcController, covered above).
+TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
+  PidController pid{PidParams{}};
+  ArcController arc{ArcParams{}};
+  NnarcStateController state{NnarcParams{}};
+  Controller* all[] = {&pid, &arc, &state};
+  const long before = g_allocations.load();
+  double sum = 0.0;
+  for (Controller* c : all) {
+    c->reset(Measurement{0.0, 0.0, 0.0});
+    for (int k = 0; k < 20000; ++k) {
+      const double t = k * 1e-4;
+      const ReferenceSample r{0.5 * std::sin(1.5 * t), 0.75 * std::cos(1.5 * t),
+                              -1.125 * std::sin(1.5 * t), -1.6875 * std::cos(1.5 * t)};
+      const double theta = (k == 5000) ? std::nan("") : r.theta + 1e-3 * std::sin(0.01 * k);
+      state.setTrueRate(t, r.dtheta);
+      const ValveCommand u = c->step(Measurement{t, theta, 1e6 * std::sin(0.003 * k)}, r);
+      sum += u.u_V;
+      (void)c->estimates();
+    }
+  }
+  EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_TRUE(std::isfinite(sum));
 }

@@ -186,7 +186,96 @@ class Registry {
   }
 
   void build();
+  void baselines();
+  // Scenario variants (configs/suite): timing, references, disturbances,
+  // underwater-arm plant effects, sensors. Each is registered inside its table.
+  void timingKeys();
+  void referenceKeys();
+  void disturbanceKeys();
+  void plantEffectKeys();
+  void sensorKeys();
 };
+
+// Gains of the baseline controllers (control/pid.hpp, control/arc.hpp).
+void Registry::baselines() {
+  nonneg(
+      "pid.kp", [](Scenario& s) -> double& { return s.pid.kp; }, "V/rad", "ours",
+      "PID proportional gain on e = theta_d - theta");
+  nonneg(
+      "pid.ki", [](Scenario& s) -> double& { return s.pid.ki; }, "V/(rad s)", "ours",
+      "PID integral gain (conditional-integration anti-windup, |i| <= u_max)");
+  nonneg(
+      "pid.kd", [](Scenario& s) -> double& { return s.pid.kd; }, "V s/rad", "ours",
+      "PID derivative gain on the filtered error, kd s/(tau s + 1)");
+  nonneg(
+      "pid.derivative_filter_s", [](Scenario& s) -> double& { return s.pid.derivative_filter_s; },
+      "s", "ours", "time constant tau of the derivative filter", 1.0);
+  {
+    Spec s;
+    s.key = "pid.feedforward";
+    s.type = Type::kBool;
+    s.source = "ours";
+    s.doc = "nominal velocity feed-forward: Q = A K_theta dtheta_d through the orifice law";
+    s.boolean = [](Scenario& sc) -> bool& { return sc.pid.feedforward; };
+    add(std::move(s));
+  }
+  {
+    Spec s;
+    s.key = "arc.adapt";
+    s.type = Type::kBool;
+    s.source = "ours";
+    s.doc = "false freezes arc's parameter estimates at their initial values";
+    s.boolean = [](Scenario& sc) -> bool& { return sc.arc.adapt; };
+    add(std::move(s));
+  }
+  positive(
+      "arc.lambda", [](Scenario& s) -> double& { return s.arc.lambda; }, "1/s", "ours",
+      "arc sliding-surface slope: s = dz1 + lambda z1");
+  nonneg(
+      "arc.k2", [](Scenario& s) -> double& { return s.arc.k2; }, "1/s", "ours",
+      "arc step-1 feedback: alpha2s = -(k2/b2_min) s_hat");
+  nonneg(
+      "arc.k3", [](Scenario& s) -> double& { return s.arc.k3; }, "1/s", "ours",
+      "arc step-2 feedback: q_s = -(k3/b3_min) z3");
+  using Get = ArcParameter& (*)(Scenario&);
+  struct Param {
+    const char* name;
+    Get get;
+    const char* unit;
+    const char* meaning;
+    bool has_min;
+  };
+  const Param params[] = {
+      {"b2", [](Scenario& s) -> ArcParameter& { return s.arc.b2; }, "rad/s^2",
+       "theta1 = b2 = K_T A S_c / I (lower bound: controller.b2_min)", false},
+      {"damping", [](Scenario& s) -> ArcParameter& { return s.arc.damping; }, "1/s",
+       "theta2 = b / I, viscous damping", true},
+      {"disturbance", [](Scenario& s) -> ArcParameter& { return s.arc.disturbance; }, "rad/s^2",
+       "theta3 = d_n / I, lumped constant disturbance", true},
+      {"b3", [](Scenario& s) -> ArcParameter& { return s.arc.b3; }, "1/m^3",
+       "theta4 = b3 = 4 beta_e / (V_t S_c) (lower bound: controller.b3_min)", false},
+      {"leakage", [](Scenario& s) -> ArcParameter& { return s.arc.leakage; }, "1/s",
+       "theta5 = b3 C_m S_c, leakage", true},
+  };
+  for (const Param& q : params) {
+    const std::string k = std::string("arc.") + q.name + ".";
+    const Get get = q.get;
+    finite(
+        k + "initial", [get](Scenario& s) -> double& { return get(s).initial; }, q.unit, "ours",
+        std::string("start estimate of ") + q.meaning);
+    if (q.has_min) {
+      finite(
+          k + "min", [get](Scenario& s) -> double& { return get(s).min; }, q.unit, "ours",
+          "lower projection bound of " + std::string(q.name));
+    }
+    finite(
+        k + "max", [get](Scenario& s) -> double& { return get(s).max; }, q.unit, "ours",
+        "upper projection bound of " + std::string(q.name));
+    nonneg(
+        k + "gamma", [get](Scenario& s) -> double& { return get(s).gamma; }, "", "ours",
+        "adaptation gain, normalised as controller.<net>.gamma (arc.hpp)");
+  }
+}
 
 void Registry::build() {
   {
@@ -213,6 +302,7 @@ void Registry::build() {
       "simulation.window_start_s",
       [](Scenario& s) -> double& { return s.simulation.window_start_s; }, "s", "notes",
       "start of the steady-state window [window_start_s, duration_s] for the metrics");
+  timingKeys();
   // reference
   real(
       "reference.amplitude_rad", [](Scenario& s) -> double& { return s.reference.amplitude_rad; },
@@ -224,6 +314,7 @@ void Registry::build() {
   real(
       "reference.offset_rad", [](Scenario& s) -> double& { return s.reference.offset_rad; }, -kPi,
       kPi, false, "rad", "ours", "reference offset");
+  referenceKeys();
   // disturbance
   real(
       "disturbance.offset_Nm", [](Scenario& s) -> double& { return s.disturbance.offset_Nm; }, -1e6,
@@ -235,6 +326,7 @@ void Registry::build() {
       "disturbance.frequency_rad_s",
       [](Scenario& s) -> double& { return s.disturbance.frequency_rad_s; }, "rad/s", "paper",
       "disturbance frequency", 1e4);
+  disturbanceKeys();
   // plant
   positive(
       "plant.supply_pressure_Pa", [](Scenario& s) -> double& { return s.plant.supply_pressure_Pa; },
@@ -284,6 +376,8 @@ void Registry::build() {
   finite(
       "plant.initial_pressure_Pa", [](Scenario& s) -> double& { return s.initial.p_load_Pa; }, "Pa",
       "notes", "initial load pressure");
+  plantEffectKeys();
+  sensorKeys();
   // observer
   positive(
       "observer.epsilon_s", [](Scenario& s) -> double& { return s.controller.observer.epsilon_s; },
@@ -359,6 +453,27 @@ void Registry::build() {
   positive(
       "controller.b3_min", [](Scenario& s) -> double& { return s.controller.b3_min; }, "1/m^3",
       "notes", "declared lower bound of b3 (b3_hat >= b3_min)");
+  {
+    Spec s;
+    s.key = "controller.type";
+    s.type = Type::kChoice;
+    for (ControllerType t : kAllControllerTypes) s.choices.emplace_back(controllerName(t));
+    s.source = "ours";
+    s.doc =
+        "controller to run: nnarc; drc (nnarc, adaptation off); nnarc_state (UPPER BOUND: "
+        "nnarc fed the true rate, a sensor the paper lacks); pid; arc (parametric ARC)";
+    s.set_choice = [](Scenario& sc, const std::string& v) {
+      sc.controller_type = parseControllerName(v).value_or(ControllerType::kNnarc);
+    };
+    s.get_choice = [](const Scenario& sc) -> std::string {
+      return std::string(controllerName(sc.controller_type));
+    };
+    add(std::move(s));
+  }
+  positive(
+      "controller.displacement_m3_per_rad",
+      [](Scenario& s) -> double& { return s.displacement_m3_per_rad; }, "m^3/rad", "paper",
+      "nominal A K_theta (flow per unit joint rate) used by pid's feed-forward and arc");
   positive(
       "controller.bounds.f2_bound",
       [](Scenario& s) -> double& { return s.controller.bounds.f2_bound; }, "rad/s^2", "paper",
@@ -430,6 +545,202 @@ void Registry::build() {
   network<1>(
       "b3", [](Scenario& s) -> RbfNetworkParams<1>& { return s.controller.b3; }, {"x1"}, "1/m^3",
       "b3_hat(x1)");
+  baselines();
+}
+
+void Registry::timingKeys() {
+  integer(
+      "simulation.computation_delay_samples",
+      [](Scenario& s) -> int& { return s.simulation.computation_delay_samples; }, 0, 100, "ours",
+      "computation delay N [samples]: the command computed at sample k is applied from sample "
+      "k + N, 0 V before (0 = at once, as in the paper)");
+}
+
+void Registry::referenceKeys() {
+  {
+    Spec s;
+    s.key = "reference.type";
+    s.type = Type::kChoice;
+    s.choices = {"sine", "multisine", "point_to_point", "chirp"};
+    s.source = "ours";
+    s.doc =
+        "shape of theta_d: sine (the keys above), multisine, point_to_point (septic moves "
+        "with dwell), chirp (linear); all with analytic derivatives up to the third";
+    s.set_choice = [](Scenario& sc, const std::string& v) {
+      sc.reference.type = v == "multisine"        ? ReferenceType::kMultiSine
+                          : v == "point_to_point" ? ReferenceType::kPointToPoint
+                          : v == "chirp"          ? ReferenceType::kChirp
+                                                  : ReferenceType::kSine;
+    };
+    s.get_choice = [](const Scenario& sc) -> std::string {
+      switch (sc.reference.type) {
+        case ReferenceType::kMultiSine:
+          return "multisine";
+        case ReferenceType::kPointToPoint:
+          return "point_to_point";
+        case ReferenceType::kChirp:
+          return "chirp";
+        case ReferenceType::kSine:
+          break;
+      }
+      return "sine";
+    };
+    add(std::move(s));
+  }
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::string p = "reference.multisine.";
+    const std::string n = std::to_string(k + 1);
+    real(
+        p + "amplitude" + n + "_rad",
+        [k](Scenario& s) -> double& { return s.reference.multisine.components[k].amplitude; }, 0.0,
+        kPi, false, "rad", "ours",
+        k == 0 ? "multisine: theta_d = offset + sum_i amplitude_i sin(frequency_i t + phase_i)"
+               : "amplitude of multisine component " + n + " (0 = off)");
+    nonneg(
+        p + "frequency" + n + "_rad_s",
+        [k](Scenario& s) -> double& { return s.reference.multisine.components[k].frequency_rad_s; },
+        "rad/s", "ours", "frequency of multisine component " + n, 1000.0);
+    finite(
+        p + "phase" + n + "_rad",
+        [k](Scenario& s) -> double& { return s.reference.multisine.components[k].phase_rad; },
+        "rad", "ours", "phase of multisine component " + n);
+  }
+  real(
+      "reference.point_to_point.angle_a_rad",
+      [](Scenario& s) -> double& { return s.reference.point_to_point.angle_a_rad; }, -kPi, kPi,
+      false, "rad", "ours", "point_to_point: first end; theta_d dwells here from t = 0");
+  real(
+      "reference.point_to_point.angle_b_rad",
+      [](Scenario& s) -> double& { return s.reference.point_to_point.angle_b_rad; }, -kPi, kPi,
+      false, "rad", "ours", "point_to_point: second end");
+  positive(
+      "reference.point_to_point.move_time_s",
+      [](Scenario& s) -> double& { return s.reference.point_to_point.move_time_s; }, "s", "ours",
+      "duration of each move, s(tau) = 35 tau^4 - 84 tau^5 + 70 tau^6 - 20 tau^7 (jerk "
+      "continuous)",
+      1e4);
+  nonneg(
+      "reference.point_to_point.dwell_s",
+      [](Scenario& s) -> double& { return s.reference.point_to_point.dwell_s; }, "s", "ours",
+      "hold at each end; the sequence repeats every 2 (dwell + move)", 1e4);
+  real(
+      "reference.chirp.amplitude_rad",
+      [](Scenario& s) -> double& { return s.reference.chirp.amplitude_rad; }, 0.0, kPi, false,
+      "rad", "ours", "chirp: theta_d = offset + amplitude sin(w0 t + (w1 - w0) t^2 / (2 sweep))");
+  nonneg(
+      "reference.chirp.start_frequency_rad_s",
+      [](Scenario& s) -> double& { return s.reference.chirp.start_frequency_rad_s; }, "rad/s",
+      "ours", "chirp start frequency w0", 1000.0);
+  nonneg(
+      "reference.chirp.end_frequency_rad_s",
+      [](Scenario& s) -> double& { return s.reference.chirp.end_frequency_rad_s; }, "rad/s", "ours",
+      "chirp end frequency w1, reached at sweep_time_s and held afterwards", 1000.0);
+  positive(
+      "reference.chirp.sweep_time_s",
+      [](Scenario& s) -> double& { return s.reference.chirp.sweep_time_s; }, "s", "ours",
+      "duration of the linear sweep (theta_d'' jumps where it ends: put it at or past the run's "
+      "end)",
+      86400.0);
+}
+
+void Registry::disturbanceKeys() {
+  for (int i = 2; i <= 3; ++i) {
+    const std::string p = "disturbance.sine" + std::to_string(i) + "_";
+    const auto get = [i](Scenario& s) -> SineComponent& {
+      return i == 2 ? s.disturbance.sine2 : s.disturbance.sine3;
+    };
+    real(
+        p + "amplitude_Nm", [get](Scenario& s) -> double& { return get(s).amplitude; }, 0.0, 1e6,
+        false, "N m", "ours", "extra sine: + amplitude sin(frequency t + phase) (0 = off)");
+    nonneg(
+        p + "frequency_rad_s", [get](Scenario& s) -> double& { return get(s).frequency_rad_s; },
+        "rad/s", "ours", "frequency of the extra sine", 1e4);
+    finite(
+        p + "phase_rad", [get](Scenario& s) -> double& { return get(s).phase_rad; }, "rad", "ours",
+        "phase of the extra sine");
+  }
+  nonneg(
+      "disturbance.step_time_s", [](Scenario& s) -> double& { return s.disturbance.step_time_s; },
+      "s", "ours", "time from which the step load acts");
+  real(
+      "disturbance.step_Nm", [](Scenario& s) -> double& { return s.disturbance.step_Nm; }, -1e6,
+      1e6, false, "N m", "ours", "step load added from step_time_s on (0 = off)");
+  nonneg(
+      "disturbance.noise_std_Nm", [](Scenario& s) -> double& { return s.disturbance.noise_std_Nm; },
+      "N m", "ours",
+      "band-limited noise: stationary std of white noise through a 2nd-order Butterworth "
+      "low-pass (0 = off)",
+      1e6);
+  positive(
+      "disturbance.noise_cutoff_rad_s",
+      [](Scenario& s) -> double& { return s.disturbance.noise_cutoff_rad_s; }, "rad/s", "ours",
+      "cutoff w_c of the noise's low-pass", 1e4);
+  positive(
+      "disturbance.noise_step_s", [](Scenario& s) -> double& { return s.disturbance.noise_step_s; },
+      "s", "ours",
+      "sample interval of the noise's exact discretisation, linear in between; noise_cutoff_rad_s "
+      "* noise_step_s <= 0.5",
+      1.0);
+  integer(
+      "disturbance.noise_seed", [](Scenario& s) -> int& { return s.disturbance.noise_seed; }, 0,
+      2147483647.0, "ours", "seed of the disturbance-noise stream (SplitMix64, Box-Muller)");
+}
+
+void Registry::plantEffectKeys() {
+  nonneg(
+      "plant.added_inertia_kgm2", [](Scenario& s) -> double& { return s.plant.added_inertia_kgm2; },
+      "kg m^2", "ours",
+      "payload + hydrodynamic added inertia I_a: I(theta) = I + I_a + I_v cos^2(theta + phi_I) "
+      "(0 = off)");
+  nonneg(
+      "plant.added_inertia_variation_kgm2",
+      [](Scenario& s) -> double& { return s.plant.added_inertia_variation_kgm2; }, "kg m^2", "ours",
+      "angle-dependent part I_v of I(theta) (0 = off)");
+  finite(
+      "plant.added_inertia_phase_rad",
+      [](Scenario& s) -> double& { return s.plant.added_inertia_phase_rad; }, "rad", "ours",
+      "phi_I: I(theta) is largest at theta = -phi_I");
+  nonneg(
+      "plant.link_mass_kg", [](Scenario& s) -> double& { return s.plant.link_mass_kg; }, "kg",
+      "ours",
+      "dry mass m beyond the joint: tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0) "
+      "(0 = off)");
+  nonneg(
+      "plant.mass_centre_m", [](Scenario& s) -> double& { return s.plant.mass_centre_m; }, "m",
+      "ours", "l_m: distance of the centre of mass from the joint axis");
+  nonneg(
+      "plant.displaced_volume_m3",
+      [](Scenario& s) -> double& { return s.plant.displaced_volume_m3; }, "m^3", "ours",
+      "V: volume of water displaced by links and payload (buoyancy; 0 = off)");
+  nonneg(
+      "plant.buoyancy_centre_m", [](Scenario& s) -> double& { return s.plant.buoyancy_centre_m; },
+      "m", "ours", "l_b: distance of the centre of buoyancy from the joint axis");
+  nonneg(
+      "plant.water_density_kg_m3",
+      [](Scenario& s) -> double& { return s.plant.water_density_kg_m3; }, "kg/m^3", "ours",
+      "rho: 1025 = sea water near the surface", 2000.0);
+  finite(
+      "plant.gravity_angle_offset_rad",
+      [](Scenario& s) -> double& { return s.plant.gravity_angle_offset_rad; }, "rad", "ours",
+      "theta_0: theta + theta_0 is the links' elevation above the horizontal");
+  nonneg(
+      "plant.quadratic_drag_Nms2",
+      [](Scenario& s) -> double& { return s.plant.quadratic_drag_Nms2; }, "N m s^2/rad^2", "ours",
+      "c_d of the hydrodynamic drag torque -c_d |w| w (0 = off)");
+}
+
+void Registry::sensorKeys() {
+  integer(
+      "sensors.encoder_bits", [](Scenario& s) -> int& { return s.sensors.encoder_bits; }, 0, 32,
+      "ours", "absolute encoder: the angle reading is rounded to 2 pi / 2^bits (0 = exact)");
+  nonneg(
+      "sensors.pressure_noise_std_Pa",
+      [](Scenario& s) -> double& { return s.sensors.pressure_noise_std_Pa; }, "Pa", "ours",
+      "std of white Gaussian noise on the p_L reading, one draw per sample (0 = exact)", 1e7);
+  integer(
+      "sensors.pressure_noise_seed",
+      [](Scenario& s) -> int& { return s.sensors.pressure_noise_seed; }, 0, 2147483647.0, "ours",
+      "seed of the pressure-noise stream (SplitMix64, Box-Muller)");
 }
 
 const Registry& registry() {
@@ -522,16 +833,20 @@ void applyTable(Scenario& sc, const toml::table& t, const std::string& prefix) {
   }
 }
 
-Scenario fromTable(const toml::table& t) {
-  Scenario sc;
-  applyTable(sc, t, "");
-  validate(sc);
-  return sc;
-}
-
 bool isWholeMultiple(double big, double small) {
   const double r = big / small;
   return std::fabs(r - std::round(r)) <= 1e-9 * std::max(1.0, r) && std::round(r) >= 1.0;
+}
+
+// Relations between the scenario-variant keys.
+void validateVariants(const Scenario& sc) {
+  const SeaDisturbance& d = sc.disturbance;
+  if (d.noise_std_Nm > 0.0 && !(d.noise_cutoff_rad_s * d.noise_step_s <= 0.5)) {
+    throw ConfigError(
+        "disturbance.noise_step_s", formatDouble(d.noise_step_s),
+        "<= 0.5 / disturbance.noise_cutoff_rad_s = " + formatDouble(0.5 / d.noise_cutoff_rad_s) +
+            " s (the noise must be resolved)");
+  }
 }
 
 std::string currentValue(const Spec& s, const Scenario& sc_in) {
@@ -571,6 +886,20 @@ std::vector<KeyInfo> schema() {
 }
 
 Scenario loadScenarioString(std::string_view toml_text, std::string_view source_name) {
+  Scenario sc;
+  applyScenarioString(sc, toml_text, source_name);
+  validate(sc);
+  return sc;
+}
+
+Scenario loadScenarioFile(const std::string& path) {
+  Scenario sc;
+  applyScenarioFile(sc, path);
+  validate(sc);
+  return sc;
+}
+
+void applyScenarioString(Scenario& sc, std::string_view toml_text, std::string_view source_name) {
   toml::table t;
   try {
     t = toml::parse(toml_text, source_name);
@@ -580,15 +909,15 @@ Scenario loadScenarioString(std::string_view toml_text, std::string_view source_
     throw ConfigError(std::string(source_name), "(unparsable TOML at " + where.str() + ")",
                       "valid TOML: " + std::string(e.description()));
   }
-  return fromTable(t);
+  applyTable(sc, t, "");
 }
 
-Scenario loadScenarioFile(const std::string& path) {
+void applyScenarioFile(Scenario& sc, const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError("CONFIG", "\"" + path + "\"", "a readable TOML file");
   std::ostringstream ss;
   ss << in.rdbuf();
-  return loadScenarioString(ss.str(), path);
+  applyScenarioString(sc, ss.str(), path);
 }
 
 void applyOverride(Scenario& sc, std::string_view assignment) {
@@ -649,6 +978,7 @@ void validate(const Scenario& sc) {
         "plant.initial_pressure_Pa", formatDouble(sc.initial.p_load_Pa),
         "|p| < plant.supply_pressure_Pa = " + formatDouble(sc.plant.supply_pressure_Pa));
   }
+  validateVariants(sc);
   const auto axes = [](const std::string& net, const auto& p, const auto& names) {
     for (std::size_t d = 0; d < p.axes.size(); ++d) {
       if (!(p.axes[d].max > p.axes[d].min)) {
@@ -666,6 +996,32 @@ void validate(const Scenario& sc) {
   axes("b2", sc.controller.b2, std::array<std::string, 1>{"x1"});
   axes("f3", sc.controller.f3, std::array<std::string, 2>{"x2", "x3"});
   axes("b3", sc.controller.b3, std::array<std::string, 1>{"x1"});
+  const auto arcParam = [](const std::string& name, const ArcParameter& a, double lower,
+                           const std::string& lower_key) {
+    const std::string k = "arc." + name + ".";
+    if (!(a.max > lower)) {
+      throw ConfigError(k + "max", formatDouble(a.max),
+                        "> " + lower_key + " = " + formatDouble(lower));
+    }
+    if (!(a.initial >= lower && a.initial <= a.max)) {
+      throw ConfigError(k + "initial", formatDouble(a.initial),
+                        "in [" + lower_key + ", arc." + name + ".max] = [" + formatDouble(lower) +
+                            ", " + formatDouble(a.max) + "]");
+    }
+  };
+  arcParam("b2", sc.arc.b2, sc.controller.b2_min, "controller.b2_min");
+  arcParam("damping", sc.arc.damping, sc.arc.damping.min, "arc.damping.min");
+  arcParam("disturbance", sc.arc.disturbance, sc.arc.disturbance.min, "arc.disturbance.min");
+  arcParam("b3", sc.arc.b3, sc.controller.b3_min, "controller.b3_min");
+  arcParam("leakage", sc.arc.leakage, sc.arc.leakage.min, "arc.leakage.min");
+}
+
+std::string keyValue(const Scenario& sc, std::string_view key) {
+  const Spec* spec = registry().find(key);
+  if (spec == nullptr) {
+    throw ConfigError(std::string(key), "(read)", "no such key (run 'hydroarc keys' for the list)");
+  }
+  return currentValue(*spec, sc);
 }
 
 std::string toToml(const Scenario& sc) {

@@ -11,7 +11,33 @@ double saturate(double u, double limit) {
   return std::clamp(u, -limit, limit);
 }
 
-SwingCylinder::SwingCylinder(const SwingCylinderParams& params) : p_(params) {}
+SwingCylinder::SwingCylinder(const SwingCylinderParams& params)
+    : p_(params),
+      gravity_moment_Nm_(
+          kStandardGravity *
+          (params.link_mass_kg * params.mass_centre_m -
+           params.water_density_kg_m3 * params.displaced_volume_m3 * params.buoyancy_centre_m)),
+      arm_effects_(params.added_inertia_kgm2 != 0.0 || params.added_inertia_variation_kgm2 != 0.0 ||
+                   gravity_moment_Nm_ != 0.0 || params.quadratic_drag_Nms2 != 0.0) {}
+
+double SwingCylinder::inertiaAt(double theta_rad) const {
+  const double c = std::cos(theta_rad + p_.added_inertia_phase_rad);
+  return p_.inertia_kgm2 + p_.added_inertia_kgm2 + p_.added_inertia_variation_kgm2 * c * c;
+}
+
+double SwingCylinder::inertiaSlope(double theta_rad) const {
+  // d/dtheta cos^2(theta + phi) = -sin(2 (theta + phi)).
+  return -p_.added_inertia_variation_kgm2 *
+         std::sin(2.0 * (theta_rad + p_.added_inertia_phase_rad));
+}
+
+double SwingCylinder::gravityTorque(double theta_rad) const {
+  return -gravity_moment_Nm_ * std::cos(theta_rad + p_.gravity_angle_offset_rad);
+}
+
+double SwingCylinder::dragTorque(double omega_rad_s) const {
+  return -p_.quadratic_drag_Nms2 * std::fabs(omega_rad_s) * omega_rad_s;
+}
 
 double SwingCylinder::loadFlow(double spool_V, double p_load_Pa) const {
   // Eq. 6: Q_L = K_q x_v sqrt(P_s - sgn(x_v) p_L), x_v = K_v u (eq. 7). The
@@ -28,9 +54,17 @@ PlantState SwingCylinder::derivative(const PlantState& x, double u_V, double tau
   PlantState dx;
   dx.theta_rad = x.omega_rad_s;
   // Eq. 3-4: I dw/dt = K_T A p_L - b w + tau_d.
-  dx.omega_rad_s = (p_.torque_arm_m * p_.ram_area_m2 * x.p_load_Pa -
-                    p_.viscous_Nms_per_rad * x.omega_rad_s + tau_d_Nm) /
-                   p_.inertia_kgm2;
+  const double torque = p_.torque_arm_m * p_.ram_area_m2 * x.p_load_Pa -
+                        p_.viscous_Nms_per_rad * x.omega_rad_s + tau_d_Nm;
+  if (!arm_effects_) {
+    dx.omega_rad_s = torque / p_.inertia_kgm2;
+  } else {
+    // d/dt (I w) - (1/2) I' w^2 = torques  =>  I w' = torques - (1/2) I' w^2.
+    const double w = x.omega_rad_s;
+    dx.omega_rad_s = (torque + gravityTorque(x.theta_rad) + dragTorque(w) -
+                      0.5 * inertiaSlope(x.theta_rad) * w * w) /
+                     inertiaAt(x.theta_rad);
+  }
   // Eq. 5: V_t/(4 beta_e) dp_L/dt = -A K_theta w - C_m p_L + Q_L.
   const double q = loadFlow(spool, x.p_load_Pa);
   dx.p_load_Pa = 4.0 * p_.bulk_modulus_Pa / p_.total_volume_m3 *
@@ -45,9 +79,20 @@ SemiStrictTerms SwingCylinder::semiStrictTerms(const PlantState& x, double tau_d
   // Eq. 10 with x3 = p_L / S_c.
   SemiStrictTerms s;
   const double x3 = x.p_load_Pa / pressure_scale_Pa;
-  s.b2 = p_.torque_arm_m * p_.ram_area_m2 * pressure_scale_Pa / p_.inertia_kgm2;
-  s.f2 = -(p_.viscous_Nms_per_rad / p_.inertia_kgm2) * x.omega_rad_s;
-  s.d2 = tau_d_Nm / p_.inertia_kgm2;
+  if (!arm_effects_) {
+    s.b2 = p_.torque_arm_m * p_.ram_area_m2 * pressure_scale_Pa / p_.inertia_kgm2;
+    s.f2 = -(p_.viscous_Nms_per_rad / p_.inertia_kgm2) * x.omega_rad_s;
+    s.d2 = tau_d_Nm / p_.inertia_kgm2;
+  } else {
+    // b2(x1) and f2(x1, x2) of eq. 10 with I(theta): everything but tau_d.
+    const double inertia = inertiaAt(x.theta_rad);
+    const double w = x.omega_rad_s;
+    s.b2 = p_.torque_arm_m * p_.ram_area_m2 * pressure_scale_Pa / inertia;
+    s.f2 = (-p_.viscous_Nms_per_rad * w + gravityTorque(x.theta_rad) + dragTorque(w) -
+            0.5 * inertiaSlope(x.theta_rad) * w * w) /
+           inertia;
+    s.d2 = tau_d_Nm / inertia;
+  }
   s.b3 = 4.0 * p_.bulk_modulus_Pa / (p_.total_volume_m3 * pressure_scale_Pa);
   s.f3 = -s.b3 * (p_.ram_area_m2 * p_.displacement_per_rad_m * x.omega_rad_s +
                   p_.leakage_m3_per_sPa * pressure_scale_Pa * x3);
@@ -55,9 +100,12 @@ SemiStrictTerms SwingCylinder::semiStrictTerms(const PlantState& x, double tau_d
 }
 
 double SwingCylinder::storedEnergy(const PlantState& x) const {
-  return 0.5 * p_.inertia_kgm2 * x.omega_rad_s * x.omega_rad_s +
-         p_.total_volume_m3 * p_.torque_arm_m * x.p_load_Pa * x.p_load_Pa /
-             (8.0 * p_.bulk_modulus_Pa * p_.displacement_per_rad_m);
+  const double hydraulic = p_.total_volume_m3 * p_.torque_arm_m * x.p_load_Pa * x.p_load_Pa /
+                           (8.0 * p_.bulk_modulus_Pa * p_.displacement_per_rad_m);
+  if (!arm_effects_) return 0.5 * p_.inertia_kgm2 * x.omega_rad_s * x.omega_rad_s + hydraulic;
+  // tau_g = -dU/dtheta with U = g (m l_m - rho V l_b) sin(theta + theta_0).
+  const double potential = gravity_moment_Nm_ * std::sin(x.theta_rad + p_.gravity_angle_offset_rad);
+  return 0.5 * inertiaAt(x.theta_rad) * x.omega_rad_s * x.omega_rad_s + hydraulic + potential;
 }
 
 }  // namespace hydroarc

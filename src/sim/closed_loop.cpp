@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <cmath>
 
+#include "hydroarc/model/sensors.hpp"
+#include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/sim/rk4.hpp"
 
@@ -28,14 +30,16 @@ long substepsPerSample(const SimulationParams& sim) {
   return std::lround(sim.control_period_s / sim.plant_step_s);
 }
 
-Recording simulate(const Scenario& sc, Controller& controller) {
+Recording simulate(const Scenario& sc, Controller& controller, TrueRateInput* true_rate) {
   Recording rec;
   rec.rows.reserve(static_cast<std::size_t>(sampleCount(sc.simulation)));
-  simulate(sc, controller, [&rec](const Row& row) { rec.rows.push_back(row); });
+  simulate(
+      sc, controller, [&rec](const Row& row) { rec.rows.push_back(row); }, true_rate);
   return rec;
 }
 
-void simulate(const Scenario& sc, Controller& controller, const RowSink& sink) {
+void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
+              TrueRateInput* true_rate) {
   const SwingCylinder plant(sc.plant);
   const long n = sampleCount(sc.simulation);
   const long m = substepsPerSample(sc.simulation);
@@ -46,20 +50,29 @@ void simulate(const Scenario& sc, Controller& controller, const RowSink& sink) {
   Vec4 x = toVec(sc.initial);
   if (sc.plant.valve_time_constant_s <= 0.0) x(3) = 0.0;
 
+  // Sensors, disturbance noise and command delay sit between plant and
+  // controller; with their defaults they pass the paper's values through.
+  SensorModel sensors(sc.sensors);
+  DisturbanceGenerator disturbance(sc.disturbance);
+  CommandDelay delay(sc.simulation.computation_delay_samples);
+
   const auto rhs = [&](double t, const Vec4& v, double u) {
-    return toVec(plant.derivative(fromVec(v), u, sc.disturbance.torque(t)));
+    return toVec(plant.derivative(fromVec(v), u, disturbance.torque(t)));
   };
 
   for (long k = 0; k < n; ++k) {
     // Time from the sample index, not accumulated: no drift, same bits every run.
     const double t = static_cast<double>(k) * T;
     const PlantState xs = fromVec(x);
-    const Measurement meas{t, xs.theta_rad, xs.p_load_Pa};
+    const Measurement meas = sensors.measure(t, xs);
     if (k == 0) controller.reset(meas);
     const ReferenceSample ref = sc.reference.sample(t);
+    // Upper-bound path only (nnarc_state): the true rate, never in Measurement.
+    if (true_rate != nullptr) true_rate->setTrueRate(t, xs.omega_rad_s);
     const ValveCommand cmd = controller.step(meas, ref);
     const ControllerEstimates est = controller.estimates();
-    const double tau = sc.disturbance.torque(t);
+    const double tau = disturbance.torque(t);
+    const double u = delay.push(cmd.u_V);  // held by the valve over [t, t + T)
     const SemiStrictTerms truth = plant.semiStrictTerms(xs, tau, scale);
 
     std::array<double, kColumnCount> row{};
@@ -81,10 +94,13 @@ void simulate(const Scenario& sc, Controller& controller, const RowSink& sink) {
     row[kColB3] = truth.b3;
     row[kColB3Hat] = est.b3_hat;
     row[kColStatus] = static_cast<double>(cmd.status);
+    row[kColThetaMeas] = meas.theta_rad;
+    row[kColPLoadMeas] = meas.p_load_Pa;
+    row[kColUApplied] = u;
+    row[kColTauD] = tau;
     sink(row);
 
-    // Zero-order hold of the command over [t, t + T).
-    const double u = cmd.u_V;
+    // Zero-order hold of the applied command over [t, t + T).
     for (long i = 0; i < m; ++i) {
       const double ti = t + static_cast<double>(i) * h;
       x = rk4Step([&](double tt, const Vec4& v) { return rhs(tt, v, u); }, ti, x, h);

@@ -40,6 +40,13 @@ std::vector<KeyInfo> schema();
 Scenario loadScenarioFile(const std::string& path);
 Scenario loadScenarioString(std::string_view toml_text, std::string_view source_name = "<string>");
 
+/// Applies the keys of a TOML document on top of sc (e.g. a tuned-gains
+/// fragment, configs/tuned/<controller>.toml), with the same per-key checks;
+/// throws ConfigError. Call validate() once everything is applied.
+void applyScenarioString(Scenario& sc, std::string_view toml_text,
+                         std::string_view source_name = "<string>");
+void applyScenarioFile(Scenario& sc, const std::string& path);
+
 /// Applies "key=value" with the key's type and range; throws ConfigError.
 void applyOverride(Scenario& sc, std::string_view assignment);
 
@@ -48,6 +55,10 @@ void validate(const Scenario& sc);
 
 /// The fully resolved scenario as TOML (every key, full precision).
 std::string toToml(const Scenario& sc);
+
+/// The current value of one key as it would be written in TOML (e.g. "200.0",
+/// "true", "\"pid\""); throws ConfigError for an unknown key.
+std::string keyValue(const Scenario& sc, std::string_view key);
 
 /// Shortest decimal that reads back to the same double (std::to_chars).
 std::string formatDouble(double v);

@@ -23,7 +23,27 @@ struct SwingCylinderParams {
   double u_max_V = 1.5;  ///< valve command limit
   /// First-order spool lag; 0 means the paper's algebraic valve (eq. 7).
   double valve_time_constant_s = 0.0;
+
+  // Underwater-arm effects; all zero (the defaults) give the paper's plant.
+  /// I(theta) = I + I_a + I_v cos^2(theta + phi_I): I_a the constant part of
+  /// payload and hydrodynamic added inertia, I_v its angle-dependent part [kg m^2].
+  double added_inertia_kgm2 = 0.0;            ///< I_a >= 0
+  double added_inertia_variation_kgm2 = 0.0;  ///< I_v >= 0
+  double added_inertia_phase_rad = 0.0;       ///< phi_I
+  /// Gravity minus buoyancy: tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0),
+  /// theta + theta_0 being the links' elevation above the horizontal.
+  double link_mass_kg = 0.0;              ///< m: dry mass beyond the joint (links + payload)
+  double mass_centre_m = 0.0;             ///< l_m: distance of the centre of mass from the axis
+  double displaced_volume_m3 = 0.0;       ///< V: volume displaced by links + payload
+  double buoyancy_centre_m = 0.0;         ///< l_b: distance of the centre of buoyancy
+  double water_density_kg_m3 = 1025.0;    ///< rho: sea water
+  double gravity_angle_offset_rad = 0.0;  ///< theta_0
+  /// Quadratic hydrodynamic drag tau = -c_d |w| w [N m s^2/rad^2].
+  double quadratic_drag_Nms2 = 0.0;
 };
+
+/// Standard gravity [m/s^2] (CGPM 1901).
+inline constexpr double kStandardGravity = 9.80665;
 
 /// Continuous state of the plant. spool_V is the valve opening expressed in
 /// volts of command (equal to the held command when there is no spool lag).
@@ -57,18 +77,35 @@ class SwingCylinder {
 
   /// Right-hand side of eqs. 3-5 for a held command u_V [V] and disturbance
   /// torque tau_d [N m]. The command is saturated here, as the valve driver does.
+  /// With the underwater effects on, eq. 3 becomes (Lagrange, T = I(theta) w^2/2)
+  ///   I(theta) dw/dt = K_T A p_L - b w - c_d |w| w + tau_g(theta) + tau_d
+  ///                    - (1/2) dI/dtheta w^2,
+  /// the last term being what makes an angle-dependent inertia conserve energy.
   PlantState derivative(const PlantState& x, double u_V, double tau_d_Nm) const;
+
+  /// I(theta) [kg m^2] and dI/dtheta [kg m^2/rad].
+  double inertiaAt(double theta_rad) const;
+  double inertiaSlope(double theta_rad) const;
+  /// tau_g(theta) [N m], gravity minus buoyancy.
+  double gravityTorque(double theta_rad) const;
+  /// -c_d |w| w [N m].
+  double dragTorque(double omega_rad_s) const;
+  /// True when any underwater effect is on (otherwise the paper's eq. 3 is used as printed).
+  bool hasArmEffects() const { return arm_effects_; }
 
   SemiStrictTerms semiStrictTerms(const PlantState& x, double tau_d_Nm,
                                   double pressure_scale_Pa) const;
 
   /// Stored energy with the valve closed: kinetic + hydraulic capacitance,
-  /// E = I w^2/2 + V_t K_T p_L^2 / (8 beta_e K_theta) [J]. Conserved when b = C_m = 0
-  /// and no flow or disturbance acts: a check on eqs. 3-5.
+  /// E = I w^2/2 + V_t K_T p_L^2 / (8 beta_e K_theta) [J], plus, with the arm
+  /// effects, I(theta) for I and the potential g (m l_m - rho V l_b) sin(theta + theta_0).
+  /// Conserved when b = C_m = c_d = 0 and no flow or disturbance acts: a check on eqs. 3-5.
   double storedEnergy(const PlantState& x) const;
 
  private:
   SwingCylinderParams p_;
+  double gravity_moment_Nm_ = 0.0;  ///< g (m l_m - rho V l_b)
+  bool arm_effects_ = false;
 };
 
 double saturate(double u, double limit);

@@ -10,13 +10,18 @@
 #include <vector>
 
 #include "hydroarc/control/controller.hpp"
+#include "hydroarc/control/true_rate.hpp"
 #include "hydroarc/sim/scenario.hpp"
 
 namespace hydroarc {
 
 /// Columns of the time series, one row per control sample. u is the command
-/// held from this sample to the next. f2, d2, b2, f3, b3 are the true terms of
-/// eq. 10 (logged, never given to the controller).
+/// the controller computed at this sample; u_applied the one the valve holds
+/// from this sample to the next (equal unless simulation.computation_delay_samples
+/// > 0). theta, omega, p_load are the true plant state; theta_meas, p_load_meas
+/// what the sensors reported to the controller; tau_d the true disturbance torque.
+/// f2, d2, b2, f3, b3 are the true terms of eq. 10 (logged, never given to the
+/// controller). New columns go at the end, so that existing positions stay.
 enum Column : int {
   kColT,
   kColThetaRef,
@@ -36,12 +41,17 @@ enum Column : int {
   kColB3,
   kColB3Hat,
   kColStatus,
+  kColThetaMeas,
+  kColPLoadMeas,
+  kColUApplied,
+  kColTauD,
   kColumnCount
 };
 
 inline constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
-    "t",  "theta_ref", "theta", "omega",  "omega_hat", "p_load", "u",  "u_unsat", "f2",
-    "d2", "f2_hat",    "b2",    "b2_hat", "f3",        "f3_hat", "b3", "b3_hat",  "status"};
+    "t",      "theta_ref", "theta",      "omega",       "omega_hat", "p_load", "u",      "u_unsat",
+    "f2",     "d2",        "f2_hat",     "b2",          "b2_hat",    "f3",     "f3_hat", "b3",
+    "b3_hat", "status",    "theta_meas", "p_load_meas", "u_applied", "tau_d"};
 
 using Row = std::array<double, kColumnCount>;
 
@@ -53,10 +63,15 @@ struct Recording {
 using RowSink = std::function<void(const Row&)>;
 
 /// Runs the scenario with the given controller (reset from the first
-/// measurement). Deterministic: no clocks, no randomness.
-Recording simulate(const Scenario& sc, Controller& controller);
+/// measurement). Deterministic: no clocks; the sensor and disturbance noise
+/// come from seeded generators of our own (model/random.hpp).
+/// UPPER BOUND ONLY: a non-null `true_rate` is handed the plant's true rate
+/// before every step (for nnarc_state, see control/true_rate.hpp). Every other
+/// controller runs with nullptr and sees Measurement alone.
+Recording simulate(const Scenario& sc, Controller& controller, TrueRateInput* true_rate = nullptr);
 /// The same run, handing every row to `sink` instead of storing it.
-void simulate(const Scenario& sc, Controller& controller, const RowSink& sink);
+void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
+              TrueRateInput* true_rate = nullptr);
 
 /// Number of control samples of the scenario, and plant steps per sample.
 long sampleCount(const SimulationParams& sim);

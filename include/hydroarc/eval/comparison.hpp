@@ -1,0 +1,55 @@
+#pragma once
+// Every controller on every scenario of a suite, in parallel and
+// deterministically (each run is independent and lands in its own slot).
+// Per controller, configs/tuned/<name>.toml (if present) is applied on top of
+// each scenario file, then controller.type, then the --set overrides.
+
+#include <string>
+#include <vector>
+
+#include "hydroarc/control/controller_type.hpp"
+#include "hydroarc/sim/metrics.hpp"
+
+namespace hydroarc {
+
+struct CompareOptions {
+  std::string suite_dir = "configs/suite";
+  std::string tuned_dir = "configs/tuned";  ///< "" = defaults for everyone
+  unsigned threads = 0;                     ///< 0 = all cores
+  std::vector<std::string> overrides;       ///< key=value, applied to every run
+  std::vector<ControllerType> controllers{kAllControllerTypes.begin(), kAllControllerTypes.end()};
+};
+
+struct CompareEntry {
+  ControllerType type = ControllerType::kNnarc;
+  std::string scenario;  ///< file stem, e.g. "s1_paper"
+  bool tuned = false;    ///< gains from tuned_dir (false: the defaults)
+  bool unstable = false;
+  RunSummary summary{};
+  double rms_ratio = 0.0;  ///< rms / best rms of the scenario (NaN if there is no best)
+  double max_ratio = 0.0;  ///< max error / best max error
+  bool best = false;       ///< lowest RMS among the stable, deployable controllers
+};
+
+struct Comparison {
+  std::vector<std::string> scenarios;        ///< file stems, sorted
+  std::vector<std::string> scenario_titles;  ///< scenario.name of each file
+  std::vector<ControllerType> controllers;
+  std::vector<CompareEntry> entries;  ///< scenario-major, controllers in order
+  std::vector<std::string> overrides;
+  const CompareEntry& at(std::size_t scenario, std::size_t controller) const {
+    return entries[scenario * controllers.size() + controller];
+  }
+};
+
+/// Scenario files (*.toml) of a suite directory, sorted; throws ConfigError if none.
+std::vector<std::string> suiteFiles(const std::string& dir);
+
+/// Loads and checks everything first (ConfigError / invalid_argument before
+/// any simulation), then runs the simulations on the pool.
+Comparison runComparison(const CompareOptions& opt);
+
+std::string renderComparisonCsv(const Comparison& c);
+std::string renderComparisonMarkdown(const Comparison& c);
+
+}  // namespace hydroarc

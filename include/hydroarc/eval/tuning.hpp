@@ -1,0 +1,91 @@
+#pragma once
+// One automated tuning procedure, the same for every controller:
+//  - the searched gains are each controller's feedback and adaptation gains
+//    and its filter time constant (tunedKeys), in log space, boxed to
+//    [default / 100, default * 100];
+//  - stage 1: the defaults, then all gains scaled together by s (time
+//    constants by 1/s) for s in TuningOptions::scales - a coarse global look
+//    that finds a stable region when the defaults are not stable there;
+//  - stage 2: Nelder-Mead (reflection 1, expansion 2, contraction 1/2, shrink
+//    1/2) from the best of stage 1, initial simplex steps of a factor 3; when the
+//    simplex has collapsed (< 1e-3 in log units) it restarts around the best
+//    point, so the whole budget is always spent;
+//  - candidates are rounded to 4 significant digits (the value written to the
+//    tuned file is the value that was evaluated), repeated candidates are
+//    looked up, not re-simulated;
+//  - a fixed budget of closed-loop simulations of the tuning scenario;
+//  - the cost tuningCost() below.
+// Deterministic: no clocks, no randomness; the same inputs give the same gains.
+
+#include <string>
+#include <vector>
+
+#include "hydroarc/control/controller_type.hpp"
+#include "hydroarc/sim/metrics.hpp"
+#include "hydroarc/sim/scenario.hpp"
+
+namespace hydroarc {
+
+/// A run counts as unstable when it produced non-finite values or its max
+/// error over the window reached this [rad].
+inline constexpr double kUnstableErrorRad = 0.1;
+/// Cost of an unstable or rejected run [rad]: worse than any run that stays
+/// finite and within kUnstableErrorRad (whose cost is at most a few rad even
+/// when limit-cycling, so the search still has a slope there).
+inline constexpr double kFailedCostRad = 1e3;
+/// Weight of the saturated fraction in the cost.
+inline constexpr double kSaturationWeight = 10.0;
+/// Command total variation above which the cost grows (chattering) [V/s].
+inline constexpr double kChatterAllowanceVPerS = 20.0;
+
+bool isUnstable(const RunSummary& s);
+
+/// J = rms_error_rad * (1 + 10 saturated_fraction)
+///       * (1 + max(0, u_total_variation_V_per_s / 20 - 1))  [rad],
+/// or kFailedCostRad for an unstable run.
+double tuningCost(const RunSummary& s);
+/// The command varies more than the chattering allowance (20 V/s).
+bool isChattering(const RunSummary& s);
+
+/// The gains the tuner searches for a controller (schema keys, all > 0).
+std::vector<std::string> tunedKeys(ControllerType t);
+/// Keys that are time constants (observer eps, derivative filter): stage 1
+/// divides them by the scale that multiplies the gains.
+bool isTimeConstant(const std::string& key);
+
+struct TuningOptions {
+  int budget = 200;             ///< closed-loop simulations per controller
+  double range_factor = 100.0;  ///< box: [default / f, default * f]
+  double initial_step = 3.0;    ///< initial simplex: each gain times this factor
+  int significant_digits = 4;   ///< candidates rounded to this many digits
+  /// Stage 1: common gain scales tried after the defaults.
+  std::vector<double> scales = {0.5, 0.25, 0.125, 0.0625, 0.03125, 2.0, 4.0};
+};
+
+struct TuningResult {
+  ControllerType type = ControllerType::kNnarc;
+  std::vector<std::string> keys;
+  std::vector<double> start;  ///< defaults
+  std::vector<double> best;
+  double start_cost = 0.0;
+  double best_cost = 0.0;
+  RunSummary start_summary{};
+  RunSummary best_summary{};
+  int simulations = 0;  ///< closed-loop runs spent (== budget)
+  int restarts = 0;
+};
+
+/// Evaluates one set of gains on the scenario (controller.type set to t).
+RunSummary evaluateGains(const Scenario& base, ControllerType t,
+                         const std::vector<std::string>& keys, const std::vector<double>& values);
+
+/// Tunes controller t on the tuning scenario. Throws ConfigError if a tuned key
+/// has a non-positive default.
+TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt);
+
+/// The TOML fragment configs/tuned/<name>.toml: controller.type and the tuned
+/// gains, with a header that states the procedure, budget, cost and result.
+std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
+                            const std::string& tuning_source);
+
+}  // namespace hydroarc

@@ -1,0 +1,78 @@
+#!/usr/bin/env bash
+# End-to-end checks of `hydroarc tune` and `hydroarc compare` (short runs): the
+# files they write, the tuned fragment feeding `run --with` and `compare`, the
+# same bits with 1 or N threads, and exit code 2 with nothing written on bad
+# input.
+set -u
+bin=$1
+src=$2
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+fail=0
+check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+short=(--set simulation.duration_s=0.3 --set simulation.window_start_s=0.15)
+
+# A tiny suite of two scenario files.
+mkdir -p "$tmp/suite"
+cp "$src/configs/paper.toml" "$tmp/suite/a_paper.toml"
+printf '[scenario]\nname = "heavy"\n[disturbance]\noffset_Nm = 60.0\n' > "$tmp/suite/b_heavy.toml"
+
+"$bin" tune --controller pid --controller drc --config "$src/configs/tuning.toml" --budget 6 \
+  --out "$tmp/tuned" "${short[@]}" > "$tmp/tune_stdout" 2>&1
+check "tune exits 0" "[ $? -eq 0 ]"
+check "tune writes pid.toml" "[ -s '$tmp/tuned/pid.toml' ]"
+check "tune writes drc.toml" "[ -s '$tmp/tuned/drc.toml' ]"
+check "only the asked controllers" "[ ! -e '$tmp/tuned/nnarc.toml' ]"
+check "fragment states the budget" "grep -q 'budget 6 closed-loop simulations' '$tmp/tuned/pid.toml'"
+check "fragment states the cost" "grep -q '# Cost: J = rms_error_rad' '$tmp/tuned/pid.toml'"
+check "fragment names its controller" "grep -q '^type = \"pid\"' '$tmp/tuned/pid.toml'"
+check "no temporary files left" "[ -z \"\$(ls -A '$tmp/tuned' | grep tmp)\" ]"
+
+"$bin" run "$src/configs/paper.toml" --with "$tmp/tuned/pid.toml" --out "$tmp/run_pid" \
+  "${short[@]}" > "$tmp/run_stdout" 2>&1
+check "run --with a tuned fragment exits 0" "[ $? -eq 0 ]"
+check "run used the pid" "grep -q \"controller 'pid'\" '$tmp/run_stdout'"
+check "resolved config records the type" "grep -q '^type = \"pid\"' '$tmp/run_pid/config.toml'"
+
+for n in 1 2; do
+  "$bin" compare --suite "$tmp/suite" --tuned "$tmp/tuned" --threads $n --out "$tmp/cmp$n" \
+    "${short[@]}" > "$tmp/cmp_stdout$n" 2>&1
+  check "compare --threads $n exits 0" "[ $? -eq 0 ]"
+done
+check "comparison.csv written" "[ -s '$tmp/cmp1/comparison.csv' ]"
+check "comparison.md written" "[ -s '$tmp/cmp1/comparison.md' ]"
+check "one row per controller and scenario" "[ \$(wc -l < '$tmp/cmp1/comparison.csv') -eq 11 ]"
+check "csv header" "head -1 '$tmp/cmp1/comparison.csv' | grep -q '^controller,scenario,upper_bound,gains,rms_error_rad,max_error_rad,max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,non_finite_values,unstable,'"
+check "tuned gains used for pid" "grep -q '^pid,a_paper,0,tuned,' '$tmp/cmp1/comparison.csv'"
+check "defaults used for nnarc" "grep -q '^nnarc,a_paper,0,default,' '$tmp/cmp1/comparison.csv'"
+check "upper bound marked" "grep -q '^nnarc_state,a_paper,1,' '$tmp/cmp1/comparison.csv'"
+check "no nan in the table" "! grep -qi 'nan' '$tmp/cmp1/comparison.csv'"
+check "same bits with 1 and 2 threads (csv)" "cmp -s '$tmp/cmp1/comparison.csv' '$tmp/cmp2/comparison.csv'"
+check "same bits with 1 and 2 threads (md)" "cmp -s '$tmp/cmp1/comparison.md' '$tmp/cmp2/comparison.md'"
+
+bad() {  # name, expected text, args...
+  local name=$1 key=$2
+  shift 2
+  local dir="$tmp/bad_$RANDOM"
+  "$bin" "$@" --out "$dir" > "$tmp/bad_stdout" 2> "$tmp/bad_stderr"
+  local rc=$?
+  check "$name: exit 2" "[ $rc -eq 2 ]"
+  check "$name: message names $key" "grep -q -- '$key' '$tmp/bad_stderr'"
+  check "$name: no output" "[ ! -e '$dir' ]"
+}
+bad "unknown controller" "--controller" tune --controller lqr --budget 2 "${short[@]}"
+tc=(--config "$src/configs/tuning.toml")
+bad "bad budget" "--budget" tune "${tc[@]}" --controller pid --budget 0 "${short[@]}"
+bad "bad tuning key" "pid.kp" tune "${tc[@]}" --controller pid --budget 2 --set pid.kp=-1
+bad "missing tuning file" "nope.toml" tune --config "$tmp/nope.toml" --budget 2
+bad "empty suite" "--suite" compare --suite "$tmp/nothing_here" "${short[@]}"
+bad "bad override in compare" "simulation.duration_s" compare --suite "$tmp/suite" \
+  --set simulation.duration_s=-1
+bad "bad controller.type" "controller.type" run "$src/configs/paper.toml" \
+  --set controller.type=lqr
+printf '[controller]\ntype = "arc"\n' > "$tmp/wrong.toml"
+mkdir -p "$tmp/wrongdir" && cp "$tmp/wrong.toml" "$tmp/wrongdir/pid.toml"
+bad "tuned file for another controller" "controller.type" compare --suite "$tmp/suite" \
+  --tuned "$tmp/wrongdir" --controller pid "${short[@]}"
+
+exit $fail

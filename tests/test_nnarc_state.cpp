@@ -1,0 +1,109 @@
+// nnarc_state, the UPPER BOUND fed the true rate: it refuses to act without a
+// true rate for the very sample, its alpha2 derivative is exact, and on the
+// paper scenario it does at least as well as the observer-based NNARC.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hydroarc/control/nnarc_state.hpp"
+#include "hydroarc/eval/controller_factory.hpp"
+#include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/metrics.hpp"
+
+using namespace hydroarc;
+
+namespace {
+ReferenceSample sineRef(double t) {
+  const double a = 0.5, w = 1.3;
+  return ReferenceSample{a * std::sin(w * t), a * w * std::cos(w * t), -a * w * w * std::sin(w * t),
+                         -a * w * w * w * std::cos(w * t)};
+}
+}  // namespace
+
+TEST(NnarcState, RefusesToActWithoutATrueRateForThisSample) {
+  NnarcStateController c{NnarcParams{}};
+  c.reset(Measurement{});
+  // No rate at all.
+  ValveCommand u = c.step(Measurement{0.0, 0.01, 1e5}, sineRef(0.0));
+  EXPECT_EQ(u.u_V, 0.0);
+  EXPECT_TRUE(u.status & kStatusNonFiniteCommand);
+  // A rate of another sample is stale.
+  c.setTrueRate(0.0, 0.1);
+  u = c.step(Measurement{1e-4, 0.01, 1e5}, sineRef(1e-4));
+  EXPECT_TRUE(u.status & kStatusNonFiniteCommand);
+  // The rate of this sample is used, once.
+  c.setTrueRate(2e-4, 0.1);
+  u = c.step(Measurement{2e-4, 0.01, 1e5}, sineRef(2e-4));
+  EXPECT_FALSE(u.status & kStatusNonFiniteCommand);
+  EXPECT_NE(u.u_V, 0.0);
+  EXPECT_EQ(c.estimates().omega_hat, 0.1);
+  u = c.step(Measurement{3e-4, 0.01, 1e5}, sineRef(3e-4));
+  EXPECT_TRUE(u.status & kStatusNonFiniteCommand);
+}
+
+TEST(NnarcState, Alpha2DerivativesMatchCentralDifferences) {
+  for (RobustGainMode mode : {RobustGainMode::kConstant, RobustGainMode::kNonlinear}) {
+    NnarcParams p;
+    p.robust_gain = mode;
+    p.f2.initial_output = 300.0;
+    p.b2.initial_output = 8500.0;
+    NnarcStateController c(p);
+    c.reset(Measurement{});
+    const double x1 = 0.21, x2 = -0.4, t = 0.7, h = 1e-6;
+    const auto a = c.alpha2(x1, x2, sineRef(t));
+    const double dx1 =
+        (c.alpha2(x1 + h, x2, sineRef(t)).value - c.alpha2(x1 - h, x2, sineRef(t)).value) / (2 * h);
+    const double dx2 =
+        (c.alpha2(x1, x2 + h, sineRef(t)).value - c.alpha2(x1, x2 - h, sineRef(t)).value) / (2 * h);
+    const double dt =
+        (c.alpha2(x1, x2, sineRef(t + h)).value - c.alpha2(x1, x2, sineRef(t - h)).value) / (2 * h);
+    EXPECT_NEAR(a.d_x1, dx1, 1e-5 * std::fabs(dx1) + 1e-8);
+    EXPECT_NEAR(a.d_x2, dx2, 1e-5 * std::fabs(dx2) + 1e-8);
+    EXPECT_NEAR(a.d_t, dt, 1e-5 * std::fabs(dt) + 1e-8);
+  }
+}
+
+TEST(NnarcState, OnlyTheUpperBoundIsGivenTheTrueRate) {
+  Scenario sc;
+  for (ControllerType t : kAllControllerTypes) {
+    sc.controller_type = t;
+    const BuiltController b = makeController(sc);
+    ASSERT_NE(b.controller, nullptr);
+    EXPECT_EQ(b.true_rate != nullptr, isUpperBound(t)) << controllerName(t);
+  }
+}
+
+TEST(NnarcState, UpperBoundIsNotWorseThanTheObserverOnThePaperScenario) {
+  Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/paper.toml");
+  sc.simulation.duration_s = 6.0;
+  sc.simulation.window_start_s = 3.0;
+  sc.controller_type = ControllerType::kNnarc;
+  const RunSummary obs = summarize(simulateScenario(sc), 3.0);
+  sc.controller_type = ControllerType::kNnarcState;
+  const RunSummary state = summarize(simulateScenario(sc), 3.0);
+  EXPECT_EQ(state.non_finite_values, 0);
+  EXPECT_LT(state.rms_error_rad, obs.rms_error_rad);
+}
+
+TEST(NnarcState, FedTheObserversRateItIsExactlyNnarc) {
+  // The only difference to NNARC is where x2 comes from: handed NNARC's own
+  // x2_hat, every command and estimate must be bit-identical.
+  NnarcParams p;
+  NnarcController nn(p);
+  NnarcStateController st(p);
+  nn.reset(Measurement{});
+  st.reset(Measurement{});
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * p.period_s;
+    const ReferenceSample r = sineRef(t);
+    const Measurement m{t, r.theta + 2e-3 * std::sin(7.0 * t), 8e5 + 2e5 * std::cos(3.0 * t)};
+    const ValveCommand a = nn.step(m, r);
+    st.setTrueRate(t, nn.signals().rate.omega_hat);
+    const ValveCommand b = st.step(m, r);
+    ASSERT_EQ(a.u_V, b.u_V) << "k = " << k;
+    ASSERT_EQ(a.u_unsat_V, b.u_unsat_V);
+    ASSERT_EQ(a.status, b.status);
+    ASSERT_EQ(nn.estimates().f2_hat, st.estimates().f2_hat);
+    ASSERT_EQ(nn.estimates().b3_hat, st.estimates().b3_hat);
+  }
+}
