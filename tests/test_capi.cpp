@@ -70,3 +70,24 @@ TEST(CApi, SameBitsAsTheCppController) {
   hydroarc_controller_destroy(c);
   hydroarc_plant_destroy(p);
 }
+
+TEST(CApi, ControllerTypeIsHonouredAndTheUpperBoundRefused) {
+  char err[256];
+  hydroarc_controller* pid =
+      hydroarc_controller_create("[controller]\ntype = \"pid\"\n", err, sizeof err);
+  ASSERT_NE(pid, nullptr) << err;
+  hydroarc_controller* nn = hydroarc_controller_create("", err, sizeof err);
+  hydroarc_measurement m{0.0, 0.01, 1e5, NAN};
+  hydroarc_reference r{0.0, 0.785, 0.0, -1.9};
+  hydroarc_command a{}, b{};
+  hydroarc_controller_reset(pid, &m);
+  hydroarc_controller_reset(nn, &m);
+  hydroarc_controller_step(pid, &m, &r, &a);
+  hydroarc_controller_step(nn, &m, &r, &b);
+  EXPECT_NE(a.u_V, b.u_V);
+  hydroarc_controller_destroy(pid);
+  hydroarc_controller_destroy(nn);
+  EXPECT_EQ(hydroarc_controller_create("[controller]\ntype = \"nnarc_state\"\n", err, sizeof err),
+            nullptr);
+  EXPECT_NE(std::string(err).find("upper bound"), std::string::npos) << err;
+}

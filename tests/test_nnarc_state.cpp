@@ -58,7 +58,7 @@ TEST(NnarcState, Alpha2DerivativesMatchCentralDifferences) {
     const double dt =
         (c.alpha2(x1, x2, sineRef(t + h)).value - c.alpha2(x1, x2, sineRef(t - h)).value) / (2 * h);
     EXPECT_NEAR(a.d_x1, dx1, 1e-5 * std::fabs(dx1) + 1e-8);
-    EXPECT_NEAR(a.d_x2, dx2, 1e-5 * std::fabs(dx2) + 1e-8);
+    EXPECT_NEAR(a.d_x2hat, dx2, 1e-5 * std::fabs(dx2) + 1e-8);
     EXPECT_NEAR(a.d_t, dt, 1e-5 * std::fabs(dt) + 1e-8);
   }
 }

@@ -1,9 +1,10 @@
 /* hydroarc C API: the NNARC controller core for embedding in a fixed-rate loop
  * beside drivers written in C.
  *
- * A controller is created from a scenario TOML text or file (the [controller]
- * and [observer] tables and simulation.control_period_s are used; every other
- * table is validated too). After creation, hydroarc_controller_step performs no
+ * A controller is created from a scenario TOML text or file: controller.type
+ * picks it (nnarc by default; drc, pid, arc too; the upper bound nnarc_state is
+ * refused), its tables and simulation.control_period_s configure it, and every
+ * other table is validated too. After creation, hydroarc_controller_step performs no
  * heap allocation, throws nothing and does no I/O. Status bits are those of
  * HYDROARC_STATUS_* below.
  *

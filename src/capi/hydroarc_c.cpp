@@ -1,16 +1,19 @@
 // C linkage around the C++ core. No exception crosses this boundary.
 #include <cstdio>
 #include <exception>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
-#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/control/controller_type.hpp"
+#include "hydroarc/eval/controller_factory.hpp"
 #include "hydroarc/hydroarc.h"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
 
 struct hydroarc_controller {
-  hydroarc::NnarcController impl;
+  std::unique_ptr<hydroarc::Controller> impl;  ///< the scenario's controller.type
+  double period_s;
 };
 struct hydroarc_plant {
   hydroarc::PlantSimulator impl;
@@ -46,6 +49,18 @@ hydroarc::Scenario scenarioFromText(const char* text) {
   return resolved(hydroarc::loadScenarioString(text, "<toml_text>"));
 }
 
+// Any deployable controller.type; the upper bound needs the plant's true rate,
+// which a real arm does not have, so it is refused here.
+hydroarc_controller* makeHandle(const hydroarc::Scenario& sc) {
+  if (hydroarc::isUpperBound(sc.controller_type)) {
+    throw std::invalid_argument(
+        "controller.type = \"" + std::string(hydroarc::controllerName(sc.controller_type)) +
+        "\" is an upper bound that needs the true joint rate; not available in the C API");
+  }
+  hydroarc::BuiltController b = hydroarc::makeController(sc);
+  return new hydroarc_controller{std::move(b.controller), sc.simulation.control_period_s};
+}
+
 hydroarc::Measurement toCpp(const hydroarc_measurement& m) {
   hydroarc::Measurement out{m.t_s, m.theta_rad, m.p_load_Pa};
   out.p_supply_Pa = m.p_supply_Pa;
@@ -57,30 +72,26 @@ hydroarc::Measurement toCpp(const hydroarc_measurement& m) {
 extern "C" {
 
 hydroarc_controller* hydroarc_controller_create(const char* toml_text, char* err, size_t n) {
-  return guarded(err, n, [&] {
-    return new hydroarc_controller{
-        hydroarc::NnarcController(scenarioFromText(toml_text).controller)};
-  });
+  return guarded(err, n, [&] { return makeHandle(scenarioFromText(toml_text)); });
 }
 
 hydroarc_controller* hydroarc_controller_create_from_file(const char* path, char* err, size_t n) {
   return guarded(err, n, [&]() -> hydroarc_controller* {
     if (path == nullptr) throw std::invalid_argument("path is NULL");
-    return new hydroarc_controller{
-        hydroarc::NnarcController(resolved(hydroarc::loadScenarioFile(path)).controller)};
+    return makeHandle(resolved(hydroarc::loadScenarioFile(path)));
   });
 }
 
 int hydroarc_controller_reset(hydroarc_controller* c, const hydroarc_measurement* m0) {
   if (c == nullptr || m0 == nullptr) return -1;
-  c->impl.reset(toCpp(*m0));
+  c->impl->reset(toCpp(*m0));
   return 0;
 }
 
 int hydroarc_controller_step(hydroarc_controller* c, const hydroarc_measurement* m,
                              const hydroarc_reference* r, hydroarc_command* out) {
   if (c == nullptr || m == nullptr || r == nullptr || out == nullptr) return -1;
-  const hydroarc::ValveCommand cmd = c->impl.step(
+  const hydroarc::ValveCommand cmd = c->impl->step(
       toCpp(*m), hydroarc::ReferenceSample{r->theta, r->dtheta, r->ddtheta, r->d3theta});
   out->u_V = cmd.u_V;
   out->u_unsat_V = cmd.u_unsat_V;
@@ -90,13 +101,13 @@ int hydroarc_controller_step(hydroarc_controller* c, const hydroarc_measurement*
 
 int hydroarc_controller_estimates(const hydroarc_controller* c, hydroarc_estimates* out) {
   if (c == nullptr || out == nullptr) return -1;
-  const hydroarc::ControllerEstimates e = c->impl.estimates();
+  const hydroarc::ControllerEstimates e = c->impl->estimates();
   *out = hydroarc_estimates{e.omega_hat, e.f2_hat, e.b2_hat, e.f3_hat, e.b3_hat};
   return 0;
 }
 
 double hydroarc_controller_period(const hydroarc_controller* c) {
-  return c == nullptr ? 0.0 : c->impl.params().period_s;
+  return c == nullptr ? 0.0 : c->period_s;
 }
 
 void hydroarc_controller_destroy(hydroarc_controller* c) {

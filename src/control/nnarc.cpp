@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "hydroarc/model/swing_cylinder.hpp"
+#include "hydroarc/control/nominal_model.hpp"
 
 namespace hydroarc {
 namespace {
@@ -79,6 +79,14 @@ NnarcController::NnarcController(const NnarcParams& params) : p_(params) {
   requireNonNegative("controller.k3s1", p_.k3s1);
   requireNonNegative("controller.k3s2", p_.k3s2);
   observer_ = HighGainObserver(p_.observer, p_.period_s);
+  nominal_.period_s = p_.period_s;
+  nominal_.pressure_scale_Pa = p_.pressure_scale_Pa;
+  nominal_.supply_pressure_Pa = p_.supply_pressure_Pa;
+  nominal_.valve_gain = p_.valve_gain;
+  nominal_.u_max_V = p_.u_max_V;
+  nominal_.pressure_floor_Pa = p_.pressure_floor_Pa;
+  nominal_.b2_min = p_.b2_min;
+  nominal_.b3_min = p_.b3_min;
   GuardParams g = p_.guard;
   g.period_s = p_.period_s;
   guard_ = MeasurementGuard(g);
@@ -159,6 +167,11 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
 }
 
 ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& r) noexcept {
+  return stepImpl(m, r, nullptr);
+}
+
+ValveCommand NnarcController::stepImpl(const Measurement& m, const ReferenceSample& r,
+                                       const double* true_rate) noexcept {
   if (!started_) reset(m);
   ValveCommand cmd;
   // Run-time checks first: a bad input never reaches the estimators or the law.
@@ -177,7 +190,9 @@ ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& 
   const double x1 = m.theta_rad;
   const double x3 = m.p_load_Pa / p_.pressure_scale_Pa;
   const RateEstimate est = observer_.step(x1, guard.dt_s);
-  const double x2h = est.omega_hat;
+  // The upper bound nnarc_state substitutes the true rate here, and only here;
+  // dx2_hat (the acceleration estimate) still comes from the observer.
+  const double x2h = (true_rate != nullptr) ? *true_rate : est.omega_hat;
 
   // Step 1: virtual control alpha2 for x3 (eqs. 20-29).
   const Alpha2 a2 = alpha2(x1, x2h, r);
@@ -201,23 +216,14 @@ ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& 
   }
   const double q = a3a - (k3 / p_.b3_min) * z3;
 
-  // Flow to voltage: eq. 8 inverted with K_q K_v nominal and P_s measured when
-  // the power unit reports it, nominal otherwise.
-  const double ps =
-      (std::isfinite(m.p_supply_Pa) && m.p_supply_Pa > 0.0) ? m.p_supply_Pa : p_.supply_pressure_Pa;
-  const double sgn = (q > 0.0) ? 1.0 : ((q < 0.0) ? -1.0 : 0.0);
-  const double drop = std::max(ps - sgn * m.p_load_Pa, p_.pressure_floor_Pa);
-  const double u_raw = q / (p_.valve_gain * std::sqrt(drop));
-
-  cmd.u_unsat_V = u_raw;
-  if (!std::isfinite(u_raw)) {
-    cmd.u_V = 0.0;
-    cmd.status |= kStatusNonFiniteCommand;
-  } else {
-    cmd.u_V = saturate(u_raw, p_.u_max_V);
-  }
-  const bool saturated = !(std::fabs(u_raw) < p_.u_max_V);
-  if (saturated) cmd.status |= kStatusSaturated;
+  // Flow to voltage (eq. 8 inverted, P_s measured when reported), then the
+  // saturation; the same helpers as the baselines use.
+  const double u_raw = flowToVolts(nominal_, q, m);
+  const ValveCommand lim = limitCommand(u_raw, p_.u_max_V);
+  cmd.u_V = lim.u_V;
+  cmd.u_unsat_V = lim.u_unsat_V;
+  cmd.status |= lim.status;
+  const bool saturated = (lim.status & kStatusSaturated) != 0u;
 
   // Adaptation (eqs. 36-39 with tuning functions, projection inside adapt()).
   // Anti-windup: while the valve is saturated the loop is open, so no weight
@@ -246,7 +252,7 @@ ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& 
   sig_.q = q;
   sig_.k2 = a2.k2;
   sig_.k3 = k3;
-  sig_.rate = est;
+  sig_.rate = RateEstimate{est.theta_hat, x2h, est.domega_hat};
   sig_.f2_hat = a2.f2_hat;
   sig_.b2_hat = a2.b2_hat;
   sig_.f3_hat = f3o.value;

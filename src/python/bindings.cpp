@@ -11,7 +11,8 @@
 #include <sstream>
 #include <string>
 
-#include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/control/controller_type.hpp"
+#include "hydroarc/eval/controller_factory.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
@@ -160,13 +161,12 @@ PYBIND11_MODULE(_core, mod) {
       "run",
       [](const Scenario& sc_in) {
         const Scenario sc = finish(sc_in);
-        NnarcController c(sc.controller);
         Recording rec;
         double wall = 0.0;
         {
           py::gil_scoped_release release;
           const auto t0 = std::chrono::steady_clock::now();
-          rec = simulate(sc, c);
+          rec = simulateScenario(sc);  // the controller named by controller.type
           wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         }
         const RunSummary s = summarize(rec, sc.simulation.window_start_s);
@@ -211,22 +211,36 @@ PYBIND11_MODULE(_core, mod) {
     return l;
   }();
 
-  py::class_<NnarcController>(mod, "Controller",
-                              "The NNARC controller of a scenario, to step in your own loop")
-      .def(py::init([](const Scenario& sc) { return NnarcController(finish(sc).controller); }),
+  py::class_<BuiltController>(
+      mod, "Controller", "The scenario's controller (controller.type), to step in your own loop")
+      .def(py::init([](const Scenario& sc) { return makeController(finish(sc)); }),
            py::arg("scenario"))
-      .def("reset", [](NnarcController& c, const py::dict& m0) { c.reset(measurementFrom(m0)); })
+      .def("reset",
+           [](BuiltController& c, const py::dict& m0) { c.controller->reset(measurementFrom(m0)); })
       .def(
           "step",
-          [](NnarcController& c, const py::dict& m, const py::dict& r) {
+          [](BuiltController& c, const py::dict& m, const py::dict& r) {
             const ReferenceSample ref{r["theta"].cast<double>(), r["dtheta"].cast<double>(),
                                       r["ddtheta"].cast<double>(), r["d3theta"].cast<double>()};
-            const ValveCommand cmd = c.step(measurementFrom(m), ref);
+            const ValveCommand cmd = c.controller->step(measurementFrom(m), ref);
             return py::make_tuple(cmd.u_V, cmd.status);
           },
           py::arg("measurement"), py::arg("reference"), "One sample: returns (u_V, status bits)")
-      .def("estimates", [](const NnarcController& c) {
-        const ControllerEstimates e = c.estimates();
+      .def_property_readonly("is_upper_bound",
+                             [](const BuiltController& c) { return c.true_rate != nullptr; })
+      .def(
+          "set_true_rate",
+          [](BuiltController& c, double t_s, double omega) {
+            if (c.true_rate == nullptr) {
+              throw std::invalid_argument(
+                  "set_true_rate: only the upper bound nnarc_state takes the true rate");
+            }
+            c.true_rate->setTrueRate(t_s, omega);
+          },
+          py::arg("t_s"), py::arg("omega_rad_s"),
+          "UPPER BOUND ONLY (nnarc_state): the plant's true rate for the next step")
+      .def("estimates", [](const BuiltController& c) {
+        const ControllerEstimates e = c.controller->estimates();
         py::dict d;
         d["omega_hat"] = e.omega_hat;
         d["f2_hat"] = e.f2_hat;

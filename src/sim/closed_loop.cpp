@@ -1,26 +1,10 @@
 #include "hydroarc/sim/closed_loop.hpp"
 
-#include <Eigen/Core>
 #include <cmath>
 
-#include "hydroarc/model/sensors.hpp"
-#include "hydroarc/model/signals.hpp"
-#include "hydroarc/model/swing_cylinder.hpp"
-#include "hydroarc/sim/rk4.hpp"
+#include "hydroarc/sim/plant_simulator.hpp"
 
 namespace hydroarc {
-namespace {
-
-using Vec4 = Eigen::Matrix<double, 4, 1>;
-
-Vec4 toVec(const PlantState& x) {
-  return Vec4(x.theta_rad, x.omega_rad_s, x.p_load_Pa, x.spool_V);
-}
-PlantState fromVec(const Vec4& v) {
-  return PlantState{v(0), v(1), v(2), v(3)};
-}
-
-}  // namespace
 
 long sampleCount(const SimulationParams& sim) {
   return std::lround(sim.duration_s / sim.control_period_s);
@@ -40,42 +24,27 @@ Recording simulate(const Scenario& sc, Controller& controller, TrueRateInput* tr
 
 void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
               TrueRateInput* true_rate) {
-  const SwingCylinder plant(sc.plant);
+  // Sensors, disturbance noise and command delay live in the plant simulator,
+  // between plant and controller; with their defaults they pass the paper's
+  // values through.
+  PlantSimulator plant(sc);
   const long n = sampleCount(sc.simulation);
-  const long m = substepsPerSample(sc.simulation);
-  const double T = sc.simulation.control_period_s;
-  const double h = T / static_cast<double>(m);
-  const double scale = sc.controller.pressure_scale_Pa;
-
-  Vec4 x = toVec(sc.initial);
-  if (sc.plant.valve_time_constant_s <= 0.0) x(3) = 0.0;
-
-  // Sensors, disturbance noise and command delay sit between plant and
-  // controller; with their defaults they pass the paper's values through.
-  SensorModel sensors(sc.sensors);
-  DisturbanceGenerator disturbance(sc.disturbance);
-  CommandDelay delay(sc.simulation.computation_delay_samples);
-
-  const auto rhs = [&](double t, const Vec4& v, double u) {
-    return toVec(plant.derivative(fromVec(v), u, disturbance.torque(t)));
-  };
-
   for (long k = 0; k < n; ++k) {
     // Time from the sample index, not accumulated: no drift, same bits every run.
-    const double t = static_cast<double>(k) * T;
-    const PlantState xs = fromVec(x);
-    const Measurement meas = sensors.measure(t, xs);
+    const double t = plant.time();
+    const PlantState xs = plant.state();
+    const Measurement meas = plant.measure();
     if (k == 0) controller.reset(meas);
     const ReferenceSample ref = sc.reference.sample(t);
     // Upper-bound path only (nnarc_state): the true rate, never in Measurement.
     if (true_rate != nullptr) true_rate->setTrueRate(t, xs.omega_rad_s);
     const ValveCommand cmd = controller.step(meas, ref);
     const ControllerEstimates est = controller.estimates();
-    const double tau = disturbance.torque(t);
-    const double u = delay.push(cmd.u_V);  // held by the valve over [t, t + T)
-    const SemiStrictTerms truth = plant.semiStrictTerms(xs, tau, scale);
+    const double tau = plant.disturbanceTorque();
+    const SemiStrictTerms truth = plant.truth();
+    const double u = plant.advance(cmd.u_V);  // the command the valve held over [t, t + T)
 
-    std::array<double, kColumnCount> row{};
+    Row row{};
     row[kColT] = t;
     row[kColThetaRef] = ref.theta;
     row[kColTheta] = xs.theta_rad;
@@ -99,12 +68,6 @@ void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
     row[kColUApplied] = u;
     row[kColTauD] = tau;
     sink(row);
-
-    // Zero-order hold of the applied command over [t, t + T).
-    for (long i = 0; i < m; ++i) {
-      const double ti = t + static_cast<double>(i) * h;
-      x = rk4Step([&](double tt, const Vec4& v) { return rhs(tt, v, u); }, ti, x, h);
-    }
   }
 }
 

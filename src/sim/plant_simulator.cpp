@@ -6,7 +6,12 @@
 namespace hydroarc {
 
 PlantSimulator::PlantSimulator(const Scenario& sc)
-    : sc_(sc), plant_(sc.plant), substeps_(substepsPerSample(sc.simulation)) {
+    : sc_(sc),
+      plant_(sc.plant),
+      sensors_(sc.sensors),
+      disturbance_(sc.disturbance),
+      delay_(sc.simulation.computation_delay_samples),
+      substeps_(substepsPerSample(sc.simulation)) {
   reset();
 }
 
@@ -14,31 +19,35 @@ void PlantSimulator::reset() {
   k_ = 0;
   x_ = Vec4(sc_.initial.theta_rad, sc_.initial.omega_rad_s, sc_.initial.p_load_Pa,
             sc_.plant.valve_time_constant_s > 0.0 ? sc_.initial.spool_V : 0.0);
+  sensors_ = SensorModel(sc_.sensors);
+  disturbance_ = DisturbanceGenerator(sc_.disturbance);
+  delay_ = CommandDelay(sc_.simulation.computation_delay_samples);
+  sample();
 }
 
-PlantState PlantSimulator::state() const {
-  return PlantState{x_(0), x_(1), x_(2), x_(3)};
-}
-
-Measurement PlantSimulator::measure() const {
-  return Measurement{time(), x_(0), x_(2)};
+void PlantSimulator::sample() {
+  meas_ = sensors_.measure(time(), state());
+  tau_ = disturbance_.torque(time());
 }
 
 SemiStrictTerms PlantSimulator::truth() const {
-  return plant_.semiStrictTerms(state(), sc_.disturbance.torque(time()),
-                                sc_.controller.pressure_scale_Pa);
+  return plant_.semiStrictTerms(state(), tau_, sc_.controller.pressure_scale_Pa);
 }
 
-void PlantSimulator::advance(double u_V) {
+double PlantSimulator::advance(double u_V) {
+  const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
   const double t0 = time();
   const double h = sc_.simulation.control_period_s / static_cast<double>(substeps_);
   const auto f = [&](double t, const Vec4& v) {
     const PlantState d =
-        plant_.derivative(PlantState{v(0), v(1), v(2), v(3)}, u_V, sc_.disturbance.torque(t));
+        plant_.derivative(PlantState{v(0), v(1), v(2), v(3)}, u, disturbance_.torque(t));
     return Vec4(d.theta_rad, d.omega_rad_s, d.p_load_Pa, d.spool_V);
   };
+  // Zero-order hold of the applied command, RK4 at the plant step.
   for (long i = 0; i < substeps_; ++i) x_ = rk4Step(f, t0 + static_cast<double>(i) * h, x_, h);
   ++k_;
+  sample();
+  return u;
 }
 
 }  // namespace hydroarc

@@ -173,3 +173,25 @@ def test_c_api_through_ctypes():
         assert cmd.u_V == u
         plant.advance(u)
     lib.hydroarc_controller_destroy(c)
+
+
+def test_controller_type_is_honoured():
+    sc = hydroarc.Scenario.from_dict({"simulation": {"duration_s": 0.3, "window_start_s": 0.1}})
+    nn = hydroarc.run(sc)["columns"]["u"]
+    sc.set("controller.type", "pid")
+    pid = hydroarc.run(sc)["columns"]["u"]
+    assert not np.array_equal(nn, pid)
+    ctrl, plant = hydroarc.Controller(sc), hydroarc.Plant(sc)
+    assert not ctrl.is_upper_bound
+    ctrl.reset(plant.measure())
+    us = []
+    for _ in range(3000):
+        u, _ = ctrl.step(plant.measure(), plant.reference())
+        us.append(u)
+        plant.advance(u)
+    assert np.array_equal(np.array(us), pid)
+    with pytest.raises(ValueError):
+        ctrl.set_true_rate(0.0, 0.0)
+    sc.set("controller.type", "nnarc_state")
+    ub = hydroarc.Controller(sc)
+    assert ub.is_upper_bound

@@ -8,6 +8,7 @@
 
 #include "hydroarc/control/controller.hpp"
 #include "hydroarc/control/measurement_guard.hpp"
+#include "hydroarc/control/nominal_model.hpp"
 #include "hydroarc/estimation/high_gain_observer.hpp"
 #include "hydroarc/nn/rbf_network.hpp"
 
@@ -93,7 +94,12 @@ class NnarcController final : public Controller {
   Alpha2 alpha2(double x1, double x2hat, const ReferenceSample& r) noexcept;
 
  private:
+  friend class NnarcStateController;  // the upper bound: step with the true rate
+  ValveCommand stepImpl(const Measurement& m, const ReferenceSample& r,
+                        const double* true_rate) noexcept;
+
   NnarcParams p_;
+  NominalModel nominal_;  ///< the declared values flowToVolts() needs
   HighGainObserver observer_;
   MeasurementGuard guard_;
   RbfNetwork<2> f2_;

@@ -19,42 +19,34 @@
 #include "hydroarc/control/controller.hpp"
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/control/true_rate.hpp"
-#include "hydroarc/estimation/high_gain_observer.hpp"
-#include "hydroarc/nn/rbf_network.hpp"
 
 namespace hydroarc {
 
 class NnarcStateController final : public Controller, public TrueRateInput {
  public:
   /// The same parameters as NNARC (the observer gives dx2_hat only).
-  explicit NnarcStateController(const NnarcParams& params);
+  explicit NnarcStateController(const NnarcParams& params) : nnarc_(params) {}
 
   void reset(const Measurement& m0) override;
   ValveCommand step(const Measurement& m, const ReferenceSample& r) noexcept override;
-  ControllerEstimates estimates() const override;
+  ControllerEstimates estimates() const override { return nnarc_.estimates(); }
   void setTrueRate(double t_s, double omega_rad_s) noexcept override;
 
-  const NnarcSignals& signals() const { return sig_; }
-  const RbfNetwork<2>& f2Net() const { return f2_; }
-  const RbfNetwork<1>& b2Net() const { return b2_; }
+  const NnarcSignals& signals() const { return nnarc_.signals(); }
+  const RbfNetwork<2>& f2Net() const { return nnarc_.f2Net(); }
+  const RbfNetwork<1>& b2Net() const { return nnarc_.b2Net(); }
 
-  struct Alpha2 {
-    double value, d_x1, d_x2, d_t, alpha2a, s, b2_hat, f2_hat, k2;
-  };
-  /// alpha2 and its partial derivatives (as NnarcController::alpha2, x2 true).
-  Alpha2 alpha2(double x1, double x2, const ReferenceSample& r) noexcept;
+  using Alpha2 = NnarcController::Alpha2;
+  /// alpha2 and its partial derivatives, with the true rate as x2.
+  Alpha2 alpha2(double x1, double x2, const ReferenceSample& r) noexcept {
+    return nnarc_.alpha2(x1, x2, r);
+  }
 
  private:
-  NnarcParams p_;
-  HighGainObserver observer_;
-  MeasurementGuard guard_;
-  RbfNetwork<2> f2_, f3_, f2_init_, f3_init_;
-  RbfNetwork<1> b2_, b3_, b2_init_, b3_init_;
-  NnarcSignals sig_{};
+  NnarcController nnarc_;  ///< stepped with the true rate in place of x2_hat
   double rate_t_s_ = 0.0;
   double rate_ = 0.0;
   bool has_rate_ = false;
-  bool started_ = false;
 };
 
 }  // namespace hydroarc

@@ -1,12 +1,16 @@
 #pragma once
 // The plant side of a scenario as a stepping object: the swing cylinder, its
-// disturbance and its reference, integrated with RK4 over one control period
-// at a time with the command held. Used by the C API and the Python bindings
-// to run a controller against the plant in a user's own loop.
+// disturbance (deterministic and seeded parts), its sensors and the command
+// delay, integrated with RK4 over one control period at a time with the
+// applied command held. The closed loop (simulate()) is built on it, and so
+// are the C API and the Python bindings, so a user's own loop sees exactly the
+// plant the CLI runs.
 
 #include <Eigen/Core>
 
 #include "hydroarc/control/types.hpp"
+#include "hydroarc/model/sensors.hpp"
+#include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/sim/scenario.hpp"
 
@@ -16,24 +20,35 @@ class PlantSimulator {
  public:
   explicit PlantSimulator(const Scenario& sc);
 
-  /// Current time and the (ideal) sensors' reading.
   double time() const { return static_cast<double>(k_) * sc_.simulation.control_period_s; }
-  Measurement measure() const;
+  /// What the sensors report at the current sample (taken once per sample).
+  const Measurement& measure() const { return meas_; }
   ReferenceSample reference() const { return sc_.reference.sample(time()); }
-  PlantState state() const;
+  PlantState state() const { return PlantState{x_(0), x_(1), x_(2), x_(3)}; }
+  /// Disturbance torque at the current sample [N m] (logging only).
+  double disturbanceTorque() const { return tau_; }
+  /// True terms of eq. 10 at the current sample (logging only).
   SemiStrictTerms truth() const;
 
-  /// Holds u_V for one control period.
-  void advance(double u_V);
+  /// Passes the controller's command through the computation delay and holds
+  /// the delayed command over one period; returns the command applied [V].
+  double advance(double u_V);
   void reset();
 
  private:
   using Vec4 = Eigen::Matrix<double, 4, 1>;
+  void sample();  // sensors and disturbance at the current time
+
   Scenario sc_;
   SwingCylinder plant_;
+  SensorModel sensors_;
+  DisturbanceGenerator disturbance_;
+  CommandDelay delay_;
   Vec4 x_;
   long k_ = 0;
   long substeps_ = 1;
+  Measurement meas_{};
+  double tau_ = 0.0;
 };
 
 }  // namespace hydroarc
