@@ -67,6 +67,15 @@ add_executable(hydroarc_cli apps/hydroarc_main.cpp)
 set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
 target_link_libraries(hydroarc_cli PRIVATE hydroarc CLI11::CLI11)
 target_compile_options(hydroarc_cli PRIVATE ${HYDROARC_WARNINGS})
+# `hydroarc plot DIR` runs this interpreter on the source tree's python/ package.
+if(Python3_EXECUTABLE)
+  set(HYDROARC_PLOT_PYTHON "${Python3_EXECUTABLE}")
+else()
+  set(HYDROARC_PLOT_PYTHON "/usr/bin/python3")
+endif()
+target_compile_definitions(hydroarc_cli PRIVATE
+  HYDROARC_PYTHON_EXECUTABLE="${HYDROARC_PLOT_PYTHON}"
+  HYDROARC_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
 
 # Python package: build/python/hydroarc = the pure-Python modules + the _core extension.
 option(HYDROARC_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)

@@ -1,6 +1,8 @@
 # hydroarc: the two commands of the README, plus the pieces they are made of.
 #   make run   - install missing Debian packages, build (Release), run the paper scenario
 #   make test  - the same set-up, then the whole test suite (CTest)
+#   make compare - every controller on the suite -> results/compare, with its figures
+#   make tune    - re-tune every controller's gains on configs/tuning.toml -> configs/tuned
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)
@@ -8,8 +10,10 @@ JOBS ?= $(shell nproc)
 PYTHON ?= /usr/bin/python3
 CONFIG ?= configs/paper.toml
 OUT ?= results/paper
+COMPARE_OUT ?= results/compare
+TUNED_OUT ?= configs/tuned
 
-.PHONY: all deps configure build run test bench sanitize fuzz format clean
+.PHONY: all deps configure build compare tune run test bench sanitize fuzz format clean
 
 all: build
 
@@ -24,9 +28,16 @@ configure: deps $(BUILD_DIR)/CMakeCache.txt
 build: configure
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
+compare: build
+	$(BUILD_DIR)/hydroarc compare --out $(COMPARE_OUT)
+	$(BUILD_DIR)/hydroarc plot $(COMPARE_OUT)
+
+tune: build
+	$(BUILD_DIR)/hydroarc tune --out $(TUNED_OUT)
+
 run: build
 	$(BUILD_DIR)/hydroarc run $(CONFIG) --out $(OUT)
-	PYTHONPATH=python $(PYTHON) -m hydroarc.plot $(OUT)
+	$(BUILD_DIR)/hydroarc plot $(OUT)
 
 test: build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j $(JOBS)

@@ -2,14 +2,24 @@
 //   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
 //   hydroarc tune [--controller NAME|all] --out DIR     (configs/tuned/<name>.toml)
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
+//   hydroarc plot DIR                  (figures and report.html: python3 -m hydroarc.plot)
 //   hydroarc keys                      (every scenario key, its range, unit and source)
-// Exit codes: 0 success, 2 bad input (nothing written), 1 other failure.
+// tune and compare report progress on stderr (--quiet: none).
+// Exit codes: 0 success, 2 bad input (nothing written), 1 other failure; plot
+// returns the exit code of the Python process (2 for a bad directory).
+
+#include <spawn.h>
+#include <sys/wait.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,8 +29,19 @@
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
+#include "hydroarc/io/progress.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
 #include "hydroarc/sim/metrics.hpp"
+
+// The interpreter and the source tree's python/ directory, set by CMake.
+#ifndef HYDROARC_PYTHON_EXECUTABLE
+#define HYDROARC_PYTHON_EXECUTABLE "/usr/bin/python3"
+#endif
+#ifndef HYDROARC_PYTHON_DIR
+#error "HYDROARC_PYTHON_DIR (the source python/ directory) must be defined by the build"
+#endif
+
+extern char** environ;
 
 namespace {
 
@@ -99,7 +120,7 @@ std::vector<hydroarc::ControllerType> controllerList(const std::vector<std::stri
 
 int tuneCommand(const std::vector<std::string>& names, const std::string& config,
                 const std::string& out_dir, int budget, unsigned threads,
-                const std::vector<std::string>& sets) {
+                const std::vector<std::string>& sets, bool quiet) {
   const auto types = controllerList(names);
   const hydroarc::Scenario tuning = resolveScenario(config, {}, sets);
   if (budget < 1)
@@ -109,12 +130,25 @@ int tuneCommand(const std::vector<std::string>& names, const std::string& config
   std::string source = config;
   for (const auto& s : sets) source += " --set " + s;
 
+  // One step per simulation of the budget, of every controller. The callback
+  // only counts; it never feeds back into the search.
+  std::unique_ptr<hydroarc::Progress> progress;
+  if (!quiet) {
+    progress = std::make_unique<hydroarc::Progress>(
+        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(types.size()));
+    opt.on_simulation = [p = progress.get()] { p->advance(); };
+  }
+
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<hydroarc::TuningResult> results(types.size());
   hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
     results[i] = hydroarc::tuneController(tuning, types[i], opt);
+    // A search that stops short of its budget still completes its share.
+    if (progress && results[i].simulations < budget)
+      progress->advance(budget - results[i].simulations);
   });
   const auto t1 = std::chrono::steady_clock::now();
+  if (progress) progress->finish();
 
   std::vector<std::pair<std::string, std::string>> files;
   for (const auto& r : results) {
@@ -141,16 +175,26 @@ int tuneCommand(const std::vector<std::string>& names, const std::string& config
 
 int compareCommand(const std::vector<std::string>& names, const std::string& suite,
                    const std::string& tuned, const std::string& out_dir, unsigned threads,
-                   const std::vector<std::string>& sets) {
+                   const std::vector<std::string>& sets, bool quiet) {
   hydroarc::CompareOptions opt;
   opt.suite_dir = suite;
   opt.tuned_dir = tuned;
   opt.threads = threads;
   opt.overrides = sets;
   opt.controllers = controllerList(names);
+  // Created once every run has loaded and validated, so bad input prints no
+  // progress; one step per finished simulation (controller x scenario).
+  std::unique_ptr<hydroarc::Progress> progress;
+  if (!quiet) {
+    opt.on_start = [&progress](std::size_t n) {
+      progress = std::make_unique<hydroarc::Progress>("hydroarc compare", static_cast<long>(n));
+    };
+    opt.on_run_done = [&progress] { progress->advance(); };
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const hydroarc::Comparison c = hydroarc::runComparison(opt);
   const auto t1 = std::chrono::steady_clock::now();
+  if (progress) progress->finish();
   hydroarc::writeFilesAtomically(out_dir,
                                  {{"comparison.csv", hydroarc::renderComparisonCsv(c)},
                                   {"comparison.md", hydroarc::renderComparisonMarkdown(c)}});
@@ -170,6 +214,55 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
     std::printf("\n");
   }
   return 0;
+}
+
+// PYTHONPATH=<source python/>[:$PYTHONPATH] python3 -m hydroarc.plot DIR, with
+// no shell in between; returns the child's exit code.
+int plotCommand(const std::string& dir) {
+  const std::string python = HYDROARC_PYTHON_EXECUTABLE;
+  std::string pythonpath = std::string("PYTHONPATH=") + HYDROARC_PYTHON_DIR;
+  std::vector<std::string> env_store;
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+    if (std::strncmp(*e, "PYTHONPATH=", 11) == 0) {
+      if ((*e)[11] != '\0') pythonpath += std::string(":") + (*e + 11);
+    } else {
+      env_store.emplace_back(*e);
+    }
+  }
+  env_store.push_back(pythonpath);
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  std::vector<std::string> args_store = {python, "-m", "hydroarc.plot", dir};
+  std::vector<char*> argv;
+  for (auto& a : args_store) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = 0;
+  const int err = ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), envp.data());
+  if (err != 0) {
+    std::fprintf(stderr, "hydroarc: failure: cannot run %s: %s\n", python.c_str(),
+                 std::strerror(err));
+    return 1;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      std::fprintf(stderr, "hydroarc: failure: waiting for %s: %s\n", python.c_str(),
+                   std::strerror(errno));
+      return 1;
+    }
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) {
+    std::fprintf(stderr, "hydroarc: failure: %s killed by signal %d\n", python.c_str(),
+                 WTERMSIG(status));
+    return 128 + WTERMSIG(status);
+  }
+  return 1;
 }
 
 int keysCommand(bool markdown) {
@@ -218,6 +311,8 @@ int main(int argc, char** argv) {
   tune->add_option("--out,-o", out_dir, "output directory, e.g. configs/tuned")->required();
   tune->add_option("--threads", threads, "worker threads (default: all cores)");
   tune->add_option("--set", sets, "override a key of the tuning scenario (repeatable)");
+  bool quiet = false;
+  tune->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
   std::string suite = "configs/suite";
   std::string tuned_dir = "configs/tuned";
@@ -231,6 +326,13 @@ int main(int argc, char** argv) {
   compare->add_option("--out,-o", out_dir, "output directory")->required();
   compare->add_option("--threads", threads, "worker threads (default: all cores)");
   compare->add_option("--set", sets, "override a key in every run (repeatable)");
+  compare->add_flag("--quiet,-q", quiet, "no progress on stderr");
+
+  std::string plot_dir;
+  CLI::App* plot = app.add_subcommand(
+      "plot",
+      "figures and report.html of a run or comparison directory (python3 -m hydroarc.plot)");
+  plot->add_option("dir", plot_dir, "run or comparison directory")->required();
 
   bool markdown = false;
   CLI::App* keys =
@@ -244,8 +346,11 @@ int main(int argc, char** argv) {
   }
   try {
     if (run->parsed()) return runCommand(config, out_dir, withs, sets);
-    if (tune->parsed()) return tuneCommand(names, tune_config, out_dir, budget, threads, sets);
-    if (compare->parsed()) return compareCommand(names, suite, tuned_dir, out_dir, threads, sets);
+    if (tune->parsed())
+      return tuneCommand(names, tune_config, out_dir, budget, threads, sets, quiet);
+    if (compare->parsed())
+      return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
+    if (plot->parsed()) return plotCommand(plot_dir);
     return keysCommand(markdown);
   } catch (const hydroarc::ConfigError& e) {
     std::fprintf(stderr, "hydroarc: error: %s\n", e.what());

@@ -20,6 +20,10 @@ printf '[scenario]\nname = "heavy"\n[disturbance]\noffset_Nm = 60.0\n' > "$tmp/s
 "$bin" tune --controller pid --controller drc --config "$src/configs/tuning.toml" --budget 6 \
   --out "$tmp/tuned" "${short[@]}" > "$tmp/tune_stdout" 2>&1
 check "tune exits 0" "[ $? -eq 0 ]"
+# Progress on stderr (not a terminal here: plain lines), one step per simulation
+# of the budget of every controller: 6 x 2.
+check "tune reports progress, budget x controllers" \
+  "grep -Eq '^hydroarc tune: 12/12 done in [0-9hms]+\$' '$tmp/tune_stdout'"
 check "tune writes pid.toml" "[ -s '$tmp/tuned/pid.toml' ]"
 check "tune writes drc.toml" "[ -s '$tmp/tuned/drc.toml' ]"
 check "only the asked controllers" "[ ! -e '$tmp/tuned/nnarc.toml' ]"
@@ -36,9 +40,26 @@ check "resolved config records the type" "grep -q '^type = \"pid\"' '$tmp/run_pi
 
 for n in 1 2; do
   "$bin" compare --suite "$tmp/suite" --tuned "$tmp/tuned" --threads $n --out "$tmp/cmp$n" \
-    "${short[@]}" > "$tmp/cmp_stdout$n" 2>&1
+    "${short[@]}" > "$tmp/cmp_stdout$n" 2> "$tmp/cmp_stderr$n"
   check "compare --threads $n exits 0" "[ $? -eq 0 ]"
 done
+# Progress: plain lines on stderr when it is not a terminal, none on stdout, none
+# with --quiet; the results do not depend on it.
+check "compare progress ends with 'done in'" \
+  "tail -1 '$tmp/cmp_stderr2' | grep -Eq '^hydroarc compare: 10/10 done in [0-9hms]+\$'"
+check "compare progress only on stderr" "! grep -q 'done in' '$tmp/cmp_stdout2'"
+check "no terminal control characters in the log" "! grep -q \$'\\r' '$tmp/cmp_stderr2'"
+"$bin" compare --suite "$tmp/suite" --tuned "$tmp/tuned" --threads 2 --quiet --out "$tmp/cmpq" \
+  "${short[@]}" > "$tmp/cmp_stdoutq" 2> "$tmp/cmp_stderrq"
+check "compare --quiet exits 0" "[ $? -eq 0 ]"
+check "compare --quiet prints no progress" "[ ! -s '$tmp/cmp_stderrq' ]"
+check "compare --quiet: same csv bits" "cmp -s '$tmp/cmp2/comparison.csv' '$tmp/cmpq/comparison.csv'"
+check "compare --quiet: same stdout table" \
+  "diff <(tail -n +2 '$tmp/cmp_stdout2') <(tail -n +2 '$tmp/cmp_stdoutq') > /dev/null"
+"$bin" tune --controller pid --config "$src/configs/tuning.toml" --budget 2 --quiet \
+  --out "$tmp/tunedq" "${short[@]}" > /dev/null 2> "$tmp/tune_stderrq"
+check "tune --quiet exits 0" "[ $? -eq 0 ]"
+check "tune --quiet prints no progress" "[ ! -s '$tmp/tune_stderrq' ]"
 check "comparison.csv written" "[ -s '$tmp/cmp1/comparison.csv' ]"
 check "comparison.md written" "[ -s '$tmp/cmp1/comparison.md' ]"
 check "one row per controller and scenario" "[ \$(wc -l < '$tmp/cmp1/comparison.csv') -eq 11 ]"
@@ -59,6 +80,7 @@ bad() {  # name, expected text, args...
   check "$name: exit 2" "[ $rc -eq 2 ]"
   check "$name: message names $key" "grep -q -- '$key' '$tmp/bad_stderr'"
   check "$name: no output" "[ ! -e '$dir' ]"
+  check "$name: no progress line" "! grep -q 'done in' '$tmp/bad_stderr'"
 }
 bad "unknown controller" "--controller" tune --controller lqr --budget 2 "${short[@]}"
 tc=(--config "$src/configs/tuning.toml")

@@ -31,6 +31,29 @@ check "summary table printed" "grep -q 'RMS tracking error' '$tmp/stdout'"
 check "resolved config reruns" "[ $? -eq 0 ]"
 check "rerun is bit-identical" "cmp -s '$out/timeseries.csv' '$tmp/rerun/timeseries.csv'"
 
+# `hydroarc plot DIR` runs python3 -m hydroarc.plot on the source tree's package;
+# an existing PYTHONPATH is kept behind it, not replaced (its sitecustomize.py,
+# imported at start-up, leaves a marker).
+mkdir -p "$tmp/pp"
+printf 'import os\nopen(os.environ["HYDROARC_TEST_MARK"], "w").close()\n' > "$tmp/pp/sitecustomize.py"
+HYDROARC_TEST_MARK="$tmp/pp_seen" PYTHONPATH="$tmp/pp" "$bin" plot "$out" \
+  > "$tmp/plot_stdout" 2> "$tmp/plot_stderr"
+check "plot on a run directory exits 0" "[ $? -eq 0 ]"
+check "plot keeps the caller's PYTHONPATH" "[ -e '$tmp/pp_seen' ]"
+for f in fig2_tracking.png fig3_estimates.png report.html; do
+  check "plot writes $f" "[ -s '$out/$f' ]"
+done
+check "plot: PNG signature" "head -c 8 '$out/fig2_tracking.png' | od -An -c | grep -q 'P   N   G'"
+check "plot: report embeds the figures" "grep -q 'data:image/png;base64' '$out/report.html'"
+check "plot lists the files it wrote" "grep -q 'report.html' '$tmp/plot_stdout'"
+check "plot leaves no temporary files" "[ -z \"\$(ls -A '$out' | grep tmp)\" ]"
+"$bin" plot "$tmp/no_such_dir" > /dev/null 2> "$tmp/plot_stderr"
+check "plot on a missing directory exits 2" "[ $? -eq 2 ]"
+check "plot on a missing directory says so" "grep -q 'does not exist' '$tmp/plot_stderr'"
+check "plot creates nothing there" "[ ! -e '$tmp/no_such_dir' ]"
+"$bin" plot > /dev/null 2>&1
+check "plot without DIR exits 2" "[ $? -eq 2 ]"
+
 bad() {  # name, expected key, args...
   local name=$1 key=$2
   shift 2

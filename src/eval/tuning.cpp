@@ -128,6 +128,7 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
     } catch (const std::exception&) {
       j = kFailedCostRad;  // rejected gains count as a failed run
     }
+    if (opt.on_simulation) opt.on_simulation();
     seen.emplace(g, std::make_pair(j, s));
     return j;
   };

@@ -4,6 +4,8 @@
 // Per controller, configs/tuned/<name>.toml (if present) is applied on top of
 // each scenario file, then controller.type, then the --set overrides.
 
+#include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,12 @@ struct CompareOptions {
   unsigned threads = 0;                     ///< 0 = all cores
   std::vector<std::string> overrides;       ///< key=value, applied to every run
   std::vector<ControllerType> controllers{kAllControllerTypes.begin(), kAllControllerTypes.end()};
+  /// Progress hooks (optional; they never change a result): on_start(n) once
+  /// all n runs are loaded and checked, before the first simulation;
+  /// on_run_done() after each simulation, from the worker threads (so it must
+  /// be thread-safe).
+  std::function<void(std::size_t)> on_start;
+  std::function<void()> on_run_done;
 };
 
 struct CompareEntry {

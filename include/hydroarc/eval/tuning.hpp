@@ -17,6 +17,7 @@
 //  - the cost tuningCost() below.
 // Deterministic: no clocks, no randomness; the same inputs give the same gains.
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -60,6 +61,10 @@ struct TuningOptions {
   int significant_digits = 4;   ///< candidates rounded to this many digits
   /// Stage 1: common gain scales tried after the defaults.
   std::vector<double> scales = {0.5, 0.25, 0.125, 0.0625, 0.03125, 2.0, 4.0};
+  /// Called after each closed-loop simulation of the budget (also a rejected
+  /// candidate, which counts as one); optional, never changes the result. With
+  /// several controllers tuned in parallel it is called from several threads.
+  std::function<void()> on_simulation;
 };
 
 struct TuningResult {
