@@ -10,15 +10,12 @@
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/sim/rk4.hpp"
+#include "support.hpp"
 
 using namespace hydroarc;
+using hydroarc::test::sineRef;
 
 namespace {
-ReferenceSample sineRef(double t) {
-  const double a = 0.5, w = 1.3;
-  return ReferenceSample{a * std::sin(w * t), a * w * std::cos(w * t), -a * w * w * std::sin(w * t),
-                         -a * w * w * w * std::cos(w * t)};
-}
 
 // Two tones starting at rest: theta_d = sum a_i (1 - cos(w_i t)).
 ReferenceSample twoTone(double t) {

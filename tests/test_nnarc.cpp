@@ -5,15 +5,12 @@
 #include <cmath>
 
 #include "hydroarc/control/nnarc.hpp"
+#include "support.hpp"
 
 using namespace hydroarc;
+using hydroarc::test::sineRef;
 
 namespace {
-ReferenceSample sineRef(double t) {
-  const double a = 0.5, w = 1.3;
-  return ReferenceSample{a * std::sin(w * t), a * w * std::cos(w * t), -a * w * w * std::sin(w * t),
-                         -a * w * w * w * std::cos(w * t)};
-}
 
 NnarcController trainedController(NnarcParams p) {
   // Give the networks non-trivial weights so every term of alpha2 matters.

@@ -9,16 +9,12 @@
 #include "hydroarc/eval/controller_factory.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/metrics.hpp"
+#include "support.hpp"
 
 using namespace hydroarc;
+using hydroarc::test::sineRef;
 
-namespace {
-ReferenceSample sineRef(double t) {
-  const double a = 0.5, w = 1.3;
-  return ReferenceSample{a * std::sin(w * t), a * w * std::cos(w * t), -a * w * w * std::sin(w * t),
-                         -a * w * w * w * std::cos(w * t)};
-}
-}  // namespace
+namespace {}  // namespace
 
 TEST(NnarcState, RefusesToActWithoutATrueRateForThisSample) {
   NnarcStateController c{NnarcParams{}};

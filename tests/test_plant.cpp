@@ -9,16 +9,9 @@
 #include "hydroarc/sim/rk4.hpp"
 
 using namespace hydroarc;
-using Vec4 = Eigen::Matrix<double, 4, 1>;
+using Vec4 = PlantVector;
 
 namespace {
-
-Vec4 toVec(const PlantState& x) {
-  return Vec4(x.theta_rad, x.omega_rad_s, x.p_load_Pa, x.spool_V);
-}
-PlantState fromVec(const Vec4& v) {
-  return PlantState{v(0), v(1), v(2), v(3)};
-}
 
 // Integrates the plant over [0, t_end] with a smooth command u(t) = 0.3 + 0.2 sin(20 t) V
 // and a smooth disturbance, with RK4 step h.
@@ -26,8 +19,8 @@ Vec4 integrate(const SwingCylinder& plant, double h, double t_end) {
   Vec4 x = Vec4::Zero();
   const long n = std::lround(t_end / h);
   const auto f = [&](double t, const Vec4& v) {
-    return toVec(plant.derivative(fromVec(v), 0.3 + 0.2 * std::sin(20.0 * t),
-                                  30.0 + 10.0 * std::sin(1.5 * t)));
+    return toVector(plant.derivative(fromVector(v), 0.3 + 0.2 * std::sin(20.0 * t),
+                                     30.0 + 10.0 * std::sin(1.5 * t)));
   };
   for (long k = 0; k < n; ++k) x = rk4Step(f, static_cast<double>(k) * h, x, h);
   return x;
@@ -80,13 +73,15 @@ TEST(Plant, SteadyStateSatisfiesFlowBalance) {
   const double w = p.torque_arm_m * p.ram_area_m2 * pl / p.viscous_Nms_per_rad;
 
   Vec4 x = Vec4::Zero();
-  const auto f = [&](double, const Vec4& v) { return toVec(plant.derivative(fromVec(v), u, 0.0)); };
+  const auto f = [&](double, const Vec4& v) {
+    return toVector(plant.derivative(fromVector(v), u, 0.0));
+  };
   const double h = 1e-5;
   for (int k = 0; k < 20000; ++k) x = rk4Step(f, k * h, x, h);  // 0.2 s >> 1/909 s
   EXPECT_NEAR(x(1), w, 1e-9 * std::fabs(w) + 1e-12);
   EXPECT_NEAR(x(2), pl, 1e-6 * pl);
   // The derivative vanishes there (the flow balance of eq. 5 holds).
-  const PlantState dx = plant.derivative(fromVec(x), u, 0.0);
+  const PlantState dx = plant.derivative(fromVector(x), u, 0.0);
   EXPECT_NEAR(dx.p_load_Pa, 0.0, 1e-3);
   EXPECT_NEAR(dx.omega_rad_s, 0.0, 1e-6);
 }
@@ -97,13 +92,13 @@ TEST(Plant, EnergyConservedWithoutDampingFlowOrDisturbance) {
   p.leakage_m3_per_sPa = 0.0;
   const SwingCylinder plant(p);
   Vec4 x(0.0, 0.5, 1e6, 0.0);
-  const double e0 = plant.storedEnergy(fromVec(x));
+  const double e0 = plant.storedEnergy(fromVector(x));
   const auto f = [&](double, const Vec4& v) {
-    return toVec(plant.derivative(fromVec(v), 0.0, 0.0));
+    return toVector(plant.derivative(fromVector(v), 0.0, 0.0));
   };
   const double h = 1e-6;
   for (int k = 0; k < 10000; ++k) x = rk4Step(f, k * h, x, h);  // ~9 hydraulic periods
-  EXPECT_NEAR(plant.storedEnergy(fromVec(x)) / e0, 1.0, 1e-9);
+  EXPECT_NEAR(plant.storedEnergy(fromVector(x)) / e0, 1.0, 1e-9);
   // And energy is exchanged, not frozen: the rate has changed.
   EXPECT_GT(std::fabs(x(1) - 0.5), 1e-3);
 }
@@ -137,7 +132,7 @@ TEST(Plant, SpoolLagIsFirstOrder) {
   const SwingCylinder plant(p);
   Vec4 x = Vec4::Zero();
   const auto f = [&](double, const Vec4& v) {
-    return toVec(plant.derivative(fromVec(v), 1.0, 0.0));
+    return toVector(plant.derivative(fromVector(v), 1.0, 0.0));
   };
   const double h = 1e-6;
   for (int k = 0; k < 1000; ++k) x = rk4Step(f, k * h, x, h);  // one time constant

@@ -11,16 +11,9 @@
 #include "hydroarc/sim/rk4.hpp"
 
 using namespace hydroarc;
-using Vec4 = Eigen::Matrix<double, 4, 1>;
+using Vec4 = PlantVector;
 
 namespace {
-
-Vec4 toVec(const PlantState& x) {
-  return Vec4(x.theta_rad, x.omega_rad_s, x.p_load_Pa, x.spool_V);
-}
-PlantState fromVec(const Vec4& v) {
-  return PlantState{v(0), v(1), v(2), v(3)};
-}
 
 SwingCylinderParams armParams() {
   SwingCylinderParams p;
@@ -113,13 +106,13 @@ TEST(PlantEffects, EnergyConservedWithAngleDependentInertiaAndGravity) {
   p.added_inertia_variation_kgm2 = 0.05;  // a strong variation makes the check sharp
   const SwingCylinder plant(p);
   Vec4 x(0.0, 3.0, 0.0, 0.0);
-  const double e0 = plant.storedEnergy(fromVec(x));
+  const double e0 = plant.storedEnergy(fromVector(x));
   const auto f = [&](double, const Vec4& v) {
-    return toVec(plant.derivative(fromVec(v), 0.0, 0.0));
+    return toVector(plant.derivative(fromVector(v), 0.0, 0.0));
   };
   // Without the -(1/2) I' w^2 term the same run does not conserve energy.
   const auto naive = [&](double, const Vec4& v) {
-    Vec4 d = toVec(plant.derivative(fromVec(v), 0.0, 0.0));
+    Vec4 d = toVector(plant.derivative(fromVector(v), 0.0, 0.0));
     d(1) += 0.5 * plant.inertiaSlope(v(0)) * v(1) * v(1) / plant.inertiaAt(v(0));
     return d;
   };
@@ -132,8 +125,8 @@ TEST(PlantEffects, EnergyConservedWithAngleDependentInertiaAndGravity) {
     max_angle = std::max(max_angle, std::fabs(x(0)));
   }
   EXPECT_GT(max_angle, 0.2);  // I(theta) varied by ~20 % along the way
-  EXPECT_NEAR(plant.storedEnergy(fromVec(x)) / e0, 1.0, 1e-9);
-  EXPECT_GT(std::fabs(plant.storedEnergy(fromVec(y)) / e0 - 1.0), 1e-3);
+  EXPECT_NEAR(plant.storedEnergy(fromVector(x)) / e0, 1.0, 1e-9);
+  EXPECT_GT(std::fabs(plant.storedEnergy(fromVector(y)) / e0 - 1.0), 1e-3);
 }
 
 TEST(PlantEffects, QuadraticDragDecayIsAnalytic) {
@@ -147,7 +140,7 @@ TEST(PlantEffects, QuadraticDragDecayIsAnalytic) {
   for (double w0 : {2.0, -2.0}) {
     Vec4 x(0.0, w0, 0.0, 0.0);
     const auto f = [&](double, const Vec4& v) {
-      return toVec(plant.derivative(fromVec(v), 0.0, 0.0));
+      return toVector(plant.derivative(fromVector(v), 0.0, 0.0));
     };
     const double h = 1e-4;
     for (int k = 0; k < 5000; ++k) x = rk4Step(f, k * h, x, h);  // 0.5 s

@@ -10,16 +10,6 @@
 namespace hydroarc {
 namespace {
 
-void requirePositive(const std::string& name, double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(name + " = " + std::to_string(v) + ", allowed: finite and > 0");
-  }
-}
-void requireNonNegative(const std::string& name, double v) {
-  if (!(v >= 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(name + " = " + std::to_string(v) + ", allowed: finite and >= 0");
-  }
-}
 void requireParameter(const std::string& name, const ArcParameter& a) {
   if (!(std::isfinite(a.min) && std::isfinite(a.max) && a.max > a.min)) {
     throw std::invalid_argument(name + ": need finite min < max, got [" + std::to_string(a.min) +

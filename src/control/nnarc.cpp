@@ -8,23 +8,6 @@
 #include "hydroarc/control/nominal_model.hpp"
 
 namespace hydroarc {
-namespace {
-
-void requirePositive(const char* name, double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(name) + " = " + std::to_string(v) +
-                                ", allowed: finite and > 0");
-  }
-}
-
-void requireNonNegative(const char* name, double v) {
-  if (!(v >= 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(name) + " = " + std::to_string(v) +
-                                ", allowed: finite and >= 0");
-  }
-}
-
-}  // namespace
 
 NnarcParams::NnarcParams() {
   constexpr double kPi = 3.14159265358979323846;
@@ -65,20 +48,6 @@ NnarcParams::NnarcParams() {
 }
 
 NnarcController::NnarcController(const NnarcParams& params) : p_(params) {
-  requirePositive("controller.period_s", p_.period_s);
-  requirePositive("controller.pressure_scale_Pa", p_.pressure_scale_Pa);
-  requirePositive("controller.supply_pressure_Pa", p_.supply_pressure_Pa);
-  requirePositive("controller.valve_gain", p_.valve_gain);
-  requirePositive("controller.u_max_V", p_.u_max_V);
-  requirePositive("controller.pressure_floor_Pa", p_.pressure_floor_Pa);
-  requirePositive("controller.b2_min", p_.b2_min);
-  requirePositive("controller.b3_min", p_.b3_min);
-  requirePositive("controller.lambda", p_.lambda);
-  requireNonNegative("controller.k2s1", p_.k2s1);
-  requireNonNegative("controller.k2s2", p_.k2s2);
-  requireNonNegative("controller.k3s1", p_.k3s1);
-  requireNonNegative("controller.k3s2", p_.k3s2);
-  observer_ = HighGainObserver(p_.observer, p_.period_s);
   nominal_.period_s = p_.period_s;
   nominal_.pressure_scale_Pa = p_.pressure_scale_Pa;
   nominal_.supply_pressure_Pa = p_.supply_pressure_Pa;
@@ -87,6 +56,13 @@ NnarcController::NnarcController(const NnarcParams& params) : p_(params) {
   nominal_.pressure_floor_Pa = p_.pressure_floor_Pa;
   nominal_.b2_min = p_.b2_min;
   nominal_.b3_min = p_.b3_min;
+  validateNominal(nominal_);  // the same checks as every baseline's
+  requirePositive("controller.lambda", p_.lambda);
+  requireNonNegative("controller.k2s1", p_.k2s1);
+  requireNonNegative("controller.k2s2", p_.k2s2);
+  requireNonNegative("controller.k3s1", p_.k3s1);
+  requireNonNegative("controller.k3s2", p_.k3s2);
+  observer_ = HighGainObserver(p_.observer, p_.period_s);
   GuardParams g = p_.guard;
   g.period_s = p_.period_s;
   guard_ = MeasurementGuard(g);

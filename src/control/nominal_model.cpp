@@ -6,14 +6,17 @@
 #include <string>
 
 namespace hydroarc {
-namespace {
-void requirePositive(const char* name, double v) {
+void requirePositive(const std::string& name, double v) {
   if (!(v > 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(name) + " = " + std::to_string(v) +
-                                ", allowed: finite and > 0");
+    throw std::invalid_argument(name + " = " + std::to_string(v) + ", allowed: finite and > 0");
   }
 }
-}  // namespace
+
+void requireNonNegative(const std::string& name, double v) {
+  if (!(v >= 0.0) || !std::isfinite(v)) {
+    throw std::invalid_argument(name + " = " + std::to_string(v) + ", allowed: finite and >= 0");
+  }
+}
 
 void validateNominal(const NominalModel& n) {
   requirePositive("controller.period_s", n.period_s);

@@ -6,14 +6,6 @@
 #include <string>
 
 namespace hydroarc {
-namespace {
-void requireNonNegative(const char* name, double v) {
-  if (!(v >= 0.0) || !std::isfinite(v)) {
-    throw std::invalid_argument(std::string(name) + " = " + std::to_string(v) +
-                                ", allowed: finite and >= 0");
-  }
-}
-}  // namespace
 
 PidController::PidController(const PidParams& params) : p_(params) {
   validateNominal(p_.nominal);

@@ -17,8 +17,8 @@ PlantSimulator::PlantSimulator(const Scenario& sc)
 
 void PlantSimulator::reset() {
   k_ = 0;
-  x_ = Vec4(sc_.initial.theta_rad, sc_.initial.omega_rad_s, sc_.initial.p_load_Pa,
-            sc_.plant.valve_time_constant_s > 0.0 ? sc_.initial.spool_V : 0.0);
+  x_ = toVector(sc_.initial);
+  if (sc_.plant.valve_time_constant_s <= 0.0) x_(3) = 0.0;  // no spool state without a lag
   sensors_ = SensorModel(sc_.sensors);
   disturbance_ = DisturbanceGenerator(sc_.disturbance);
   delay_ = CommandDelay(sc_.simulation.computation_delay_samples);
@@ -38,10 +38,8 @@ double PlantSimulator::advance(double u_V) {
   const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
   const double t0 = time();
   const double h = sc_.simulation.control_period_s / static_cast<double>(substeps_);
-  const auto f = [&](double t, const Vec4& v) {
-    const PlantState d =
-        plant_.derivative(PlantState{v(0), v(1), v(2), v(3)}, u, disturbance_.torque(t));
-    return Vec4(d.theta_rad, d.omega_rad_s, d.p_load_Pa, d.spool_V);
+  const auto f = [&](double t, const PlantVector& v) {
+    return toVector(plant_.derivative(fromVector(v), u, disturbance_.torque(t)));
   };
   // Zero-order hold of the applied command, RK4 at the plant step.
   for (long i = 0; i < substeps_; ++i) x_ = rk4Step(f, t0 + static_cast<double>(i) * h, x_, h);

@@ -5,6 +5,8 @@
 // cylinder: nominal P_s, K_q K_v, S_c, the lower bounds b2_min, b3_min and the
 // cylinder's geometric flow per radian A K_theta. Never the plant's truth.
 
+#include <string>
+
 #include "hydroarc/control/measurement_guard.hpp"
 #include "hydroarc/control/types.hpp"
 
@@ -28,6 +30,10 @@ struct NominalModel {
 
 /// Throws std::invalid_argument naming the first non-positive or non-finite value.
 void validateNominal(const NominalModel& n);
+/// The checks behind it, for a controller's own parameters: the message names
+/// the key, the value and what is allowed.
+void requirePositive(const std::string& name, double v);
+void requireNonNegative(const std::string& name, double v);
 
 /// Eq. 8 inverted with K_q K_v nominal: the command [V] that gives the load
 /// flow q [m^3/s] at the measured load pressure (drop floored at p_floor). P_s

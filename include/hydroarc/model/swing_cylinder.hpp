@@ -2,6 +2,7 @@
 // Valve-controlled swing cylinder: the elbow of the underwater manipulator
 // (paper eqs. 3-7). SI units throughout.
 
+#include <Eigen/Core>
 #include <array>
 
 namespace hydroarc {
@@ -53,6 +54,15 @@ struct PlantState {
   double p_load_Pa = 0.0;
   double spool_V = 0.0;
 };
+
+/// The state as a vector for the integrators: [theta, omega, p_L, spool].
+using PlantVector = Eigen::Matrix<double, 4, 1>;
+inline PlantVector toVector(const PlantState& x) {
+  return PlantVector(x.theta_rad, x.omega_rad_s, x.p_load_Pa, x.spool_V);
+}
+inline PlantState fromVector(const PlantVector& v) {
+  return PlantState{v(0), v(1), v(2), v(3)};
+}
 
 /// Semi-strict-feedback terms of the true plant (paper eq. 10), in the
 /// controller's scaled units (x3 = p_L/S_c). Used only to log against the

@@ -6,8 +6,6 @@
 // are the C API and the Python bindings, so a user's own loop sees exactly the
 // plant the CLI runs.
 
-#include <Eigen/Core>
-
 #include "hydroarc/control/types.hpp"
 #include "hydroarc/model/sensors.hpp"
 #include "hydroarc/model/signals.hpp"
@@ -24,7 +22,7 @@ class PlantSimulator {
   /// What the sensors report at the current sample (taken once per sample).
   const Measurement& measure() const { return meas_; }
   ReferenceSample reference() const { return sc_.reference.sample(time()); }
-  PlantState state() const { return PlantState{x_(0), x_(1), x_(2), x_(3)}; }
+  PlantState state() const { return fromVector(x_); }
   /// Disturbance torque at the current sample [N m] (logging only).
   double disturbanceTorque() const { return tau_; }
   /// True terms of eq. 10 at the current sample (logging only).
@@ -36,7 +34,6 @@ class PlantSimulator {
   void reset();
 
  private:
-  using Vec4 = Eigen::Matrix<double, 4, 1>;
   void sample();  // sensors and disturbance at the current time
 
   Scenario sc_;
@@ -44,7 +41,7 @@ class PlantSimulator {
   SensorModel sensors_;
   DisturbanceGenerator disturbance_;
   CommandDelay delay_;
-  Vec4 x_;
+  PlantVector x_;
   long k_ = 0;
   long substeps_ = 1;
   Measurement meas_{};
