@@ -41,8 +41,9 @@ METRIC_AXES: dict[str, tuple[str, str, bool]] = {
     "rms_error_rad": ("RMS tracking error in the steady-state window", "RMS error [rad]", True),
     "max_error_rad": ("Max |tracking error| in the steady-state window", "max |error| [rad]", True),
     "max_abs_u_V": ("Max |valve command| over the run", "max |u| [V]", False),
+    # Log too: chattering runs reach hundreds of V/s, smooth ones 0.2-3 V/s.
     "u_total_variation_V_per_s": ("Total variation of u per second in the window (chattering)",
-                                  "total variation [V/s]", False),
+                                  "total variation [V/s]", True),
     "saturated_fraction": ("Fraction of samples with saturated u", "saturated fraction [-]", False),
 }
 
@@ -354,7 +355,9 @@ def comparison_figure(rows: list[dict[str, str]], metric: str) -> Figure:
             h = np.where(drawable[:, j], values[:, j], np.nan)
             base = bottom if log else 0.0
             ax.bar(xs, h - base if log else h, width * 0.92, bottom=base,
-                   color=f"C{j % 10}", label=ctrl, edgecolor="black", linewidth=0.5)
+                   color=f"C{j % 10}", edgecolor="black", linewidth=0.5,
+                   # The true-rate controller needs a sensor the arm does not have.
+                   label=f"{ctrl} (upper bound)" if ctrl == "nnarc_state" else ctrl)
             for xi, v, ok in zip(xs, values[:, j], drawable[:, j]):
                 if ok:
                     ax.annotate(f"{v:.3g}", (xi, v), xytext=(0, 2), textcoords="offset points",

@@ -452,7 +452,8 @@ def test_comparison_charts_and_report(comparison_dir):
         fig = plot.comparison_figure(rows, metric)
         assert_axes_have_data(fig, rgb, min_span=0.3)
         ax = fig.axes[0]
-        assert ax.get_yscale() == ("log" if metric.endswith("error_rad") else "linear")
+        log_metrics = ("rms_error_rad", "max_error_rad", "u_total_variation_V_per_s")
+        assert ax.get_yscale() == ("log" if metric in log_metrics else "linear")
         assert [t.get_text() for t in ax.get_xticklabels()] == ["paper", "step", "no_disturbance"]
         assert [t.get_text() for t in ax.get_legend().get_texts()] == ["nnarc", "pid", "arc"]
     no_temporaries(comparison_dir)
