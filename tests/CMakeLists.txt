@@ -37,7 +37,7 @@ gtest_discover_tests(hydroarc_baseline_tests DISCOVERY_TIMEOUT 60)
 
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(hydroarc_alloc_tests test_alloc.cpp)
-target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
+target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
 target_compile_options(hydroarc_alloc_tests PRIVATE ${HYDROARC_WARNINGS})
 gtest_discover_tests(hydroarc_alloc_tests DISCOVERY_TIMEOUT 60)
 

@@ -6,10 +6,15 @@
 // -Wmismatched-new-delete cannot see that once they are inlined (-O2).
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
+#include <dlfcn.h>
+#include <pthread.h>
+
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <mutex>
 #include <new>
+#include <utility>
 
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/nnarc.hpp"
@@ -18,7 +23,8 @@
 
 namespace {
 std::atomic<long> g_allocations{0};
-}
+std::atomic<long> g_locks{0};
+}  // namespace
 
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
@@ -39,6 +45,16 @@ void operator delete(void* p, std::size_t) noexcept {
 }
 void operator delete[](void* p, std::size_t) noexcept {
   std::free(p);
+}
+
+// Every mutex lock in this binary is counted too: the executable's definition
+// interposes the C library's, which it then forwards to.
+extern "C" int pthread_mutex_lock(pthread_mutex_t* m) noexcept {
+  using Fn = int (*)(pthread_mutex_t*);
+  static const Fn real = reinterpret_cast<Fn>(dlsym(RTLD_NEXT, "pthread_mutex_lock"));
+  if (real == nullptr) std::abort();
+  g_locks.fetch_add(1, std::memory_order_relaxed);
+  return real(m);
 }
 
 using namespace hydroarc;
@@ -94,5 +110,37 @@ TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
     }
   }
   EXPECT_EQ(g_allocations.load(), before);
+  EXPECT_TRUE(std::isfinite(sum));
+}
+
+// No exception can leave a step: every controller's step is noexcept (a throw
+// inside would terminate, never unwind into the loop).
+static_assert(noexcept(std::declval<Controller&>().step(Measurement{}, ReferenceSample{})));
+static_assert(noexcept(std::declval<NnarcController&>().step(Measurement{}, ReferenceSample{})));
+
+TEST(RealTime, LockCounterSeesLocks) {
+  std::mutex m;
+  const long before = g_locks.load();
+  m.lock();
+  m.unlock();
+  EXPECT_GT(g_locks.load(), before);
+}
+
+TEST(RealTime, ControllerStepsTakeNoLock) {
+  NnarcController nn{NnarcParams{}};
+  PidController pid{PidParams{}};
+  ArcController arc{ArcParams{}};
+  Controller* all[] = {&nn, &pid, &arc};
+  for (Controller* c : all) c->reset(Measurement{0.0, 0.0, 0.0});
+  const long before = g_locks.load();
+  double sum = 0.0;
+  for (int k = 0; k < 5000; ++k) {
+    const double t = k * 1e-4;
+    const ReferenceSample r{0.5 * std::sin(1.5 * t), 0.75 * std::cos(1.5 * t),
+                            -1.125 * std::sin(1.5 * t), -1.6875 * std::cos(1.5 * t)};
+    for (Controller* c : all)
+      sum += c->step(Measurement{t, r.theta, 1e6 * std::sin(0.003 * k)}, r).u_V;
+  }
+  EXPECT_EQ(g_locks.load(), before);
   EXPECT_TRUE(std::isfinite(sum));
 }
