@@ -112,3 +112,27 @@ TEST(Nnarc, RejectsNonPositiveBounds) {
   p.b3_min = -1.0;
   EXPECT_THROW(NnarcController{p}, std::invalid_argument);
 }
+
+TEST(Nnarc, KinematicFeedForwardAddsTheNominalFlow) {
+  // The extension adds exactly A K_theta x2_hat to q and nothing else
+  // (adaptation off: otherwise a different saturation could freeze one
+  // controller's learning and not the other's).
+  NnarcParams p;
+  p.adapt = false;
+  NnarcParams q = p;
+  q.kinematic_feedforward = true;
+  NnarcController a(p), b(q);
+  a.reset(Measurement{0.0, 0.0, 0.0});
+  b.reset(Measurement{0.0, 0.0, 0.0});
+  for (int k = 0; k < 50; ++k) {  // let the observer build a non-zero rate
+    const double t = k * p.period_s;
+    const Measurement m{t, 0.3 * t, 1e5};
+    a.step(m, sineRef(t));
+    b.step(m, sineRef(t));
+    const double rate = b.signals().rate.omega_hat;
+    EXPECT_NEAR(b.signals().q - a.signals().q, q.displacement_m3_per_rad * rate, 1e-15);
+    if (k > 10) {
+      EXPECT_GT(rate, 0.0);
+    }
+  }
+}

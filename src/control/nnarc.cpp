@@ -190,7 +190,11 @@ ValveCommand NnarcController::stepImpl(const Measurement& m, const ReferenceSamp
     k3 += (b.f3_bound * b.f3_bound + obs * obs + (b.b3_error * a3a) * (b.b3_error * a3a)) /
           (4.0 * b.eps3);
   }
-  const double q = a3a - (k3 / p_.b3_min) * z3;
+  double q = a3a - (k3 / p_.b3_min) * z3;
+  // Optional extension: with dx3 = b3 (q - A K_theta x2) + ..., the nominal
+  // kinematic flow cancels most of f3, which the network then no longer has
+  // to learn from zero (the f3 network keeps the remainder).
+  if (p_.kinematic_feedforward) q += p_.displacement_m3_per_rad * x2h;
 
   // Flow to voltage (eq. 8 inverted, P_s measured when reported), then the
   // saturation; the same helpers as the baselines use.

@@ -36,6 +36,7 @@ ArcParams arcParams(const Scenario& sc) {
 NnarcParams nnarcParams(const Scenario& sc) {
   NnarcParams p = sc.controller;
   p.period_s = sc.simulation.control_period_s;
+  p.displacement_m3_per_rad = sc.displacement_m3_per_rad;  // the same A K_theta as pid, arc
   if (sc.controller_type == ControllerType::kDrc) p.adapt = false;
   return p;
 }

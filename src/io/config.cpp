@@ -400,6 +400,17 @@ void Registry::build() {
   }
   {
     Spec s;
+    s.key = "controller.kinematic_feedforward";
+    s.type = Type::kBool;
+    s.source = "ours";
+    s.doc =
+        "NNARC extension (not the paper): add A K_theta x2_hat to the flow command, "
+        "A K_theta from controller.displacement_m3_per_rad";
+    s.boolean = [](Scenario& sc) -> bool& { return sc.controller.kinematic_feedforward; };
+    add(std::move(s));
+  }
+  {
+    Spec s;
     s.key = "controller.robust_gain";
     s.type = Type::kChoice;
     s.choices = {"constant", "nonlinear"};

@@ -50,6 +50,10 @@ struct NnarcParams {
   RobustBounds bounds{};
 
   bool adapt = true;  ///< false: every network keeps its initial weights
+  /// Not in the paper: add the nominal kinematic flow A K_theta x2_hat to q, as
+  /// pid's and arc's feed-forward does, so f3 only learns the remainder.
+  bool kinematic_feedforward = false;
+  double displacement_m3_per_rad = 5.01202e-5;  ///< nominal A K_theta [m^3/rad]
 
   HighGainObserverParams observer{};
   GuardParams guard{};       ///< run-time input checks (guard.period_s follows period_s)
