@@ -143,14 +143,6 @@ void RbfNetwork<D>::fitConstant(double value) {
   }
 }
 
-template <int D>
-double RbfNetwork<D>::weightNorm() const {
-  double s = 0.0;
-  for (int j = 0; j < neurons_; ++j)
-    s += w_[static_cast<std::size_t>(j)] * w_[static_cast<std::size_t>(j)];
-  return std::sqrt(s);
-}
-
 template class RbfNetwork<1>;
 template class RbfNetwork<2>;
 

@@ -81,8 +81,6 @@ class RbfNetwork {
   double weight(int j) const { return w_[static_cast<std::size_t>(j)]; }
   void setWeight(int j, double w) { w_[static_cast<std::size_t>(j)] = w; }
   double phi(int j) const { return phi_[static_cast<std::size_t>(j)]; }
-  /// Euclidean norm of the weight vector.
-  double weightNorm() const;
 
  private:
   RbfNetworkParams<D> p_{};
