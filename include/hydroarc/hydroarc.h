@@ -71,11 +71,12 @@ double hydroarc_controller_period(const hydroarc_controller* c);
 void hydroarc_controller_destroy(hydroarc_controller* c);
 
 hydroarc_plant* hydroarc_plant_create(const char* toml_text, char* err, size_t err_size);
-/* Ideal sensors' reading at the current time (p_supply_Pa = NaN). */
+/* The scenario's sensors' reading at the current time (encoder, noise as configured;
+ * p_supply_Pa = NaN). */
 int hydroarc_plant_measure(const hydroarc_plant* p, hydroarc_measurement* out);
 /* The scenario's reference at the plant's current time. */
 int hydroarc_plant_reference(const hydroarc_plant* p, hydroarc_reference* out);
-/* Holds u_V for one control period. */
+/* Passes u_V through the scenario's computation delay and holds it for one period. */
 int hydroarc_plant_advance(hydroarc_plant* p, double u_V);
 /* True joint rate [rad/s] (for logging only; never give it to a controller). */
 double hydroarc_plant_true_rate(const hydroarc_plant* p);
