@@ -74,17 +74,7 @@ TEST(Arc, Alpha2DerivativesMatchCentralDifferences) {
   p.disturbance.initial = 1200.0;
   ArcController c(p);
   c.reset(Measurement{});
-  const double x1 = 0.21, x2 = -0.4, t = 0.7, h = 1e-6;
-  const auto a = c.alpha2(x1, x2, sineRef(t));
-  const double dx1 =
-      (c.alpha2(x1 + h, x2, sineRef(t)).value - c.alpha2(x1 - h, x2, sineRef(t)).value) / (2 * h);
-  const double dx2 =
-      (c.alpha2(x1, x2 + h, sineRef(t)).value - c.alpha2(x1, x2 - h, sineRef(t)).value) / (2 * h);
-  const double dt =
-      (c.alpha2(x1, x2, sineRef(t + h)).value - c.alpha2(x1, x2, sineRef(t - h)).value) / (2 * h);
-  EXPECT_NEAR(a.d_x1, dx1, 1e-6 * std::fabs(dx1) + 1e-9);
-  EXPECT_NEAR(a.d_x2hat, dx2, 1e-6 * std::fabs(dx2) + 1e-9);
-  EXPECT_NEAR(a.d_t, dt, 1e-6 * std::fabs(dt) + 1e-9);
+  hydroarc::test::expectAlpha2MatchesCentralDifferences(c, 1e-6, 1e-9);
 }
 
 TEST(Arc, EachEstimateConvergesToTheKnownValueUnderPersistentExcitation) {

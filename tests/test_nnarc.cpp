@@ -32,18 +32,8 @@ TEST(Nnarc, Alpha2DerivativesMatchCentralDifferences) {
     auto& b2 = const_cast<RbfNetwork<1>&>(c.b2Net());
     for (int j = 0; j < b2.neurons(); ++j) b2.setWeight(j, 0.8 + 0.1 * std::cos(0.9 * j));
 
-    const double x1 = 0.21, x2 = -0.4, t = 0.7;
-    const auto a = c.alpha2(x1, x2, sineRef(t));
-    const double h = 1e-6;
-    const double dx1 =
-        (c.alpha2(x1 + h, x2, sineRef(t)).value - c.alpha2(x1 - h, x2, sineRef(t)).value) / (2 * h);
-    const double dx2 =
-        (c.alpha2(x1, x2 + h, sineRef(t)).value - c.alpha2(x1, x2 - h, sineRef(t)).value) / (2 * h);
-    const double dt =
-        (c.alpha2(x1, x2, sineRef(t + h)).value - c.alpha2(x1, x2, sineRef(t - h)).value) / (2 * h);
-    EXPECT_NEAR(a.d_x1, dx1, 1e-5 * std::fabs(dx1) + 1e-8) << "mode " << static_cast<int>(mode);
-    EXPECT_NEAR(a.d_x2hat, dx2, 1e-5 * std::fabs(dx2) + 1e-8);
-    EXPECT_NEAR(a.d_t, dt, 1e-5 * std::fabs(dt) + 1e-8);
+    SCOPED_TRACE(testing::Message() << "mode " << static_cast<int>(mode));
+    hydroarc::test::expectAlpha2MatchesCentralDifferences(c, 1e-5, 1e-8);
   }
 }
 

@@ -90,6 +90,15 @@ py::dict measurementDict(const Measurement& m) {
   return d;
 }
 
+py::dict referenceDict(const ReferenceSample& r) {
+  py::dict d;
+  d["theta"] = r.theta;
+  d["dtheta"] = r.dtheta;
+  d["ddtheta"] = r.ddtheta;
+  d["d3theta"] = r.d3theta;
+  return d;
+}
+
 Measurement measurementFrom(const py::dict& d) {
   Measurement m;
   m.t_s = d["t_s"].cast<double>();
@@ -254,16 +263,7 @@ PYBIND11_MODULE(_core, mod) {
       .def(py::init([](const Scenario& sc) { return PlantSimulator(finish(sc)); }),
            py::arg("scenario"))
       .def("measure", [](const PlantSimulator& p) { return measurementDict(p.measure()); })
-      .def("reference",
-           [](const PlantSimulator& p) {
-             const ReferenceSample r = p.reference();
-             py::dict d;
-             d["theta"] = r.theta;
-             d["dtheta"] = r.dtheta;
-             d["ddtheta"] = r.ddtheta;
-             d["d3theta"] = r.d3theta;
-             return d;
-           })
+      .def("reference", [](const PlantSimulator& p) { return referenceDict(p.reference()); })
       .def("advance", &PlantSimulator::advance, py::arg("u_V"), "Hold u_V for one period")
       .def_property_readonly("time", &PlantSimulator::time)
       .def_property_readonly("true_rate",
