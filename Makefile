@@ -26,7 +26,7 @@ $(BUILD_DIR)/CMakeCache.txt: | deps
 configure: deps $(BUILD_DIR)/CMakeCache.txt
 
 build: configure
-	cmake --build $(BUILD_DIR) -j $(JOBS)
+	cmake --build $(BUILD_DIR) -j $(JOBS) --target all all_verify_interface_header_sets
 
 compare: build
 	$(BUILD_DIR)/hydroarc compare --out $(COMPARE_OUT)

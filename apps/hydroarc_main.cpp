@@ -24,7 +24,7 @@
 #include <vector>
 
 #include "hydroarc/eval/comparison.hpp"
-#include "hydroarc/eval/controller_factory.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"

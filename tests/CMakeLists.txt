@@ -16,7 +16,7 @@ add_executable(hydroarc_tests
   test_capi.cpp
   test_progress.cpp
 )
-target_link_libraries(hydroarc_tests PRIVATE hydroarc hydroarc_c GTest::gtest GTest::gtest_main)
+target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_tests DISCOVERY_TIMEOUT 60)
@@ -29,7 +29,7 @@ add_executable(hydroarc_baseline_tests
   test_nnarc_state.cpp
   test_comparison.cpp
 )
-target_link_libraries(hydroarc_baseline_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
+target_link_libraries(hydroarc_baseline_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_baseline_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_baseline_tests PRIVATE
   HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -37,14 +37,14 @@ gtest_discover_tests(hydroarc_baseline_tests DISCOVERY_TIMEOUT 60)
 
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(hydroarc_alloc_tests test_alloc.cpp)
-target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
+target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
 target_compile_options(hydroarc_alloc_tests PRIVATE ${HYDROARC_WARNINGS})
 gtest_discover_tests(hydroarc_alloc_tests DISCOVERY_TIMEOUT 60)
 
 # One hour of simulated time (~80 s of wall time): its own binary, so it runs
 # beside the rest of the suite under ctest -j.
 add_executable(hydroarc_long_tests test_long_run.cpp)
-target_link_libraries(hydroarc_long_tests PRIVATE hydroarc GTest::gtest GTest::gtest_main)
+target_link_libraries(hydroarc_long_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_long_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_long_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 1200)

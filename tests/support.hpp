@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "hydroarc/control/types.hpp"
+#include "hydroarc/interface/types.hpp"
 
 namespace hydroarc::test {
 

@@ -12,7 +12,7 @@
 
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/eval/comparison.hpp"
-#include "hydroarc/eval/controller_factory.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"

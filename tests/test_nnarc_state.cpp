@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "hydroarc/control/nnarc_state.hpp"
-#include "hydroarc/eval/controller_factory.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/metrics.hpp"
 #include "support.hpp"

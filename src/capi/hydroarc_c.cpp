@@ -6,7 +6,7 @@
 #include <string>
 
 #include "hydroarc/control/controller_type.hpp"
-#include "hydroarc/eval/controller_factory.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/hydroarc.h"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"

@@ -12,7 +12,7 @@
 #include <string>
 
 #include "hydroarc/control/controller_type.hpp"
-#include "hydroarc/eval/controller_factory.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
 #include "hydroarc/sim/closed_loop.hpp"

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "hydroarc/control/types.hpp"
+#include "hydroarc/interface/types.hpp"
 
 namespace hydroarc {
 

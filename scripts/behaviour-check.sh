@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# A redesign that must not change behaviour, checked: run two builds of the CLI
+# on the same inputs and compare every number they write.
+#   scripts/behaviour-check.sh OLD_BIN NEW_BIN [WORK_DIR]
+# OLD_BIN, NEW_BIN: hydroarc executables (e.g. a worktree of the previous
+# commit built in Release, and build/hydroarc). Runs, for each: the built-in
+# paper scenario and configs/paper.toml (time series, summary, resolved config);
+# three suite scenarios with other controllers (time series); hydroarc compare
+# on the whole suite with the tuned gains; hydroarc tune for every controller
+# with a budget of 12; hydroarc keys. Every file is compared byte for byte,
+# except the wall-clock fields (wall_time_s) and version/commit lines, which
+# are masked. Exit 0 when everything is identical.
+set -euo pipefail
+old=$(readlink -f "$1"); new=$(readlink -f "$2")
+work=${3:-$(mktemp -d)}
+cd "$(dirname "$0")/.."
+produce() {
+  local bin=$1 out=$2
+  mkdir -p "$out"
+  "$bin" run --out "$out/default" >/dev/null
+  "$bin" run configs/paper.toml --out "$out/paper" >/dev/null
+  "$bin" run configs/suite/s2_sensors.toml --set controller.type=pid --out "$out/s2_pid" >/dev/null
+  "$bin" run configs/suite/s3_underwater_arm.toml --set controller.type=arc --out "$out/s3_arc" >/dev/null
+  "$bin" run configs/suite/s4_mismatch.toml --with configs/tuned/nnarc.toml \
+    --set controller.kinematic_feedforward=true --out "$out/s4_nnarc_kff" >/dev/null
+  "$bin" run configs/suite/s5_disturbances.toml --set controller.type=nnarc_state --out "$out/s5_state" >/dev/null
+  "$bin" compare --quiet --out "$out/compare" >/dev/null
+  "$bin" tune --quiet --budget 12 --out "$out/tune" >/dev/null
+  "$bin" keys > "$out/keys.txt"
+  "$bin" keys --markdown > "$out/keys.md"
+}
+[ -d "$work/old" ] || produce "$old" "$work/old"  # reuse the old outputs when WORK_DIR has them
+produce "$new" "$work/new"
+mask() { sed -E 's/"wall_time_s": *[^,}]*/"wall_time_s": X/; /^# *(hydroarc [0-9]|version|commit)/d; /"(version|commit)":/d' "$1"; }
+status=0
+while IFS= read -r f; do
+  rel=${f#"$work/old/"}
+  if [ ! -f "$work/new/$rel" ]; then echo "missing in new: $rel"; status=1; continue; fi
+  if ! cmp -s <(mask "$f") <(mask "$work/new/$rel"); then echo "DIFFERS: $rel"; status=1; fi
+done < <(find "$work/old" -type f | sort)
+n=$(find "$work/old" -type f | wc -l)
+[ $status -eq 0 ] && echo "behaviour-check: $n files identical (wall time and version masked) in $work"
+exit $status

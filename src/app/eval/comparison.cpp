@@ -1,0 +1,203 @@
+#include "hydroarc/eval/comparison.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <limits>
+
+#include "hydroarc/sim/controller_factory.hpp"
+#include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/tuning.hpp"
+#include "hydroarc/io/config.hpp"
+
+namespace hydroarc {
+namespace fs = std::filesystem;
+
+std::vector<std::string> suiteFiles(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (fs::is_directory(dir, ec)) {
+    for (const auto& e : fs::directory_iterator(dir, ec)) {
+      if (e.is_regular_file() && e.path().extension() == ".toml")
+        files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty())
+    throw ConfigError("--suite", "\"" + dir + "\"", "a directory with *.toml files");
+  return files;
+}
+
+namespace {
+
+// The tuned fragment must be for this controller: its controller.type, if any,
+// has to name it.
+void applyTuned(Scenario& sc, const std::string& path, ControllerType t) {
+  Scenario probe;
+  probe.controller_type = t;
+  applyScenarioFile(probe, path);
+  if (probe.controller_type != t) {
+    throw ConfigError("controller.type",
+                      "\"" + std::string(controllerName(probe.controller_type)) + "\" in " + path,
+                      "\"" + std::string(controllerName(t)) + "\" (the file's name)");
+  }
+  applyScenarioFile(sc, path);
+}
+
+}  // namespace
+
+Comparison runComparison(const CompareOptions& opt) {
+  Comparison out;
+  out.controllers = opt.controllers;
+  out.overrides = opt.overrides;
+  const std::vector<std::string> files = suiteFiles(opt.suite_dir);
+  std::vector<Scenario> runs;
+  for (const std::string& file : files) {
+    const Scenario sc = loadScenarioFile(file);
+    out.scenarios.push_back(fs::path(file).stem().string());
+    out.scenario_titles.push_back(sc.name);
+    for (ControllerType t : opt.controllers) {
+      Scenario s = sc;
+      CompareEntry e;
+      e.type = t;
+      e.scenario = out.scenarios.back();
+      const fs::path tuned = fs::path(opt.tuned_dir) / (std::string(controllerName(t)) + ".toml");
+      if (!opt.tuned_dir.empty() && fs::exists(tuned)) {
+        applyTuned(s, tuned.string(), t);
+        e.tuned = true;
+      }
+      s.controller_type = t;
+      for (const auto& o : opt.overrides) applyOverride(s, o);
+      validate(s);
+      (void)makeController(s);  // parameter errors now, not in a worker
+      runs.push_back(std::move(s));
+      out.entries.push_back(e);
+    }
+  }
+
+  if (opt.on_start) opt.on_start(runs.size());
+  parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
+    const Recording rec = simulateScenario(runs[i]);
+    out.entries[i].summary = summarize(rec, runs[i].simulation.window_start_s);
+    out.entries[i].unstable = isUnstable(out.entries[i].summary);
+    if (opt.on_run_done) opt.on_run_done();
+  });
+
+  // Ratios to the best deployable, stable controller of each scenario.
+  const std::size_t nc = out.controllers.size();
+  for (std::size_t s = 0; s < out.scenarios.size(); ++s) {
+    double best_rms = std::numeric_limits<double>::infinity();
+    double best_max = std::numeric_limits<double>::infinity();
+    std::size_t best_k = nc;
+    for (std::size_t k = 0; k < nc; ++k) {
+      const CompareEntry& e = out.entries[s * nc + k];
+      if (isUpperBound(e.type) || e.unstable) continue;
+      if (e.summary.rms_error_rad < best_rms) {
+        best_rms = e.summary.rms_error_rad;
+        best_k = k;
+      }
+      best_max = std::min(best_max, e.summary.max_error_rad);
+    }
+    for (std::size_t k = 0; k < nc; ++k) {
+      CompareEntry& e = out.entries[s * nc + k];
+      const bool has = best_k < nc;
+      e.rms_ratio =
+          has ? e.summary.rms_error_rad / best_rms : std::numeric_limits<double>::quiet_NaN();
+      e.max_ratio =
+          has ? e.summary.max_error_rad / best_max : std::numeric_limits<double>::quiet_NaN();
+      e.best = (k == best_k);
+    }
+  }
+  return out;
+}
+
+std::string renderComparisonCsv(const Comparison& c) {
+  std::string o =
+      "controller,scenario,upper_bound,gains,rms_error_rad,max_error_rad,max_abs_u_V,"
+      "u_total_variation_V_per_s,saturated_fraction,non_finite_values,unstable,chattering,"
+      "rms_ratio_to_best,max_ratio_to_best,best\n";
+  for (const CompareEntry& e : c.entries) {
+    const RunSummary& s = e.summary;
+    o += std::string(controllerName(e.type)) + "," + e.scenario + "," +
+         (isUpperBound(e.type) ? "1" : "0") + "," + (e.tuned ? "tuned" : "default") + "," +
+         formatDouble(s.rms_error_rad) + "," + formatDouble(s.max_error_rad) + "," +
+         formatDouble(s.max_abs_u_V) + "," + formatDouble(s.u_total_variation_V_per_s) + "," +
+         formatDouble(s.saturated_fraction) + "," + std::to_string(s.non_finite_values) + "," +
+         (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
+         formatDouble(e.rms_ratio) + "," + formatDouble(e.max_ratio) + "," + (e.best ? "1" : "0") +
+         "\n";
+  }
+  return o;
+}
+
+namespace {
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+std::string label(ControllerType t) {
+  std::string n(controllerName(t));
+  return isUpperBound(t) ? n + " (upper bound)" : n;
+}
+std::string ratio(const CompareEntry& e) {
+  if (e.unstable) return "unstable";
+  if (!std::isfinite(e.rms_ratio)) return "-";
+  if (e.best) return "**best**";
+  return fmt("%.3gx", e.rms_ratio);
+}
+}  // namespace
+
+std::string renderComparisonMarkdown(const Comparison& c) {
+  std::string o = "# Controller comparison\n\n";
+  o += "`hydroarc compare`: every controller on every scenario file of the suite. Ratios are to "
+       "the lowest RMS error among the stable, deployable controllers of the scenario; "
+       "**nnarc_state is an upper bound** (it is fed the plant's true rate, a sensor the paper's "
+       "arm does not have) and is never counted as best. Unstable: non-finite values, or max "
+       "error >= 0.1 rad over the window. Chattering: command total variation over the window "
+       "> 20 V/s (the tuning cost's allowance; a smooth command here needs ~0.2-2 V/s).\n";
+  if (!c.overrides.empty()) {
+    o += "\nOverrides applied to every run:";
+    for (const auto& s : c.overrides) o += " `" + s + "`";
+    o += "\n";
+  }
+  const std::size_t nc = c.controllers.size();
+  o += "\n## RMS tracking error over the window [rad] (ratio to the best)\n\n| controller |";
+  for (const auto& s : c.scenarios) o += " " + s + " |";
+  o += "\n|---|";
+  for (std::size_t s = 0; s < c.scenarios.size(); ++s) o += "---|";
+  o += "\n";
+  for (std::size_t k = 0; k < nc; ++k) {
+    o += "| " + label(c.controllers[k]) + (c.at(0, k).tuned ? "" : " (defaults)") + " |";
+    for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
+      const CompareEntry& e = c.at(s, k);
+      // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
+      o += ' ';
+      o += fmt("%.3g", e.summary.rms_error_rad);
+      o += " (";
+      o += ratio(e);
+      o += ") |";
+    }
+    o += "\n";
+  }
+  for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
+    o += "\n## " + c.scenarios[s] + " (`" + c.scenario_titles[s] + "`)\n\n";
+    o += "| controller | gains | RMS error [rad] | max error [rad] | RMS ratio | max ratio | "
+         "max abs u [V] | u TV [V/s] | saturated | non-finite | unstable | chattering |\n";
+    o += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    for (std::size_t k = 0; k < nc; ++k) {
+      const CompareEntry& e = c.at(s, k);
+      const RunSummary& r = e.summary;
+      o += "| " + label(e.type) + " | " + (e.tuned ? "tuned" : "defaults") + " | " +
+           fmt("%.3e", r.rms_error_rad) + " | " + fmt("%.3e", r.max_error_rad) + " | " + ratio(e) +
+           " | " + (std::isfinite(e.max_ratio) ? fmt("%.3gx", e.max_ratio) : "-") + " | " +
+           fmt("%.3f", r.max_abs_u_V) + " | " + fmt("%.3g", r.u_total_variation_V_per_s) + " | " +
+           fmt("%.4f", r.saturated_fraction) + " | " + std::to_string(r.non_finite_values) + " | " +
+           (e.unstable ? "yes" : "no") + " | " + (isChattering(r) ? "yes" : "no") + " |\n";
+    }
+  }
+  return o;
+}
+
+}  // namespace hydroarc

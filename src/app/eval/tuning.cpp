@@ -1,0 +1,340 @@
+#include "hydroarc/eval/tuning.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <numeric>
+#include <stdexcept>
+
+#include "hydroarc/sim/controller_factory.hpp"
+#include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/closed_loop.hpp"
+
+namespace hydroarc {
+
+bool isUnstable(const RunSummary& s) {
+  return s.non_finite_values > 0 || !(s.max_error_rad < kUnstableErrorRad) ||
+         !std::isfinite(s.rms_error_rad);
+}
+
+double tuningCost(const RunSummary& s) {
+  if (isUnstable(s)) return kFailedCostRad;
+  const double chatter = std::max(0.0, s.u_total_variation_V_per_s / kChatterAllowanceVPerS - 1.0);
+  const double j =
+      s.rms_error_rad * (1.0 + kSaturationWeight * s.saturated_fraction) * (1.0 + chatter);
+  return std::isfinite(j) ? j : kFailedCostRad;
+}
+
+bool isChattering(const RunSummary& s) {
+  return !(s.u_total_variation_V_per_s <= kChatterAllowanceVPerS);
+}
+
+std::vector<std::string> tunedKeys(ControllerType t) {
+  switch (t) {
+    case ControllerType::kNnarc:
+    case ControllerType::kNnarcState:  // its observer gives dx2_hat
+      return {"controller.lambda",   "controller.k2s1",     "controller.k3s1",
+              "controller.f2.gamma", "controller.b2.gamma", "controller.f3.gamma",
+              "controller.b3.gamma", "observer.epsilon_s"};
+    case ControllerType::kDrc:  // no adaptation
+      return {"controller.lambda", "controller.k2s1", "controller.k3s1", "observer.epsilon_s"};
+    case ControllerType::kPid:
+      return {"pid.kp", "pid.ki", "pid.kd", "pid.derivative_filter_s"};
+    case ControllerType::kArc:
+      return {"arc.lambda",
+              "arc.k2",
+              "arc.k3",
+              "arc.b2.gamma",
+              "arc.damping.gamma",
+              "arc.disturbance.gamma",
+              "arc.b3.gamma",
+              "arc.leakage.gamma",
+              "observer.epsilon_s"};
+  }
+  return {};
+}
+
+bool isTimeConstant(const std::string& key) {
+  return key == "observer.epsilon_s" || key == "pid.derivative_filter_s";
+}
+
+namespace {
+
+double roundSignificant(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*e", digits - 1, v);
+  return std::strtod(buf, nullptr);
+}
+
+Scenario withGains(const Scenario& base, ControllerType t, const std::vector<std::string>& keys,
+                   const std::vector<double>& values) {
+  Scenario sc = base;
+  sc.controller_type = t;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    applyOverride(sc, keys[i] + "=" + formatDouble(values[i]));
+  }
+  validate(sc);
+  return sc;
+}
+
+}  // namespace
+
+RunSummary evaluateGains(const Scenario& base, ControllerType t,
+                         const std::vector<std::string>& keys, const std::vector<double>& values) {
+  const Scenario sc = withGains(base, t, keys, values);
+  const Recording rec = simulateScenario(sc);
+  return summarize(rec, sc.simulation.window_start_s);
+}
+
+TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt) {
+  TuningResult res;
+  res.type = t;
+  res.keys = tunedKeys(t);
+  const std::size_t n = res.keys.size();
+  Scenario base = tuning;
+  base.controller_type = t;
+  std::vector<double> lo(n), hi(n), x0(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const double v = std::strtod(keyValue(base, res.keys[i]).c_str(), nullptr);
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      throw ConfigError(res.keys[i], formatDouble(v), "a default > 0 to tune in log space");
+    }
+    res.start.push_back(v);
+    x0[i] = std::log(v);
+    lo[i] = std::log(v / opt.range_factor);
+    hi[i] = std::log(v * opt.range_factor);
+  }
+
+  // Cost of a point in log space; candidates are rounded, looked up, or run.
+  std::map<std::vector<double>, std::pair<double, RunSummary>> seen;
+  const auto gains = [&](const std::vector<double>& x) {
+    std::vector<double> g(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      g[i] = roundSignificant(std::exp(std::clamp(x[i], lo[i], hi[i])), opt.significant_digits);
+    }
+    return g;
+  };
+  const auto cost = [&](const std::vector<double>& x) -> double {
+    const std::vector<double> g = gains(x);
+    const auto it = seen.find(g);
+    if (it != seen.end()) return it->second.first;
+    RunSummary s{};
+    double j = kFailedCostRad;
+    ++res.simulations;
+    try {
+      s = evaluateGains(base, t, res.keys, g);
+      j = tuningCost(s);
+    } catch (const std::exception&) {
+      j = kFailedCostRad;  // rejected gains count as a failed run
+    }
+    if (opt.on_simulation) opt.on_simulation();
+    seen.emplace(g, std::make_pair(j, s));
+    return j;
+  };
+  const auto budgetLeft = [&]() { return res.simulations < opt.budget; };
+  const auto clampX = [&](std::vector<double> x) {
+    for (std::size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], lo[i], hi[i]);
+    return x;
+  };
+
+  const double step = std::log(opt.initial_step);
+  std::vector<std::vector<double>> simplex;
+  std::vector<double> f;
+  // Restarts alternate the direction of the steps, so that a restart does not
+  // rebuild a simplex whose points were all evaluated before.
+  const auto build = [&](const std::vector<double>& centre) {
+    const double d = (res.restarts % 2 == 0) ? step : -step;
+    simplex.assign(1, centre);
+    f.assign(1, cost(centre));
+    for (std::size_t i = 0; i < n && budgetLeft(); ++i) {
+      std::vector<double> x = centre;
+      x[i] = (x[i] + d <= hi[i] && x[i] + d >= lo[i]) ? x[i] + d : x[i] - d;
+      simplex.push_back(clampX(x));
+      f.push_back(cost(simplex.back()));
+    }
+  };
+  // Stage 1: one common scale s of every gain (time constants by 1/s), on a
+  // coarse log grid; the defaults come first (s = 1).
+  res.start_cost = cost(x0);
+  res.start_summary = seen.at(gains(x0)).second;
+  std::vector<double> centre = x0;
+  double f_centre = res.start_cost;
+  for (double s : opt.scales) {
+    if (!budgetLeft()) break;
+    std::vector<double> x = x0;
+    for (std::size_t i = 0; i < n; ++i) {
+      x[i] += (isTimeConstant(res.keys[i]) ? -1.0 : 1.0) * std::log(s);
+    }
+    x = clampX(x);
+    const double fx = cost(x);
+    if (fx < f_centre) {
+      f_centre = fx;
+      centre = x;
+    }
+  }
+  // Stage 2: Nelder-Mead from the best scale.
+  build(centre);
+
+  // Repeated candidates cost nothing, so the loop is also capped in iterations.
+  long iterations = 0;
+  const long max_iterations = 50L * std::max(opt.budget, 1);
+  while (budgetLeft() && simplex.size() == n + 1 && ++iterations < max_iterations) {
+    std::vector<std::size_t> order(n + 1);
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return f[a] < f[b]; });
+    std::vector<std::vector<double>> s2;
+    std::vector<double> f2;
+    for (std::size_t k : order) {
+      s2.push_back(simplex[k]);
+      f2.push_back(f[k]);
+    }
+    simplex.swap(s2);
+    f.swap(f2);
+
+    double diameter = 0.0;
+    for (std::size_t k = 1; k <= n; ++k) {
+      for (std::size_t i = 0; i < n; ++i) {
+        diameter = std::max(diameter, std::fabs(simplex[k][i] - simplex[0][i]));
+      }
+    }
+    if (diameter < 1e-3) {  // collapsed: restart around the best point
+      ++res.restarts;
+      const std::vector<double> best = simplex[0];
+      const double fb = f[0];
+      build(best);
+      f[0] = fb;
+      continue;
+    }
+
+    std::vector<double> c(n, 0.0);
+    for (std::size_t k = 0; k < n; ++k) {
+      for (std::size_t i = 0; i < n; ++i) c[i] += simplex[k][i] / static_cast<double>(n);
+    }
+    const auto along = [&](double a) {  // c + a (c - worst)
+      std::vector<double> x(n);
+      for (std::size_t i = 0; i < n; ++i) x[i] = c[i] + a * (c[i] - simplex[n][i]);
+      return clampX(x);
+    };
+    const std::vector<double> xr = along(1.0);
+    const double fr = cost(xr);
+    if (fr < f[0]) {
+      if (!budgetLeft()) {
+        simplex[n] = xr;
+        f[n] = fr;
+        break;
+      }
+      const std::vector<double> xe = along(2.0);
+      const double fe = cost(xe);
+      simplex[n] = fe < fr ? xe : xr;
+      f[n] = std::min(fe, fr);
+    } else if (fr < f[n - 1]) {
+      simplex[n] = xr;
+      f[n] = fr;
+    } else {
+      if (!budgetLeft()) break;
+      const bool outside = fr < f[n];
+      const std::vector<double> xc = along(outside ? 0.5 : -0.5);
+      const double fc = cost(xc);
+      if (fc < std::min(fr, f[n])) {
+        simplex[n] = xc;
+        f[n] = fc;
+      } else {  // shrink towards the best point
+        for (std::size_t k = 1; k <= n && budgetLeft(); ++k) {
+          for (std::size_t i = 0; i < n; ++i) {
+            simplex[k][i] = simplex[0][i] + 0.5 * (simplex[k][i] - simplex[0][i]);
+          }
+          f[k] = cost(simplex[k]);
+        }
+      }
+    }
+  }
+
+  // The best point ever evaluated (the simplex holds it, but a restart may not).
+  double best = res.start_cost;
+  std::vector<double> best_g = gains(x0);
+  for (const auto& [g, v] : seen) {
+    if (v.first < best) {
+      best = v.first;
+      best_g = g;
+    }
+  }
+  res.best = best_g;
+  res.best_cost = best;
+  res.best_summary = seen.at(best_g).second;
+  return res;
+}
+
+namespace {
+std::string sci(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3e", v);
+  return buf;
+}
+}  // namespace
+
+std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
+                            const std::string& tuning_source) {
+  const std::string name(controllerName(r.type));
+  std::string o;
+  o += "# Tuned gains of controller '" + name + "', written by `hydroarc tune`.\n";
+  if (isUpperBound(r.type)) {
+    o += "# UPPER BOUND: nnarc_state is fed the plant's true rate, a sensor the paper lacks.\n";
+  }
+  o += "# Tuning scenario: " + tuning_source + " (not one of the evaluation scenarios).\n";
+  o += "# Procedure (the same for every controller), in log-gain space, box [default/" +
+       formatDouble(opt.range_factor) + ", default*" + formatDouble(opt.range_factor) + "]:\n";
+  o += "# stage 1, the defaults and all gains scaled together by s (time constants by 1/s),\n# s =";
+  for (double s : opt.scales) {
+    o += ' ';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + std::string
+    o += formatDouble(s);
+  }
+  o += "; stage 2, Nelder-Mead from the best of stage 1,\n";
+  o += "# initial steps x" + formatDouble(opt.initial_step) + ", restart when collapsed,\n";
+  o += "# candidates rounded to " + std::to_string(opt.significant_digits) + " digits; budget " +
+       std::to_string(opt.budget) +
+       " closed-loop simulations (spent: " + std::to_string(r.simulations) +
+       ", restarts: " + std::to_string(r.restarts) + ").\n";
+  o += "# Cost: J = rms_error_rad * (1 + 10 saturated_fraction) * (1 + max(0, TV / 20 V/s - 1)),\n";
+  o += "# TV = u_total_variation_V_per_s; J = 1000 rad if unstable (non-finite, or max error >= "
+       "0.1 rad).\n";
+  o += "# Defaults: J = " + sci(r.start_cost) + " (rms " + sci(r.start_summary.rms_error_rad) +
+       " rad, max " + sci(r.start_summary.max_error_rad) + " rad, TV " +
+       sci(r.start_summary.u_total_variation_V_per_s) + " V/s)\n";
+  o += "# Tuned:    J = " + sci(r.best_cost) + " (rms " + sci(r.best_summary.rms_error_rad) +
+       " rad, max " + sci(r.best_summary.max_error_rad) + " rad, TV " +
+       sci(r.best_summary.u_total_variation_V_per_s) + " V/s)\n";
+  o += "# Defaults of the tuned keys:";
+  for (std::size_t i = 0; i < r.keys.size(); ++i) {
+    o += (i % 3 == 0 ? "\n#   " : ", ") + r.keys[i] + " = " + formatDouble(r.start[i]);
+  }
+  o += "\n";
+
+  // Group the keys by table, each table written once.
+  std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> tables;
+  const auto put = [&tables](const std::string& key, const std::string& value) {
+    const auto dot = key.rfind('.');
+    const std::string table = key.substr(0, dot);
+    auto it = std::find_if(tables.begin(), tables.end(),
+                           [&](const auto& tb) { return tb.first == table; });
+    if (it == tables.end()) {
+      tables.push_back({table, {}});
+      it = tables.end() - 1;
+    }
+    it->second.emplace_back(key.substr(dot + 1), value);
+  };
+  put("controller.type", "\"" + name + "\"");
+  for (std::size_t i = 0; i < r.keys.size(); ++i) {
+    std::string v = formatDouble(r.best[i]);
+    if (v.find_first_of(".en") == std::string::npos) v += ".0";
+    put(r.keys[i], v);
+  }
+  for (const auto& [table, entries] : tables) {
+    o += "\n[" + table + "]\n";
+    for (const auto& [k, v] : entries) o += k + " = " + v + "\n";
+  }
+  return o;
+}
+
+}  // namespace hydroarc

@@ -1,0 +1,5 @@
+# Scenario files (TOML), --set, the resolved config.toml and the key listing.
+hydroarc_layer(config STATIC
+  SOURCES config.cpp
+  LINK hydroarc::sim
+  PRIVATE_LINK tomlplusplus::tomlplusplus)

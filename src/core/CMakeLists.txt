@@ -1,0 +1,13 @@
+# What an embedded target links: networks, observer, controllers. No toml++,
+# no threads, no file I/O (tests/layering_test.cmake checks the link interface).
+hydroarc_layer(core STATIC VERIFY
+  SOURCES
+    nn/rbf_network.cpp
+    estimation/high_gain_observer.cpp
+    control/measurement_guard.cpp
+    control/nominal_model.cpp
+    control/nnarc.cpp
+    control/nnarc_state.cpp
+    control/pid.cpp
+    control/arc.cpp
+  LINK hydroarc::interface Eigen3::Eigen)

@@ -1,0 +1,58 @@
+#pragma once
+// Sensor and timing models between the plant and the controller (all off by
+// default, i.e. the paper's ideal sensors and instantaneous command):
+//  - an absolute joint encoder of encoder_bits per revolution: the angle is
+//    rounded to the nearest multiple of q = 2 pi / 2^bits (zero calibrated to
+//    the middle of a count, so the error is in [-q/2, q/2]);
+//  - additive Gaussian noise on the load-pressure reading (seeded, white at the
+//    control rate);
+//  - a computation delay of N control samples: the command computed at sample
+//    k is applied by the valve driver from sample k + N (0 V before that).
+// The controller only ever sees the output of SensorModel::measure.
+
+#include <cstdint>
+#include <vector>
+
+#include "hydroarc/interface/types.hpp"
+#include "hydroarc/model/random.hpp"
+#include "hydroarc/model/swing_cylinder.hpp"
+
+namespace hydroarc {
+
+struct SensorParams {
+  int encoder_bits = 0;                ///< bits per revolution; 0 = exact angle
+  double pressure_noise_std_Pa = 0.0;  ///< std of the p_L reading's noise; 0 = exact
+  int pressure_noise_seed = 1;         ///< seed of the noise stream
+};
+
+class SensorModel {
+ public:
+  explicit SensorModel(const SensorParams& p);
+
+  /// What the sensors report at time t for the true plant state x. Draws one
+  /// noise value per call when the pressure noise is on.
+  Measurement measure(double t, const PlantState& x);
+
+  /// theta rounded to the encoder's resolution 2 pi / 2^bits (bits = 0: theta).
+  static double quantiseAngle(double theta_rad, int bits);
+  /// The resolution 2 pi / 2^bits [rad].
+  static double encoderStep(int bits);
+
+ private:
+  SensorParams p_;
+  NormalSource noise_;
+};
+
+/// The command path's transport delay of N samples, as a ring buffer sized once.
+class CommandDelay {
+ public:
+  explicit CommandDelay(int samples);
+  /// Takes the command computed at this sample, returns the one to apply now.
+  double push(double u_V);
+
+ private:
+  std::vector<double> buf_;
+  std::size_t next_ = 0;
+};
+
+}  // namespace hydroarc
