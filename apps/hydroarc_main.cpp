@@ -24,13 +24,13 @@
 #include <vector>
 
 #include "hydroarc/eval/comparison.hpp"
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
 #include "hydroarc/io/progress.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
 
 // The interpreter and the source tree's python/ directory, set by CMake.
@@ -54,7 +54,6 @@ hydroarc::Scenario resolveScenario(const std::string& config, const std::vector<
   for (const auto& w : withs) hydroarc::applyScenarioFile(sc, w);
   for (const auto& s : sets) hydroarc::applyOverride(sc, s);
   hydroarc::validate(sc);
-  sc.controller.period_s = sc.simulation.control_period_s;
   return sc;
 }
 
@@ -77,8 +76,8 @@ int runCommand(const std::string& config, const std::string& out_dir,
                                            {"config.toml", hydroarc::toToml(sc)}});
 
   std::printf("hydroarc run: scenario '%s', controller '%s'%s, %ld samples, results in %s\n",
-              sc.name.c_str(), std::string(hydroarc::controllerName(sc.controller_type)).c_str(),
-              hydroarc::isUpperBound(sc.controller_type) ? " (UPPER BOUND: true rate)" : "",
+              sc.name.c_str(), std::string(hydroarc::controllerName(sc.controller.type)).c_str(),
+              hydroarc::isUpperBound(sc.controller.type) ? " (UPPER BOUND: true rate)" : "",
               sum.samples, out_dir.c_str());
   std::printf("  %-28s %s\n", "metric", "value");
   std::printf("  %-28s [%g, %g] s\n", "steady-state window", sum.window_start_s, sum.window_end_s);

@@ -33,7 +33,7 @@ ReferenceSample ref(double t) {
 }
 
 void NnarcStepMean(benchmark::State& state) {
-  NnarcParams p;
+  const NominalModel p;
   NnarcController c(p);
   c.reset(Measurement{});
   long k = 0;
@@ -54,7 +54,7 @@ void NnarcStepLatency(benchmark::State& state) {
   std::vector<double> ns(static_cast<std::size_t>(n));
   // Inputs precomputed so only the step is timed.
   std::vector<ReferenceSample> refs(static_cast<std::size_t>(n));
-  NnarcParams p;
+  const NominalModel p;
   for (long k = 0; k < n; ++k)
     refs[static_cast<std::size_t>(k)] = ref(static_cast<double>(k) * p.period_s);
   std::vector<Measurement> ms(static_cast<std::size_t>(n));
@@ -91,9 +91,8 @@ BENCHMARK(NnarcStepLatency)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMilli
 
 void PaperScenario(benchmark::State& state) {
   Scenario sc;  // the built-in defaults are the paper scenario
-  sc.controller.period_s = sc.simulation.control_period_s;
   for (auto _ : state) {
-    NnarcController c(sc.controller);
+    NnarcController c(sc.controller.nominal, sc.controller.nnarc);
     benchmark::DoNotOptimize(simulate(sc, c));
   }
   state.counters["real_time_factor"] =

@@ -18,7 +18,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const hydroarc::ConfigError&) {
     return 0;
   }
-  sc.controller.period_s = sc.simulation.control_period_s;
   hydroarc::NnarcController c(sc.controller);  // must not throw for a valid scenario
   c.reset(hydroarc::Measurement{});
   const hydroarc::ValveCommand cmd = c.step(hydroarc::Measurement{}, hydroarc::ReferenceSample{});

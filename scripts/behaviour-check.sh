@@ -9,7 +9,8 @@
 # on the whole suite with the tuned gains; hydroarc tune for every controller
 # with a budget of 12; hydroarc keys. Every file is compared byte for byte,
 # except the wall-clock fields (wall_time_s) and version/commit lines, which
-# are masked. Exit 0 when everything is identical.
+# are masked, resolved configs (compared as key = value sets) and key listings
+# (compared without their descriptions). Exit 0 when everything is identical.
 set -euo pipefail
 old=$(readlink -f "$1"); new=$(readlink -f "$2")
 work=${3:-$(mktemp -d)}
@@ -31,7 +32,24 @@ produce() {
 }
 [ -d "$work/old" ] || produce "$old" "$work/old"  # reuse the old outputs when WORK_DIR has them
 produce "$new" "$work/new"
-mask() { sed -E 's/"wall_time_s": *[^,}]*/"wall_time_s": X/; /^# *(hydroarc [0-9]|version|commit)/d; /"(version|commit)":/d' "$1"; }
+# Resolved configs are compared as sets of key = value (the key order and
+# comments may change); key listings as key, type, default and range (the
+# descriptions may change); everything else byte for byte.
+mask() {
+  case "$1" in
+    *.toml) python3 -c '
+import sys, tomllib
+def walk(p, x):
+    for k, v in x.items():
+        kk = p + "." + k if p else k
+        if isinstance(v, dict): walk(kk, v)
+        else: print(kk, "=", repr(v))
+walk("", tomllib.load(open(sys.argv[1], "rb")))' "$1" | sort ;;
+    */keys.txt) sed -E 's/ \((paper|notes|ours)\) - .*$//' "$1" | sort ;;
+    */keys.md) awk -F'|' '{print $2 $3 $4 $5}' "$1" | sort ;;
+    *) sed -E 's/"wall_time_s": *[^,}]*/"wall_time_s": X/; /"(version|commit)":/d' "$1" ;;
+  esac
+}
 status=0
 while IFS= read -r f; do
   rel=${f#"$work/old/"}

@@ -6,9 +6,9 @@
 #include <string>
 
 #include "hydroarc/control/controller_type.hpp"
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/hydroarc.h"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
 
 struct hydroarc_controller {
@@ -40,7 +40,6 @@ auto guarded(char* err, size_t n, Make make) -> decltype(make()) {
 }
 
 hydroarc::Scenario resolved(hydroarc::Scenario sc) {
-  sc.controller.period_s = sc.simulation.control_period_s;
   return sc;
 }
 
@@ -52,13 +51,13 @@ hydroarc::Scenario scenarioFromText(const char* text) {
 // Any deployable controller.type; the upper bound needs the plant's true rate,
 // which a real arm does not have, so it is refused here.
 hydroarc_controller* makeHandle(const hydroarc::Scenario& sc) {
-  if (hydroarc::isUpperBound(sc.controller_type)) {
+  if (hydroarc::isUpperBound(sc.controller.type)) {
     throw std::invalid_argument(
-        "controller.type = \"" + std::string(hydroarc::controllerName(sc.controller_type)) +
+        "controller.type = \"" + std::string(hydroarc::controllerName(sc.controller.type)) +
         "\" is an upper bound that needs the true joint rate; not available in the C API");
   }
   hydroarc::BuiltController b = hydroarc::makeController(sc);
-  return new hydroarc_controller{std::move(b.controller), sc.simulation.control_period_s};
+  return new hydroarc_controller{std::move(b.controller), sc.controlPeriod()};
 }
 
 hydroarc::Measurement toCpp(const hydroarc_measurement& m) {

@@ -4,6 +4,7 @@ hydroarc_layer(core STATIC VERIFY
   SOURCES
     nn/rbf_network.cpp
     estimation/high_gain_observer.cpp
+    control/controller.cpp
     control/measurement_guard.cpp
     control/nominal_model.cpp
     control/nnarc.cpp

@@ -12,10 +12,10 @@
 #include <string>
 
 #include "hydroarc/control/controller_type.hpp"
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
 
@@ -63,7 +63,6 @@ void applyDict(Scenario& sc, const py::dict& d, const std::string& prefix) {
 
 Scenario finish(Scenario sc) {
   validate(sc);
-  sc.controller.period_s = sc.simulation.control_period_s;
   return sc;
 }
 

@@ -1,5 +1,5 @@
 # The scenario tree, the sampled-data closed loop, the plant simulator and the
 # factory that builds a scenario's controller.
 hydroarc_layer(sim STATIC VERIFY
-  SOURCES closed_loop.cpp plant_simulator.cpp metrics.cpp controller_factory.cpp
+  SOURCES scenario.cpp closed_loop.cpp plant_simulator.cpp metrics.cpp controller_factory.cpp
   LINK hydroarc::core hydroarc::model)

@@ -6,17 +6,17 @@
 
 namespace hydroarc {
 
-long sampleCount(const SimulationParams& sim) {
-  return std::lround(sim.duration_s / sim.control_period_s);
+long sampleCount(const Scenario& sc) {
+  return std::lround(sc.simulation.duration_s / sc.controlPeriod());
 }
 
-long substepsPerSample(const SimulationParams& sim) {
-  return std::lround(sim.control_period_s / sim.plant_step_s);
+long substepsPerSample(const Scenario& sc) {
+  return std::lround(sc.controlPeriod() / sc.simulation.plant_step_s);
 }
 
 Recording simulate(const Scenario& sc, Controller& controller, TrueRateInput* true_rate) {
   Recording rec;
-  rec.rows.reserve(static_cast<std::size_t>(sampleCount(sc.simulation)));
+  rec.rows.reserve(static_cast<std::size_t>(sampleCount(sc)));
   simulate(
       sc, controller, [&rec](const Row& row) { rec.rows.push_back(row); }, true_rate);
   return rec;
@@ -28,7 +28,7 @@ void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
   // between plant and controller; with their defaults they pass the paper's
   // values through.
   PlantSimulator plant(sc);
-  const long n = sampleCount(sc.simulation);
+  const long n = sampleCount(sc);
   for (long k = 0; k < n; ++k) {
     // Time from the sample index, not accumulated: no drift, same bits every run.
     const double t = plant.time();

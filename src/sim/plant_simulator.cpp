@@ -11,7 +11,7 @@ PlantSimulator::PlantSimulator(const Scenario& sc)
       sensors_(sc.sensors),
       disturbance_(sc.disturbance),
       delay_(sc.simulation.computation_delay_samples),
-      substeps_(substepsPerSample(sc.simulation)) {
+      substeps_(substepsPerSample(sc)) {
   reset();
 }
 
@@ -31,13 +31,13 @@ void PlantSimulator::sample() {
 }
 
 SemiStrictTerms PlantSimulator::truth() const {
-  return plant_.semiStrictTerms(state(), tau_, sc_.controller.pressure_scale_Pa);
+  return plant_.semiStrictTerms(state(), tau_, sc_.controller.nominal.pressure_scale_Pa);
 }
 
 double PlantSimulator::advance(double u_V) {
   const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
   const double t0 = time();
-  const double h = sc_.simulation.control_period_s / static_cast<double>(substeps_);
+  const double h = sc_.controlPeriod() / static_cast<double>(substeps_);
   const auto f = [&](double t, const PlantVector& v) {
     return toVector(plant_.derivative(fromVector(v), u, disturbance_.torque(t)));
   };

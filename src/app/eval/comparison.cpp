@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <limits>
 
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 namespace hydroarc {
 namespace fs = std::filesystem;
@@ -35,11 +35,11 @@ namespace {
 // has to name it.
 void applyTuned(Scenario& sc, const std::string& path, ControllerType t) {
   Scenario probe;
-  probe.controller_type = t;
+  probe.controller.type = t;
   applyScenarioFile(probe, path);
-  if (probe.controller_type != t) {
+  if (probe.controller.type != t) {
     throw ConfigError("controller.type",
-                      "\"" + std::string(controllerName(probe.controller_type)) + "\" in " + path,
+                      "\"" + std::string(controllerName(probe.controller.type)) + "\" in " + path,
                       "\"" + std::string(controllerName(t)) + "\" (the file's name)");
   }
   applyScenarioFile(sc, path);
@@ -67,7 +67,7 @@ Comparison runComparison(const CompareOptions& opt) {
         applyTuned(s, tuned.string(), t);
         e.tuned = true;
       }
-      s.controller_type = t;
+      s.controller.type = t;
       for (const auto& o : opt.overrides) applyOverride(s, o);
       validate(s);
       (void)makeController(s);  // parameter errors now, not in a worker

@@ -7,9 +7,9 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 namespace hydroarc {
 
@@ -70,7 +70,7 @@ double roundSignificant(double v, int digits) {
 Scenario withGains(const Scenario& base, ControllerType t, const std::vector<std::string>& keys,
                    const std::vector<double>& values) {
   Scenario sc = base;
-  sc.controller_type = t;
+  sc.controller.type = t;
   for (std::size_t i = 0; i < keys.size(); ++i) {
     applyOverride(sc, keys[i] + "=" + formatDouble(values[i]));
   }
@@ -93,7 +93,7 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
   res.keys = tunedKeys(t);
   const std::size_t n = res.keys.size();
   Scenario base = tuning;
-  base.controller_type = t;
+  base.controller.type = t;
   std::vector<double> lo(n), hi(n), x0(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double v = std::strtod(keyValue(base, res.keys[i]).c_str(), nullptr);

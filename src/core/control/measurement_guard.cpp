@@ -4,14 +4,13 @@
 
 namespace hydroarc {
 
-void MeasurementGuard::reset(const Measurement& m0, const ReferenceSample& r0) {
+void MeasurementGuard::reset() {
   state_ = GuardState::kNormal;
   have_last_ = false;
   same_theta_ = 0;
   same_p_ = 0;
   good_run_ = 0;
-  frozen_ref_start_ = r0.theta;
-  (void)m0;
+  frozen_ref_start_ = 0.0;
 }
 
 GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample& r) noexcept {
@@ -23,11 +22,14 @@ GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample
              std::fabs(m.p_load_Pa) > p_.p_limit_Pa) {
     fault |= kFaultOutOfRange;
   }
-  double dt = p_.period_s;
+  double dt = period_s_;
   if (fault == 0 && have_last_) {
     dt = m.t_s - last_t_;
-    if (!(dt > 0.0) || dt > p_.max_interval_factor * p_.period_s) fault |= kFaultTimestamp;
+    if (!(dt > 0.0) || dt > p_.max_interval_factor * period_s_) fault |= kFaultTimestamp;
   }
+  // The frozen-encoder check measures the reference's motion from the first
+  // sample on (not from whatever reset() was given).
+  if (!have_last_) frozen_ref_start_ = r.theta;
   if (fault == 0 && have_last_) {
     // Stuck values: counted on bit-identical readings.
     if (m.theta_rad == last_theta_) {
@@ -54,10 +56,10 @@ GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample
     v.status |= kStatusLowSupply;
   }
   // Time stamps carry rounding: within 1 ppm the interval is the period itself.
-  if (fault == 0 && std::fabs(dt - p_.period_s) > 1e-6 * p_.period_s) {
+  if (fault == 0 && std::fabs(dt - period_s_) > 1e-6 * period_s_) {
     v.status |= kStatusJitter;
   } else {
-    dt = p_.period_s;
+    dt = period_s_;
   }
   v.dt_s = dt;
 

@@ -5,67 +5,12 @@
 #include <stdexcept>
 #include <string>
 
-#include "hydroarc/control/nominal_model.hpp"
-
 namespace hydroarc {
 
-NnarcParams::NnarcParams() {
-  constexpr double kPi = 3.14159265358979323846;
-  // Input boxes cover the elbow's range of motion (|theta| <= 1 rad), rate
-  // (|omega| <= pi rad/s) and pressure (|p_L| <= 2 S_c = P_s). Output scales
-  // are the orders of magnitude of the paper's functions (design notes s. 2),
-  // so weights are O(1).
-  f2.axes = {RbfAxis{-1.0, 1.0, 9}, RbfAxis{-kPi, kPi, 9}};
-  f2.output_scale = 1000.0;  // rad/s^2
-  f2.w_min = -10.0;
-  f2.w_max = 10.0;
-  f2.gamma = 2000.0;
-  f2.initial_output = 0.0;
-
-  b2.axes = {RbfAxis{-1.0, 1.0, 9}};
-  b2.output_scale = 1e4;  // rad/s^2 per unit x3
-  b2.w_min = 0.0;
-  b2.w_max = 5.0;
-  b2.gamma = 30.0;
-  b2.initial_output = 8000.0;  // nominal K_T A S_c / I, rounded down
-
-  // Only 5 centres along x3: a finer pressure grid let the network learn steep
-  // x3 slopes that act as pressure feedback and excite the lightly damped
-  // hydraulic mode (~920 Hz) in long runs (README, "Tuning").
-  f3.axes = {RbfAxis{-kPi, kPi, 9}, RbfAxis{-2.0, 2.0, 5}};
-  f3.output_scale = 1e4;  // 1/s
-  f3.w_min = -10.0;
-  f3.w_max = 10.0;
-  f3.gamma = 30.0;
-  f3.initial_output = 0.0;
-
-  b3.axes = {RbfAxis{-1.0, 1.0, 9}};
-  b3.output_scale = 1e8;  // 1/m^3
-  b3.w_min = 0.0;
-  b3.w_max = 5.0;
-  b3.gamma = 30.0;
-  b3.initial_output = 7.5e7;  // nominal 4 beta_e / (V_t S_c), rounded down
-}
-
-NnarcController::NnarcController(const NnarcParams& params) : p_(params) {
-  nominal_.period_s = p_.period_s;
-  nominal_.pressure_scale_Pa = p_.pressure_scale_Pa;
-  nominal_.supply_pressure_Pa = p_.supply_pressure_Pa;
-  nominal_.valve_gain = p_.valve_gain;
-  nominal_.u_max_V = p_.u_max_V;
-  nominal_.pressure_floor_Pa = p_.pressure_floor_Pa;
-  nominal_.b2_min = p_.b2_min;
-  nominal_.b3_min = p_.b3_min;
-  validateNominal(nominal_);  // the same checks as every baseline's
-  requirePositive("controller.lambda", p_.lambda);
-  requireNonNegative("controller.k2s1", p_.k2s1);
-  requireNonNegative("controller.k2s2", p_.k2s2);
-  requireNonNegative("controller.k3s1", p_.k3s1);
-  requireNonNegative("controller.k3s2", p_.k3s2);
-  observer_ = HighGainObserver(p_.observer, p_.period_s);
-  GuardParams g = p_.guard;
-  g.period_s = p_.period_s;
-  guard_ = MeasurementGuard(g);
+NnarcController::NnarcController(const NominalModel& nominal, const NnarcGains& gains)
+    : Controller(nominal, /*adaptive=*/true), p_(gains) {
+  checkParams(p_, kNnarcKeys);
+  observer_ = HighGainObserver(nominal.observer, nominal.period_s);
   f2_init_ = RbfNetwork<2>(p_.f2);
   b2_init_ = RbfNetwork<1>(p_.b2);
   f3_init_ = RbfNetwork<2>(p_.f3);
@@ -76,15 +21,23 @@ NnarcController::NnarcController(const NnarcParams& params) : p_(params) {
   b3_ = b3_init_;
 }
 
-void NnarcController::reset(const Measurement& m0) {
+void NnarcController::doReset(const Measurement& m0) noexcept {
   observer_.reset(std::isfinite(m0.theta_rad) ? m0.theta_rad : 0.0);
-  guard_.reset(m0, ReferenceSample{});
   f2_ = f2_init_;
   b2_ = b2_init_;
   f3_ = f3_init_;
   b3_ = b3_init_;
   sig_ = NnarcSignals{};
-  started_ = true;
+}
+
+void NnarcController::doReinit(const Measurement& m) noexcept {
+  observer_.reset(m.theta_rad);
+}
+
+void NnarcController::doSafeSample(const Measurement& m, double dt_s, bool recovering) noexcept {
+  // While recovering, the observer already runs on the good samples so that it
+  // has converged (~5 eps) when control resumes.
+  if (recovering) sig_.rate = observer_.step(m.theta_rad, dt_s);
 }
 
 NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
@@ -99,8 +52,8 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
   const RbfOutput<2> f2o = f2_.evaluate({x1, x2hat});
   const RbfOutput<1> b2o = b2_.evaluate({x1});
   // b2_hat never goes below its declared positive bound: we divide by it.
-  const bool b2_clamped = !(b2o.value > p_.b2_min);
-  const double b2h = b2_clamped ? p_.b2_min : b2o.value;
+  const bool b2_clamped = !(b2o.value > nominal().b2_min);
+  const double b2h = b2_clamped ? nominal().b2_min : b2o.value;
   const double db2_dx1 = b2_clamped ? 0.0 : b2o.grad[0];
 
   // Eq. 21 (typo fixed): alpha2a = (ddtheta_d - lambda (x2_hat - dtheta_d) - f2_hat) / b2_hat.
@@ -125,10 +78,10 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
     k2 += c0 + c1 * a2a * a2a;
     dk_da = 2.0 * c1 * a2a;
   }
-  const double kb = k2 / p_.b2_min;
+  const double kb = k2 / nominal().b2_min;
   // alpha2s = -(k2/b2_min) s_hat, differentiated through s and (if nonlinear) k2.
   const double a2s = -kb * s;
-  const double ds_common = -s / p_.b2_min * dk_da;
+  const double ds_common = -s / nominal().b2_min * dk_da;
   Alpha2 out{};
   out.value = a2a + a2s;
   out.d_x1 = da_dx1 + (-kb * ds_dx1 + ds_common * da_dx1);
@@ -142,33 +95,14 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
   return out;
 }
 
-ValveCommand NnarcController::step(const Measurement& m, const ReferenceSample& r) noexcept {
-  return stepImpl(m, r, nullptr);
-}
-
-ValveCommand NnarcController::stepImpl(const Measurement& m, const ReferenceSample& r,
-                                       const double* true_rate) noexcept {
-  if (!started_) reset(m);
-  ValveCommand cmd;
-  // Run-time checks first: a bad input never reaches the estimators or the law.
-  const GuardVerdict guard = guard_.check(m, r);
-  cmd.status |= guard.status;
-  if (guard.reinit) observer_.reset(m.theta_rad);
-  if (!guard.control) {
-    // Safe state: valve centred (hydraulic lock). While recovering, the
-    // observer already runs on the good samples so that it has converged
-    // (~5 eps) when control resumes.
-    if (guard.status & kStatusRecovering) sig_.rate = observer_.step(m.theta_rad, guard.dt_s);
-    cmd.u_V = 0.0;
-    cmd.u_unsat_V = 0.0;
-    return cmd;
-  }
+double NnarcController::doStep(const Measurement& m, const ReferenceSample& r,
+                               double dt_s) noexcept {
+  const NominalModel& nom = nominal();
   const double x1 = m.theta_rad;
-  const double x3 = m.p_load_Pa / p_.pressure_scale_Pa;
-  const RateEstimate est = observer_.step(x1, guard.dt_s);
-  // The upper bound nnarc_state substitutes the true rate here, and only here;
-  // dx2_hat (the acceleration estimate) still comes from the observer.
-  const double x2h = (true_rate != nullptr) ? *true_rate : est.omega_hat;
+  const double x3 = m.p_load_Pa / nom.pressure_scale_Pa;
+  const RateEstimate est = observer_.step(x1, dt_s);
+  // dx2_hat (the acceleration estimate) always comes from the observer.
+  const double x2h = lawRate(m, est);
 
   // Step 1: virtual control alpha2 for x3 (eqs. 20-29).
   const Alpha2 a2 = alpha2(x1, x2h, r);
@@ -181,7 +115,7 @@ ValveCommand NnarcController::stepImpl(const Measurement& m, const ReferenceSamp
   // Step 2: flow command q (eq. 31, cross term b2_hat s_hat as in the design notes).
   const RbfOutput<2> f3o = f3_.evaluate({x2h, x3});
   const RbfOutput<1> b3o = b3_.evaluate({x1});
-  const double b3h = (b3o.value > p_.b3_min) ? b3o.value : p_.b3_min;
+  const double b3h = (b3o.value > nom.b3_min) ? b3o.value : nom.b3_min;
   const double a3a = (da2 - f3o.value - a2.b2_hat * a2.s_hat) / b3h;
   double k3 = p_.k3s1 + p_.k3s2;
   if (p_.robust_gain == RobustGainMode::kNonlinear) {
@@ -190,34 +124,11 @@ ValveCommand NnarcController::stepImpl(const Measurement& m, const ReferenceSamp
     k3 += (b.f3_bound * b.f3_bound + obs * obs + (b.b3_error * a3a) * (b.b3_error * a3a)) /
           (4.0 * b.eps3);
   }
-  double q = a3a - (k3 / p_.b3_min) * z3;
+  double q = a3a - (k3 / nom.b3_min) * z3;
   // Optional extension: with dx3 = b3 (q - A K_theta x2) + ..., the nominal
   // kinematic flow cancels most of f3, which the network then no longer has
   // to learn from zero (the f3 network keeps the remainder).
-  if (p_.kinematic_feedforward) q += p_.displacement_m3_per_rad * x2h;
-
-  // Flow to voltage (eq. 8 inverted, P_s measured when reported), then the
-  // saturation; the same helpers as the baselines use.
-  const double u_raw = flowToVolts(nominal_, q, m);
-  const ValveCommand lim = limitCommand(u_raw, p_.u_max_V);
-  cmd.u_V = lim.u_V;
-  cmd.u_unsat_V = lim.u_unsat_V;
-  cmd.status |= lim.status;
-  const bool saturated = (lim.status & kStatusSaturated) != 0u;
-
-  // Adaptation (eqs. 36-39 with tuning functions, projection inside adapt()).
-  // Anti-windup: while the valve is saturated the loop is open, so no weight
-  // moves (conditional integration); so does a non-finite step.
-  const bool learn = p_.adapt && guard.adapt && !saturated && std::isfinite(u_raw);
-  if (learn) {
-    const double dt = guard.dt_s;
-    f2_.adapt(a2.s_hat, dt);                      // Gamma phi_f2 s_hat
-    b2_.adapt(a2.s_hat * (a2.alpha2a + z3), dt);  // Gamma phi_b2 s_hat (alpha2a + z3)
-    f3_.adapt(z3, dt);                            // Gamma phi_f3 z3
-    b3_.adapt(a3a * z3, dt);                      // Gamma phi_b3 alpha3a z3
-  } else {
-    cmd.status |= kStatusAdaptationFrozen;
-  }
+  if (p_.kinematic_feedforward) q += nom.displacement_m3_per_rad * x2h;
 
   sig_.z1 = x1 - r.theta;
   sig_.s_hat = a2.s_hat;
@@ -237,7 +148,21 @@ ValveCommand NnarcController::stepImpl(const Measurement& m, const ReferenceSamp
   sig_.b2_hat = a2.b2_hat;
   sig_.f3_hat = f3o.value;
   sig_.b3_hat = b3h;
-  return cmd;
+  // Flow to voltage (eq. 8 inverted, P_s measured when reported); the
+  // skeleton saturates it.
+  return flowToVolts(nom, q, m);
+}
+
+// Adaptation (eqs. 36-39 with tuning functions, projection inside adapt()),
+// with the phi of this sample's evaluations. The skeleton calls it only while
+// the loop is closed (conditional integration).
+bool NnarcController::doAdapt(double dt_s) noexcept {
+  if (!p_.adapt) return false;
+  f2_.adapt(sig_.s_hat, dt_s);                             // Gamma phi_f2 s_hat
+  b2_.adapt(sig_.s_hat * (sig_.alpha2a + sig_.z3), dt_s);  // Gamma phi_b2 s_hat (alpha2a + z3)
+  f3_.adapt(sig_.z3, dt_s);                                // Gamma phi_f3 z3
+  b3_.adapt(sig_.alpha3a * sig_.z3, dt_s);                 // Gamma phi_b3 alpha3a z3
+  return true;
 }
 
 ControllerEstimates NnarcController::estimates() const {

@@ -1,11 +1,8 @@
 #include "hydroarc/control/nnarc_state.hpp"
 
-namespace hydroarc {
+#include <limits>
 
-void NnarcStateController::reset(const Measurement& m0) {
-  nnarc_.reset(m0);
-  has_rate_ = false;
-}
+namespace hydroarc {
 
 void NnarcStateController::setTrueRate(double t_s, double omega_rad_s) noexcept {
   rate_t_s_ = t_s;
@@ -13,17 +10,12 @@ void NnarcStateController::setTrueRate(double t_s, double omega_rad_s) noexcept 
   has_rate_ = true;
 }
 
-ValveCommand NnarcStateController::step(const Measurement& m, const ReferenceSample& r) noexcept {
-  // Only a rate handed in for this very sample is used, and only once: the
-  // upper bound never silently falls back to the observer.
-  if (!has_rate_ || rate_t_s_ != m.t_s) {
-    has_rate_ = false;
-    ValveCommand cmd;
-    cmd.status = kStatusNonFiniteCommand;
-    return cmd;
-  }
+double NnarcStateController::lawRate(const Measurement& m,
+                                     const RateEstimate& /*observed*/) noexcept {
+  // Only a rate handed in for this very sample is used, and only once.
+  const bool fresh = has_rate_ && rate_t_s_ == m.t_s;
   has_rate_ = false;
-  return nnarc_.stepImpl(m, r, &rate_);
+  return fresh ? rate_ : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace hydroarc

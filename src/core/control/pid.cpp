@@ -7,41 +7,35 @@
 
 namespace hydroarc {
 
-PidController::PidController(const PidParams& params) : p_(params) {
-  validateNominal(p_.nominal);
-  requireNonNegative("pid.kp", p_.kp);
-  requireNonNegative("pid.ki", p_.ki);
-  requireNonNegative("pid.kd", p_.kd);
-  requireNonNegative("pid.derivative_filter_s", p_.derivative_filter_s);
-  guard_ = makeGuard(p_.nominal);
+PidController::PidController(const NominalModel& nominal, const PidGains& gains)
+    : Controller(nominal, /*adaptive=*/false), p_(gains) {
+  checkParams(p_, kPidKeys);
 }
 
-void PidController::reset(const Measurement& m0) {
-  guard_.reset(m0, ReferenceSample{});
+void PidController::doReset(const Measurement& /*m0*/) noexcept {
   integral_ = 0.0;
   derivative_ = 0.0;
   e_prev_ = 0.0;
   u_prev_ = 0.0;
   primed_ = false;
   sig_ = PidSignals{};
-  started_ = true;
 }
 
-ValveCommand PidController::step(const Measurement& m, const ReferenceSample& r) noexcept {
-  if (!started_) reset(m);
-  const GuardVerdict g = guard_.check(m, r);
-  if (g.reinit) {  // first good sample after a fault: no derivative kick
-    primed_ = false;
-    derivative_ = 0.0;
-  }
-  if (!g.control) {  // safe state: valve centred
-    ValveCommand safe;
-    safe.status = g.status;
-    u_prev_ = 0.0;
-    return safe;
-  }
-  const double T = g.dt_s;
-  const double umax = p_.nominal.u_max_V;
+// First good sample after a fault: no derivative kick; the integrator keeps
+// its last good value.
+void PidController::doReinit(const Measurement& /*m*/) noexcept {
+  primed_ = false;
+  derivative_ = 0.0;
+}
+
+void PidController::doSafeSample(const Measurement& /*m*/, double /*dt_s*/,
+                                 bool /*recovering*/) noexcept {
+  u_prev_ = 0.0;  // the valve is centred
+}
+
+double PidController::doStep(const Measurement& m, const ReferenceSample& r, double dt_s) noexcept {
+  const double T = dt_s;
+  const double umax = nominal().u_max_V;
   const double e = r.theta - m.theta_rad;
 
   // Derivative of the filtered error; the first sample has no previous error
@@ -62,12 +56,10 @@ ValveCommand PidController::step(const Measurement& m, const ReferenceSample& r)
   }
   if (std::isfinite(d_next)) derivative_ = d_next;
 
-  const double u_ff =
-      p_.feedforward ? flowToVolts(p_.nominal, p_.nominal.displacement_m3_per_rad * r.dtheta, m)
-                     : 0.0;
+  const double u_ff = p_.feedforward
+                          ? flowToVolts(nominal(), nominal().displacement_m3_per_rad * r.dtheta, m)
+                          : 0.0;
   const double u_raw = u_ff + p_.kp * e + integral_ + derivative_;
-  ValveCommand cmd = limitCommand(u_raw, umax);
-  cmd.status |= g.status;
 
   if (std::isfinite(e)) {
     e_prev_ = e;
@@ -80,7 +72,7 @@ ValveCommand PidController::step(const Measurement& m, const ReferenceSample& r)
   sig_.integral = integral_;
   sig_.derivative = derivative_;
   sig_.integration_held = hold;
-  return cmd;
+  return u_raw;
 }
 
 }  // namespace hydroarc

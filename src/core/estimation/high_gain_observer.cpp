@@ -10,14 +10,10 @@ namespace hydroarc {
 
 HighGainObserver::HighGainObserver(const HighGainObserverParams& params, double period_s)
     : p_(params), period_s_(period_s) {
-  if (!(p_.epsilon_s > 0.0) || !std::isfinite(p_.epsilon_s)) {
-    throw std::invalid_argument("observer epsilon_s = " + std::to_string(p_.epsilon_s) +
-                                ", allowed > 0");
+  checkParams(p_, KeyPath{"observer.", ""});
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    throw ConfigError("simulation.control_period_s", formatDouble(period_s), "a finite number > 0");
   }
-  if (!(p_.h1 > 0.0 && p_.h2 > 0.0)) {
-    throw std::invalid_argument("observer h1, h2 must be > 0 for s^2 + h1 s + h2 to be Hurwitz");
-  }
-  if (!(period_s > 0.0)) throw std::invalid_argument("observer period must be > 0");
   const double e = p_.epsilon_s;
   Eigen::Matrix2d a;
   a << -p_.h1 / e, 1.0, -p_.h2 / (e * e), 0.0;

@@ -8,10 +8,6 @@
 namespace hydroarc {
 namespace {
 
-std::string axisName(int d) {
-  return "axis " + std::to_string(d);
-}
-
 // Solves G v = 1 for the 1-D Gaussian interpolation matrix of one axis.
 Eigen::VectorXd unitInterpolationWeights(int n, double step, double sigma) {
   Eigen::MatrixXd g(n, n);
@@ -28,26 +24,17 @@ Eigen::VectorXd unitInterpolationWeights(int n, double step, double sigma) {
 
 template <int D>
 RbfNetwork<D>::RbfNetwork(const RbfNetworkParams<D>& params) : p_(params) {
+  // The same checks as the scenario's (controller.<net>.*), with the inputs unnamed.
+  checkParams(NamedRbfNetworkParams<D, UnnamedInputs<D>>{p_}, KeyPath{});
   neurons_ = 1;
   for (int d = 0; d < D; ++d) {
     const auto k = static_cast<std::size_t>(d);
     const RbfAxis& a = p_.axes[k];
-    if (a.centres < 2 || a.centres > kMaxCentresPerAxis) {
-      throw std::invalid_argument(axisName(d) + ": centres = " + std::to_string(a.centres) +
-                                  ", allowed 2.." + std::to_string(kMaxCentresPerAxis));
-    }
-    if (!(std::isfinite(a.min) && std::isfinite(a.max) && a.max > a.min)) {
-      throw std::invalid_argument(axisName(d) + ": need finite min < max, got [" +
-                                  std::to_string(a.min) + ", " + std::to_string(a.max) + "]");
-    }
     n_[k] = a.centres;
     lo_[k] = a.min;
     step_[k] = (a.max - a.min) / static_cast<double>(a.centres - 1);
     sigma_[k] = p_.width_factor * step_[k];
     neurons_ *= a.centres;
-  }
-  if (!(p_.width_factor > 0.0) || !(p_.w_max > p_.w_min)) {
-    throw std::invalid_argument("RBF network: need width_factor > 0 and w_min < w_max");
   }
   fitConstant(p_.initial_output);
 }

@@ -8,20 +8,10 @@
 #include <string_view>
 #include <vector>
 
-#include "hydroarc/sim/scenario.hpp"
+#include "hydroarc/params/param.hpp"  // ConfigError, formatDouble
+#include "hydroarc/sim/scenario.hpp"  // Scenario, validate
 
 namespace hydroarc {
-
-class ConfigError : public std::runtime_error {
- public:
-  ConfigError(std::string key, std::string value, std::string allowed);
-  const std::string& key() const { return key_; }
-  const std::string& value() const { return value_; }
-  const std::string& allowed() const { return allowed_; }
-
- private:
-  std::string key_, value_, allowed_;
-};
 
 /// One documented key of the schema, for `hydroarc keys` and the README.
 struct KeyInfo {
@@ -50,17 +40,11 @@ void applyScenarioFile(Scenario& sc, const std::string& path);
 /// Applies "key=value" with the key's type and range; throws ConfigError.
 void applyOverride(Scenario& sc, std::string_view assignment);
 
-/// Checks relations between keys (step ratios, windows, bounds); throws ConfigError.
-void validate(const Scenario& sc);
-
 /// The fully resolved scenario as TOML (every key, full precision).
 std::string toToml(const Scenario& sc);
 
 /// The current value of one key as it would be written in TOML (e.g. "200.0",
 /// "true", "\"pid\""); throws ConfigError for an unknown key.
 std::string keyValue(const Scenario& sc, std::string_view key);
-
-/// Shortest decimal that reads back to the same double (std::to_chars).
-std::string formatDouble(double v);
 
 }  // namespace hydroarc

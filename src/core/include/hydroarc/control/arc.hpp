@@ -30,35 +30,16 @@
 
 #include <array>
 
+#include "hydroarc/control/arc_params.hpp"
 #include "hydroarc/control/controller.hpp"
 #include "hydroarc/control/nominal_model.hpp"
 #include "hydroarc/estimation/high_gain_observer.hpp"
 
 namespace hydroarc {
 
-/// One adapted parameter: start value, projection bounds and adaptation gain.
-struct ArcParameter {
-  double initial = 0.0;
-  double min = 0.0;  ///< lower projection bound (b2, b3: the nominal b2_min, b3_min)
-  double max = 0.0;  ///< upper projection bound
-  double gamma = 0.0;
-};
-
-struct ArcParams {
-  NominalModel nominal{};  ///< filled by the factory from controller.*
-  HighGainObserverParams observer{};
-  double lambda = 200.0;  ///< [1/s]
-  double k2 = 300.0;      ///< step-1 feedback [1/s]: alpha2s = -(k2/b2_min) s
-  double k3 = 3000.0;     ///< step-2 feedback [1/s]: q_s = -(k3/b3_min) z3
-  bool adapt = true;
-  // Starts: b2, b3 rounded down from nominal as for NNARC; b/I likewise
-  // (20/0.022 = 909 -> 800); disturbance and leakage unknown (0).
-  ArcParameter b2{8000.0, 4000.0, 20000.0, 30.0};          ///< theta1 [rad/s^2]
-  ArcParameter damping{800.0, 0.0, 5000.0, 2000.0};        ///< theta2 = b/I [1/s]
-  ArcParameter disturbance{0.0, -5000.0, 5000.0, 2000.0};  ///< theta3 = d_n/I [rad/s^2]
-  ArcParameter b3{7.5e7, 4e7, 2e8, 30.0};                  ///< theta4 [1/m^3]
-  ArcParameter leakage{0.0, 0.0, 20000.0, 30.0};           ///< theta5 = b3 C_m S_c [1/s]
-};
+/// The divisors' bounds across blocks: arc.b2.initial in [controller.b2_min,
+/// arc.b2.max], the same for b3; throws ConfigError.
+void checkArcDivisors(const ArcGains& g, const NominalModel& n);
 
 /// Normalising scales S_i of the adaptation laws (see the header comment).
 inline constexpr std::array<double, 5> kArcScales = {1e4, 1e3, 1e3, 1e8, 1e4};
@@ -71,17 +52,15 @@ struct ArcSignals {
 
 class ArcController final : public Controller {
  public:
-  /// Throws std::invalid_argument naming the bad parameter.
-  explicit ArcController(const ArcParams& params);
+  /// Throws ConfigError naming the first value outside its range.
+  explicit ArcController(const NominalModel& nominal, const ArcGains& gains = {});
 
-  void reset(const Measurement& m0) override;
-  ValveCommand step(const Measurement& m, const ReferenceSample& r) noexcept override;
   ControllerEstimates estimates() const override;
 
   /// theta1..theta5 (b2, b/I, d_n/I, b3, b3 C_m S_c), current estimates.
   const std::array<double, 5>& theta() const { return theta_; }
   const ArcSignals& signals() const { return sig_; }
-  const ArcParams& params() const { return p_; }
+  const ArcGains& gains() const { return p_; }
 
   struct Alpha2 {
     double value, d_x1, d_x2hat, d_t, alpha2a, s_hat;
@@ -91,13 +70,18 @@ class ArcController final : public Controller {
   Alpha2 alpha2(double x1, double x2hat, const ReferenceSample& r) const noexcept;
 
  private:
-  ArcParams p_;
+  void doReset(const Measurement& m0) noexcept override;
+  void doReinit(const Measurement& m) noexcept override;
+  void doSafeSample(const Measurement& m, double dt_s, bool recovering) noexcept override;
+  double doStep(const Measurement& m, const ReferenceSample& r, double dt_s) noexcept override;
+  bool doAdapt(double dt_s) noexcept override;
+
+  ArcGains p_;
   HighGainObserver observer_;
-  MeasurementGuard guard_;
   std::array<double, 5> theta_{};
   std::array<double, 5> lo_{}, hi_{}, gain_{};  ///< bounds and gamma_i S_i
   ArcSignals sig_{};
-  bool started_ = false;
+  std::array<double, 5> tau_{};  ///< tuning functions of the last step
 };
 
 }  // namespace hydroarc

@@ -7,23 +7,34 @@
 #include <cstdint>
 
 #include "hydroarc/interface/types.hpp"
+#include "hydroarc/params/param.hpp"
 
 namespace hydroarc {
 
+// Keys controller.guard.* (X: type, name, default, range, unit, source, description).
+#define HYDROARC_GUARD_PARAMS(X)                                                           \
+  X(double, theta_limit_rad, 3.2, above(0.0), "rad", "ours",                               \
+    "an angle reading beyond this is implausible: safe state")                             \
+  X(double, p_limit_Pa, 12e6, above(0.0), "Pa", "ours",                                    \
+    "a load-pressure reading beyond this is implausible (transducer range): safe state")   \
+  X(int, frozen_samples, 200, within(2, 1e7), "", "ours",                                  \
+    "identical angle readings, while the reference moves, that mean a frozen encoder")     \
+  X(double, frozen_ref_motion_rad, 0.01, above(0.0), "rad", "ours",                        \
+    "reference motion during frozen_samples that makes a stuck angle a fault")             \
+  X(int, pressure_frozen_samples, 200, within(2, 1e7), "", "ours",                         \
+    "identical load-pressure readings that mean a stuck transducer (an analog transducer " \
+    "with any noise or motion never repeats exactly for 20 ms)")                           \
+  X(double, max_interval_factor, 5.0, above(1.0, 1000.0), "", "ours",                      \
+    "a sample interval above this many periods is a clock fault")                          \
+  X(int, recover_samples, 50, within(1, 1e7), "", "ours",                                  \
+    "good samples, after a fault, before control resumes (hysteresis)")                    \
+  X(double, supply_min_Pa, 3e6, above(0.0), "Pa", "ours",                                  \
+    "a measured supply pressure below this raises the low-supply flag")
+
+/// The guard's thresholds; the sample period is the controller's own
+/// (NominalModel::period_s), handed to the constructor.
 struct GuardParams {
-  double period_s = 1e-4;        ///< nominal sample period T
-  double theta_limit_rad = 3.2;  ///< |theta| beyond this is implausible
-  double p_limit_Pa = 12e6;      ///< |p_L| beyond this is implausible (transducer range)
-  /// Angle bit-identical for this many samples while the reference moved by
-  /// more than frozen_ref_motion_rad: the encoder is frozen.
-  int frozen_samples = 200;
-  double frozen_ref_motion_rad = 0.01;
-  /// Load pressure bit-identical for this many samples (an analog transducer
-  /// with any noise or motion never repeats exactly for 20 ms).
-  int pressure_frozen_samples = 200;
-  double max_interval_factor = 5.0;  ///< a sample later than this many periods is a fault
-  int recover_samples = 50;          ///< good samples before control resumes (hysteresis)
-  double supply_min_Pa = 3e6;        ///< measured supply below this flags kStatusLowSupply
+  HYDROARC_PARAMS(GuardParams, HYDROARC_GUARD_PARAMS)
 };
 
 enum class GuardState : std::uint8_t { kNormal, kSafe, kRecovering };
@@ -39,15 +50,17 @@ struct GuardVerdict {
 class MeasurementGuard {
  public:
   MeasurementGuard() = default;
-  explicit MeasurementGuard(const GuardParams& p) : p_(p) {}
+  MeasurementGuard(const GuardParams& p, double period_s) : p_(p), period_s_(period_s) {}
 
-  void reset(const Measurement& m0, const ReferenceSample& r0);
+  /// Back to kNormal with no history: the next sample is the first.
+  void reset();
   GuardVerdict check(const Measurement& m, const ReferenceSample& r) noexcept;
   GuardState state() const { return state_; }
   const GuardParams& params() const { return p_; }
 
  private:
   GuardParams p_{};
+  double period_s_ = 1e-4;  ///< nominal sample period T [s]
   GuardState state_ = GuardState::kNormal;
   bool have_last_ = false;
   double last_t_ = 0.0;

@@ -13,37 +13,25 @@
 // accelerometer either). Fed the observer's own x2_hat it reproduces NNARC bit
 // for bit (a test checks this), so the difference between the two is what the
 // observer's rate estimate costs, and nothing else.
-// Without a true rate for the current sample the step outputs 0 V with
-// kStatusNonFiniteCommand: it never silently falls back to anything.
+// Without a true rate for the current sample the law gets NaN for x2: the
+// command is 0 V with kStatusNonFiniteCommand and nothing is learned; it never
+// silently falls back to anything.
 
-#include "hydroarc/control/controller.hpp"
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/interface/true_rate.hpp"
 
 namespace hydroarc {
 
-class NnarcStateController final : public Controller, public TrueRateInput {
+class NnarcStateController final : public NnarcController, public TrueRateInput {
  public:
   /// The same parameters as NNARC (the observer gives dx2_hat only).
-  explicit NnarcStateController(const NnarcParams& params) : nnarc_(params) {}
+  using NnarcController::NnarcController;
 
-  void reset(const Measurement& m0) override;
-  ValveCommand step(const Measurement& m, const ReferenceSample& r) noexcept override;
-  ControllerEstimates estimates() const override { return nnarc_.estimates(); }
   void setTrueRate(double t_s, double omega_rad_s) noexcept override;
 
-  const NnarcSignals& signals() const { return nnarc_.signals(); }
-  const RbfNetwork<2>& f2Net() const { return nnarc_.f2Net(); }
-  const RbfNetwork<1>& b2Net() const { return nnarc_.b2Net(); }
-
-  using Alpha2 = NnarcController::Alpha2;
-  /// alpha2 and its partial derivatives, with the true rate as x2.
-  Alpha2 alpha2(double x1, double x2, const ReferenceSample& r) noexcept {
-    return nnarc_.alpha2(x1, x2, r);
-  }
-
  private:
-  NnarcController nnarc_;  ///< stepped with the true rate in place of x2_hat
+  double lawRate(const Measurement& m, const RateEstimate& observed) noexcept override;
+
   double rate_t_s_ = 0.0;
   double rate_ = 0.0;
   bool has_rate_ = false;

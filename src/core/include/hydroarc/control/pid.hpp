@@ -17,17 +17,9 @@
 
 #include "hydroarc/control/controller.hpp"
 #include "hydroarc/control/nominal_model.hpp"
+#include "hydroarc/control/pid_params.hpp"
 
 namespace hydroarc {
-
-struct PidParams {
-  NominalModel nominal{};             ///< filled by the factory from controller.*
-  double kp = 100.0;                  ///< proportional gain [V/rad]
-  double ki = 2000.0;                 ///< integral gain [V/(rad s)]
-  double kd = 0.05;                   ///< derivative gain [V s/rad]
-  double derivative_filter_s = 1e-3;  ///< tau of the derivative filter [s], >= 0
-  bool feedforward = true;            ///< nominal velocity feed-forward on/off
-};
 
 /// Internal signals of the last step, for tests and logging.
 struct PidSignals {
@@ -41,26 +33,27 @@ struct PidSignals {
 
 class PidController final : public Controller {
  public:
-  /// Throws std::invalid_argument naming the bad parameter.
-  explicit PidController(const PidParams& params);
+  /// Throws ConfigError naming the first value outside its range.
+  explicit PidController(const NominalModel& nominal, const PidGains& gains = {});
 
-  void reset(const Measurement& m0) override;
-  ValveCommand step(const Measurement& m, const ReferenceSample& r) noexcept override;
   ControllerEstimates estimates() const override { return ControllerEstimates{}; }
 
   const PidSignals& signals() const { return sig_; }
-  const PidParams& params() const { return p_; }
+  const PidGains& gains() const { return p_; }
 
  private:
-  PidParams p_;
-  MeasurementGuard guard_;
+  void doReset(const Measurement& m0) noexcept override;
+  void doReinit(const Measurement& m) noexcept override;
+  void doSafeSample(const Measurement& m, double dt_s, bool recovering) noexcept override;
+  double doStep(const Measurement& m, const ReferenceSample& r, double dt_s) noexcept override;
+
+  PidGains p_;
   PidSignals sig_{};
   double integral_ = 0.0;
   double derivative_ = 0.0;
   double e_prev_ = 0.0;
   double u_prev_ = 0.0;  ///< last raw command, for the anti-windup decision
   bool primed_ = false;
-  bool started_ = false;
 };
 
 }  // namespace hydroarc

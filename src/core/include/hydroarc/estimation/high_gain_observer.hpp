@@ -13,12 +13,19 @@
 
 #include <Eigen/Core>
 
+#include "hydroarc/params/param.hpp"
+
 namespace hydroarc {
 
+// Keys observer.* (X: type, name, default, range, unit, source, description).
+#define HYDROARC_OBSERVER_PARAMS(X)                                                       \
+  X(double, epsilon_s, 1e-3, above(0.0, 1.0), "s", "notes",                               \
+    "high-gain observer time scale eps (poles at -1/eps with h1=2, h2=1)")                \
+  X(double, h1, 2.0, above(0.0, 1e3), "", "notes", "observer polynomial s^2 + h1 s + h2") \
+  X(double, h2, 1.0, above(0.0, 1e3), "", "notes", "observer polynomial s^2 + h1 s + h2")
+
 struct HighGainObserverParams {
-  double epsilon_s = 1e-3;  ///< eps: observer time scale [s]
-  double h1 = 2.0;          ///< s^2 + h1 s + h2 Hurwitz
-  double h2 = 1.0;
+  HYDROARC_PARAMS(HighGainObserverParams, HYDROARC_OBSERVER_PARAMS)
 };
 
 struct RateEstimate {
@@ -30,7 +37,8 @@ struct RateEstimate {
 class HighGainObserver {
  public:
   HighGainObserver() = default;
-  /// Throws std::invalid_argument for eps <= 0, a non-Hurwitz (h1, h2) or T <= 0.
+  /// Throws ConfigError (a std::invalid_argument) for a value outside its
+  /// observer.* range (eps, h1, h2 > 0: Hurwitz) or T <= 0.
   HighGainObserver(const HighGainObserverParams& params, double period_s);
 
   /// Starts at x1_hat = y0, x2_hat = 0 (a bumpless start at rest).

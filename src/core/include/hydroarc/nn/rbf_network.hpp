@@ -11,6 +11,9 @@
 #include <array>
 #include <cstddef>
 #include <string>
+#include <string_view>
+
+#include "hydroarc/params/param.hpp"
 
 namespace hydroarc {
 
@@ -33,6 +36,76 @@ struct RbfNetworkParams {
   double w_max = 10.0;
   double gamma = 1.0;           ///< adaptation gain Gamma (units depend on the law)
   double initial_output = 0.0;  ///< the network starts as this constant (fitted at centres)
+};
+
+/// A network's parameters with their keys: <prefix><input>_min, _max and
+/// _centres for each input, then width_factor, output_scale, w_min, w_max,
+/// gamma and initial_output. Tag names the inputs (kInputs), the unit of the
+/// output (kUnit) and what the network estimates (kDoc); the defaults are the
+/// RbfNetworkParams the owner starts it from.
+template <int D, class Tag>
+struct NamedRbfNetworkParams : RbfNetworkParams<D> {
+  template <class V>
+  static void visitParams(V& v) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(D); ++k) {
+      const std::string in(Tag::kInputs[k]);
+      v.field(
+          ParamInfo{in + "_min", anyValue(), "", "notes", "first RBF centre on input " + in},
+          [k](auto& s) -> auto& { return s.axes[k].min; });
+      v.field(
+          ParamInfo{in + "_max", anyValue(), "", "notes", "last RBF centre on input " + in},
+          [k](auto& s) -> auto& { return s.axes[k].max; });
+      v.field(
+          ParamInfo{in + "_centres", within(2, kMaxCentresPerAxis), "", "ours",
+                    "number of RBF centres on input " + in},
+          [k](auto& s) -> auto& { return s.axes[k].centres; });
+    }
+    const std::string unit(Tag::kUnit), doc(Tag::kDoc);
+    v.field(
+        ParamInfo{"width_factor", above(0.0, 100.0), "", "notes",
+                  "Gaussian width sigma = width_factor * grid spacing"},
+        [](auto& s) -> auto& { return s.width_factor; });
+    v.field(
+        ParamInfo{"output_scale", above(0.0), unit, "notes",
+                  doc + ": output = output_scale * W^T phi"},
+        [](auto& s) -> auto& { return s.output_scale; });
+    v.field(
+        ParamInfo{"w_min", anyValue(), "", "ours",
+                  "projection lower bound of every weight (eq. 40)"},
+        [](auto& s) -> auto& { return s.w_min; });
+    v.field(
+        ParamInfo{"w_max", anyValue(), "", "ours",
+                  "projection upper bound of every weight (eq. 40)"},
+        [](auto& s) -> auto& { return s.w_max; });
+    v.field(
+        ParamInfo{"gamma", atLeast(0.0), "", "ours", "adaptation gain Gamma (eqs. 36-39)"},
+        [](auto& s) -> auto& { return s.gamma; });
+    v.field(
+        ParamInfo{"initial_output", anyValue(), unit, "ours",
+                  "constant the network starts from (weights fitted at the centres)"},
+        [](auto& s) -> auto& { return s.initial_output; });
+  }
+  static void checkRelations(const NamedRbfNetworkParams& p, const KeyPath& path) {
+    for (std::size_t k = 0; k < static_cast<std::size_t>(D); ++k) {
+      const std::string in(Tag::kInputs[k]);
+      if (!(p.axes[k].max > p.axes[k].min)) {
+        relationError(path.key(in + "_max"), p.axes[k].max,
+                      "> " + path.key(in + "_min") + " = " + formatDouble(p.axes[k].min));
+      }
+    }
+    if (!(p.w_max > p.w_min)) {
+      relationError(path.key("w_max"), p.w_max,
+                    "> " + path.key("w_min") + " = " + formatDouble(p.w_min));
+    }
+  }
+};
+
+/// Input names of a network that is not part of a scenario.
+template <int D>
+struct UnnamedInputs {
+  static constexpr std::array<std::string_view, 2> kInputs = {"input1", "input2"};
+  static constexpr std::string_view kUnit = "";
+  static constexpr std::string_view kDoc = "network output";
 };
 
 /// Rate after the projection of eq. 40 (typo fixed: second case is the lower
@@ -59,7 +132,7 @@ class RbfNetwork {
       D == 1 ? kMaxCentresPerAxis : kMaxCentresPerAxis * kMaxCentresPerAxis;
 
   RbfNetwork() = default;
-  /// Throws std::invalid_argument with the offending value on a bad grid.
+  /// Throws ConfigError (a std::invalid_argument) naming the bad value.
   explicit RbfNetwork(const RbfNetworkParams<D>& params);
 
   /// Evaluates output and gradient at x; keeps phi(x) for adapt().

@@ -16,13 +16,21 @@
 #include "hydroarc/interface/types.hpp"
 #include "hydroarc/model/random.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
+#include "hydroarc/params/param.hpp"
 
 namespace hydroarc {
 
+// Keys sensors.* (X: type, name, default, range, unit, source, description).
+#define HYDROARC_SENSORS(X)                                                            \
+  X(int, encoder_bits, 0, within(0, 32), "", "ours",                                   \
+    "absolute encoder: the angle reading is rounded to 2 pi / 2^bits (0 = exact)")     \
+  X(double, pressure_noise_std_Pa, 0.0, atLeast(0.0, 1e7), "Pa", "ours",               \
+    "std of white Gaussian noise on the p_L reading, one draw per sample (0 = exact)") \
+  X(int, pressure_noise_seed, 1, within(0, 2147483647.0), "", "ours",                  \
+    "seed of the pressure-noise stream (SplitMix64, Box-Muller)")
+
 struct SensorParams {
-  int encoder_bits = 0;                ///< bits per revolution; 0 = exact angle
-  double pressure_noise_std_Pa = 0.0;  ///< std of the p_L reading's noise; 0 = exact
-  int pressure_noise_seed = 1;         ///< seed of the noise stream
+  HYDROARC_PARAMS(SensorParams, HYDROARC_SENSORS)
 };
 
 class SensorModel {

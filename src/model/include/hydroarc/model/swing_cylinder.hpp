@@ -5,42 +5,61 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "hydroarc/params/param.hpp"
+
 namespace hydroarc {
 
-/// Physical parameters of the swing cylinder and its servo valve. Defaults are
-/// the paper's Sec. V values; valve_gain is our choice (see README).
-struct SwingCylinderParams {
-  double supply_pressure_Pa = 10e6;         ///< P_s
-  double inertia_kgm2 = 0.022;              ///< I
-  double ram_area_m2 = 0.00481;             ///< A
-  double bulk_modulus_Pa = 7e8;             ///< beta_e
-  double total_volume_m3 = 7.104e-6;        ///< V_t
-  double torque_arm_m = 0.0078;             ///< K_T
-  double displacement_per_rad_m = 0.01042;  ///< K_theta [m/rad]
-  double viscous_Nms_per_rad = 20.0;        ///< b
-  double leakage_m3_per_sPa = 0.0;          ///< C_m
-  /// K_q*K_v [m^3/(s V sqrt(Pa))]: 5.27e-8 gives ~15 L/min at 1.5 V and 10 MPa.
-  double valve_gain = 5.27e-8;
-  double u_max_V = 1.5;  ///< valve command limit
-  /// First-order spool lag; 0 means the paper's algebraic valve (eq. 7).
-  double valve_time_constant_s = 0.0;
+/// Physical parameters of the swing cylinder and its servo valve (keys plant.*).
+/// Defaults are the paper's Sec. V values; valve_gain is our choice (see README).
+/// The underwater-arm effects (added inertia, gravity minus buoyancy, drag) are
+/// all off by default, which gives the paper's plant:
+///   I(theta) = I + I_a + I_v cos^2(theta + phi_I),
+///   tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0),
+///   tau_drag = -c_d |w| w.
+// X: type, name, default, range, unit, source, description.
+#define HYDROARC_SWING_CYLINDER(X)                                                                 \
+  X(double, supply_pressure_Pa, 10e6, above(0.0, 1e9), "Pa", "paper", "supply pressure P_s")       \
+  X(double, inertia_kgm2, 0.022, above(0.0), "kg m^2", "paper", "load inertia I")                  \
+  X(double, ram_area_m2, 0.00481, above(0.0), "m^2", "paper", "ram area A")                        \
+  X(double, bulk_modulus_Pa, 7e8, above(0.0), "Pa", "paper", "effective bulk modulus beta_e")      \
+  X(double, total_volume_m3, 7.104e-6, above(0.0), "m^3", "paper", "total chamber volume V_t")     \
+  X(double, torque_arm_m, 0.0078, above(0.0), "m", "paper", "torque arm K_T (torque = K_T A p_L)") \
+  X(double, displacement_per_rad_m, 0.01042, above(0.0), "m/rad", "paper",                         \
+    "axial displacement per radian K_theta")                                                       \
+  X(double, viscous_Nms_per_rad, 20.0, atLeast(0.0), "N m s/rad", "paper",                         \
+    "viscous coefficient b")                                                                       \
+  X(double, leakage_m3_per_sPa, 0.0, atLeast(0.0), "m^3/(s Pa)", "paper",                          \
+    "leakage coefficient C_m (paper: negligible, 0)")                                              \
+  X(double, valve_gain, 5.27e-8, above(0.0), "m^3/(s V sqrt(Pa))", "notes",                        \
+    "K_q K_v: ~15 L/min at 1.5 V and 10 MPa")                                                      \
+  X(double, u_max_V, 1.5, above(0.0), "V", "paper", "valve command saturation")                    \
+  X(double, valve_time_constant_s, 0.0, atLeast(0.0, 1.0), "s", "ours",                            \
+    "first-order spool lag; 0 = algebraic valve as in eq. 7")                                      \
+  X(double, added_inertia_kgm2, 0.0, atLeast(0.0), "kg m^2", "ours",                               \
+    "payload + hydrodynamic added inertia I_a: I(theta) = I + I_a + I_v cos^2(theta + "            \
+    "phi_I) (0 = off)")                                                                            \
+  X(double, added_inertia_variation_kgm2, 0.0, atLeast(0.0), "kg m^2", "ours",                     \
+    "angle-dependent part I_v of I(theta) (0 = off)")                                              \
+  X(double, added_inertia_phase_rad, 0.0, anyValue(), "rad", "ours",                               \
+    "phi_I: I(theta) is largest at theta = -phi_I")                                                \
+  X(double, link_mass_kg, 0.0, atLeast(0.0), "kg", "ours",                                         \
+    "dry mass m beyond the joint: tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0) "            \
+    "(0 = off)")                                                                                   \
+  X(double, mass_centre_m, 0.0, atLeast(0.0), "m", "ours",                                         \
+    "l_m: distance of the centre of mass from the joint axis")                                     \
+  X(double, displaced_volume_m3, 0.0, atLeast(0.0), "m^3", "ours",                                 \
+    "V: volume of water displaced by links and payload (buoyancy; 0 = off)")                       \
+  X(double, buoyancy_centre_m, 0.0, atLeast(0.0), "m", "ours",                                     \
+    "l_b: distance of the centre of buoyancy from the joint axis")                                 \
+  X(double, water_density_kg_m3, 1025.0, atLeast(0.0, 2000.0), "kg/m^3", "ours",                   \
+    "rho: 1025 = sea water near the surface")                                                      \
+  X(double, gravity_angle_offset_rad, 0.0, anyValue(), "rad", "ours",                              \
+    "theta_0: theta + theta_0 is the links' elevation above the horizontal")                       \
+  X(double, quadratic_drag_Nms2, 0.0, atLeast(0.0), "N m s^2/rad^2", "ours",                       \
+    "c_d of the hydrodynamic drag torque -c_d |w| w (0 = off)")
 
-  // Underwater-arm effects; all zero (the defaults) give the paper's plant.
-  /// I(theta) = I + I_a + I_v cos^2(theta + phi_I): I_a the constant part of
-  /// payload and hydrodynamic added inertia, I_v its angle-dependent part [kg m^2].
-  double added_inertia_kgm2 = 0.0;            ///< I_a >= 0
-  double added_inertia_variation_kgm2 = 0.0;  ///< I_v >= 0
-  double added_inertia_phase_rad = 0.0;       ///< phi_I
-  /// Gravity minus buoyancy: tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0),
-  /// theta + theta_0 being the links' elevation above the horizontal.
-  double link_mass_kg = 0.0;              ///< m: dry mass beyond the joint (links + payload)
-  double mass_centre_m = 0.0;             ///< l_m: distance of the centre of mass from the axis
-  double displaced_volume_m3 = 0.0;       ///< V: volume displaced by links + payload
-  double buoyancy_centre_m = 0.0;         ///< l_b: distance of the centre of buoyancy
-  double water_density_kg_m3 = 1025.0;    ///< rho: sea water
-  double gravity_angle_offset_rad = 0.0;  ///< theta_0
-  /// Quadratic hydrodynamic drag tau = -c_d |w| w [N m s^2/rad^2].
-  double quadratic_drag_Nms2 = 0.0;
+struct SwingCylinderParams {
+  HYDROARC_PARAMS(SwingCylinderParams, HYDROARC_SWING_CYLINDER)
 };
 
 /// Standard gravity [m/s^2] (CGPM 1901).

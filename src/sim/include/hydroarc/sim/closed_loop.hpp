@@ -74,7 +74,7 @@ void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
               TrueRateInput* true_rate = nullptr);
 
 /// Number of control samples of the scenario, and plant steps per sample.
-long sampleCount(const SimulationParams& sim);
-long substepsPerSample(const SimulationParams& sim);
+long sampleCount(const Scenario& sc);
+long substepsPerSample(const Scenario& sc);
 
 }  // namespace hydroarc

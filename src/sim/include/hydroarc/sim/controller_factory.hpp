@@ -1,14 +1,12 @@
 #pragma once
-// Builds the controller named by the scenario's controller.type, from the
-// scenario's keys only. Every controller's period follows
-// simulation.control_period_s, and every baseline gets the same declared
-// nominal values (controller.* and observer.*) as NNARC.
+// Builds the controller named by the scenario's controller.type from the
+// scenario's tree: every controller gets the same declared nominal model
+// (controller.nominal: nominal values, period, observer, guard) and its own
+// block of gains.
 
 #include <memory>
 
-#include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/controller.hpp"
-#include "hydroarc/control/pid.hpp"
 #include "hydroarc/interface/true_rate.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
 #include "hydroarc/sim/scenario.hpp"
@@ -22,14 +20,8 @@ struct BuiltController {
   TrueRateInput* true_rate = nullptr;
 };
 
-/// Throws std::invalid_argument for parameters a controller rejects.
+/// Throws ConfigError for parameters a controller rejects.
 BuiltController makeController(const Scenario& sc);
-
-/// The declared nominal model every baseline uses (from controller.*).
-NominalModel nominalModel(const Scenario& sc);
-PidParams pidParams(const Scenario& sc);
-ArcParams arcParams(const Scenario& sc);
-NnarcParams nnarcParams(const Scenario& sc);  ///< drc: adapt = false
 
 /// Builds the controller of sc and runs the closed loop with it.
 Recording simulateScenario(const Scenario& sc);

@@ -18,7 +18,7 @@ class PlantSimulator {
  public:
   explicit PlantSimulator(const Scenario& sc);
 
-  double time() const { return static_cast<double>(k_) * sc_.simulation.control_period_s; }
+  double time() const { return static_cast<double>(k_) * sc_.controlPeriod(); }
   /// What the sensors report at the current sample (taken once per sample).
   const Measurement& measure() const { return meas_; }
   ReferenceSample reference() const { return sc_.reference.sample(time()); }

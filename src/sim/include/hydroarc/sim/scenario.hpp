@@ -1,26 +1,43 @@
 #pragma once
-// A scenario: everything one closed-loop run needs, resolved and validated.
-// Built from a TOML file by io/config; consumed by sim/closed_loop.
+// A scenario: everything one closed-loop run needs, as one plain tree -
+// simulation, reference, disturbance, plant, sensors and controller {type,
+// nominal model, one block of gains per controller}. Each value has one home
+// here; the keys and their ranges are declared with the structs (the X lists
+// and visitParams, params/param.hpp) and composed in scenario_schema.hpp.
+// Built from TOML by io/config; consumed by sim/closed_loop and the factory.
 
 #include <string>
 
-#include "hydroarc/control/arc.hpp"
+#include "hydroarc/control/arc_params.hpp"
 #include "hydroarc/control/controller_type.hpp"
-#include "hydroarc/control/nnarc.hpp"
-#include "hydroarc/control/pid.hpp"
+#include "hydroarc/control/nnarc_params.hpp"
+#include "hydroarc/control/nominal_model.hpp"
+#include "hydroarc/control/pid_params.hpp"
 #include "hydroarc/model/sensors.hpp"
 #include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 
 namespace hydroarc {
 
+/// How long to simulate and how finely; the control period is the
+/// controller's (ControllerConfig::nominal.period_s, key
+/// simulation.control_period_s).
 struct SimulationParams {
   double duration_s = 10.0;
-  double control_period_s = 1e-4;  ///< controller sample time T
-  double plant_step_s = 1e-5;      ///< RK4 step; T must be a whole multiple of it
-  double window_start_s = 5.0;     ///< steady-state window is [window_start_s, duration_s]
+  double plant_step_s = 1e-5;   ///< RK4 step; the control period must be a whole multiple of it
+  double window_start_s = 5.0;  ///< steady-state window is [window_start_s, duration_s]
   /// The command computed at sample k is applied from sample k + N (0: at once).
   int computation_delay_samples = 0;
+};
+
+/// [controller] and the gain blocks: which controller runs, what every
+/// controller is told about the plant, and each controller's own gains.
+struct ControllerConfig {
+  ControllerType type = ControllerType::kNnarc;  ///< controller.type
+  NominalModel nominal{};  ///< controller.*, observer.*, guard, simulation.control_period_s
+  NnarcGains nnarc{};      ///< controller.* (nnarc, drc, nnarc_state)
+  PidGains pid{};          ///< pid.*
+  ArcGains arc{};          ///< arc.*
 };
 
 struct Scenario {
@@ -30,16 +47,19 @@ struct Scenario {
   SeaDisturbance disturbance{};
   SwingCylinderParams plant{};
   PlantState initial{};
-  SensorParams sensors{};    ///< between plant and controller; ideal by default
-  NnarcParams controller{};  ///< controller.period_s follows simulation.control_period_s
-  /// controller.type: which controller runs (eval/controller_factory builds it).
-  ControllerType controller_type = ControllerType::kNnarc;
-  /// controller.displacement_m3_per_rad: nominal A K_theta for pid and arc.
-  double displacement_m3_per_rad = 5.01202e-5;
-  /// [pid] and [arc] gains; their nominal values and observer are filled by
-  /// the factory from controller.* and observer.*, not from here.
-  PidParams pid{};
-  ArcParams arc{};
+  SensorParams sensors{};  ///< between plant and controller; ideal by default
+  ControllerConfig controller{};
+
+  /// Every key of the scenario (scenario_schema.hpp).
+  template <class V>
+  static void visitParams(V& v);
+
+  /// The controller's sample time T [s].
+  double controlPeriod() const { return controller.nominal.period_s; }
 };
+
+/// Checks every value against its key's range, then the relations between
+/// keys (step ratios, windows, bounds); throws ConfigError naming the key.
+void validate(const Scenario& sc);
 
 }  // namespace hydroarc
