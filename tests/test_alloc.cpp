@@ -75,7 +75,7 @@ TEST(RealTime, ControllerStepAndResetAllocateNothing) {
     c.reset(Measurement{0.0, 0.0, 0.0});
     double sum = 0.0;
     for (int k = 0; k < 20000; ++k) {
-      const double t = k * p.period_s;
+      const double t = k * p.nominal.period_s;
       const ReferenceSample r{0.5 * std::sin(1.5 * t), 0.75 * std::cos(1.5 * t),
                               -1.125 * std::sin(1.5 * t), -1.6875 * std::cos(1.5 * t)};
       // A plausible measurement, including saturation and a bad value.
@@ -90,9 +90,9 @@ TEST(RealTime, ControllerStepAndResetAllocateNothing) {
 // The baselines under the same discipline: pid, arc and the upper bound
 // nnarc_state (drc is NnarcController, covered above).
 TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
-  PidController pid{PidParams{}};
-  ArcController arc{ArcParams{}};
-  NnarcStateController state{NnarcParams{}};
+  PidController pid{NominalModel{}};
+  ArcController arc{NominalModel{}};
+  NnarcStateController state{NominalModel{}};
   Controller* all[] = {&pid, &arc, &state};
   const long before = g_allocations.load();
   double sum = 0.0;
@@ -127,9 +127,9 @@ TEST(RealTime, LockCounterSeesLocks) {
 }
 
 TEST(RealTime, ControllerStepsTakeNoLock) {
-  NnarcController nn{NnarcParams{}};
-  PidController pid{PidParams{}};
-  ArcController arc{ArcParams{}};
+  NnarcController nn{NominalModel{}};
+  PidController pid{NominalModel{}};
+  ArcController arc{NominalModel{}};
   Controller* all[] = {&nn, &pid, &arc};
   for (Controller* c : all) c->reset(Measurement{0.0, 0.0, 0.0});
   const long before = g_locks.load();

@@ -95,10 +95,14 @@ TEST(Arc, EachEstimateConvergesToTheKnownValueUnderPersistentExcitation) {
   const std::array<double, 5> left = {0.1, 0.1, 0.1, 0.3, 0.2};  // allowed remaining error
   for (std::size_t i = 0; i < 5; ++i) {
     ArcParams ap;
-    std::array<ArcParameter*, 5> par = {&ap.b2, &ap.damping, &ap.disturbance, &ap.b3, &ap.leakage};
+    const std::array<double*, 5> init = {&ap.b2.initial, &ap.damping.initial,
+                                         &ap.disturbance.initial, &ap.b3.initial,
+                                         &ap.leakage.initial};
+    const std::array<double*, 5> gain = {&ap.b2.gamma, &ap.damping.gamma, &ap.disturbance.gamma,
+                                         &ap.b3.gamma, &ap.leakage.gamma};
     for (std::size_t j = 0; j < 5; ++j) {
-      par[j]->initial = (i == j) ? start[j] : truth[j];
-      par[j]->gamma = (i == j) ? gamma[j] : 0.0;
+      *init[j] = (i == j) ? start[j] : truth[j];
+      *gain[j] = (i == j) ? gamma[j] : 0.0;
     }
     const std::array<double, 5> mean = runArc(ap, pp, load, 12.0, 8.0);
     const double e0 = std::fabs(start[i] - truth[i]);
@@ -115,7 +119,9 @@ TEST(Arc, EachEstimateConvergesToTheKnownValueUnderPersistentExcitation) {
 
 TEST(Arc, ProjectionKeepsEveryEstimateInItsBounds) {
   ArcParams p;
-  for (ArcParameter* a : {&p.b2, &p.damping, &p.disturbance, &p.b3, &p.leakage}) a->gamma = 1e6;
+  for (double* gamma :
+       {&p.b2.gamma, &p.damping.gamma, &p.disturbance.gamma, &p.b3.gamma, &p.leakage.gamma})
+    *gamma = 1e6;
   p.nominal.u_max_V = 1e6;  // never saturate: adaptation always on
   ArcController c(p);
   c.reset(Measurement{});

@@ -43,8 +43,7 @@ TEST(CApi, SameBitsAsTheCppController) {
   EXPECT_DOUBLE_EQ(hydroarc_controller_period(c), 1e-4);
 
   hydroarc::Scenario sc;
-  sc.controller.period_s = sc.simulation.control_period_s;
-  hydroarc::NnarcController cpp(sc.controller);
+  hydroarc::NnarcController cpp(sc.controller.nominal, sc.controller.nnarc);
   hydroarc::PlantSimulator plant(sc);
 
   hydroarc_measurement m{};

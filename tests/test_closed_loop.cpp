@@ -16,11 +16,10 @@ using namespace hydroarc;
 namespace {
 Scenario paper() {
   Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/paper.toml");
-  sc.controller.period_s = sc.simulation.control_period_s;
   return sc;
 }
 RunSummary run(const Scenario& sc, Recording* keep = nullptr) {
-  NnarcController c(sc.controller);
+  NnarcController c(sc.controller.nominal, sc.controller.nnarc);
   Recording rec = simulate(sc, c);
   RunSummary s = summarize(rec, sc.simulation.window_start_s);
   if (keep != nullptr) *keep = std::move(rec);
@@ -40,7 +39,7 @@ TEST(ClosedLoop, PaperScenarioMeetsStatedAccuracy) {
 
 TEST(ClosedLoop, AdaptationOffIsAtLeastTwentyTimesWorse) {
   Scenario off = paper();
-  off.controller.adapt = false;
+  off.controller.nnarc.adapt = false;
   const RunSummary on = run(paper());
   const RunSummary no = run(off);
   EXPECT_GE(no.rms_error_rad, 20.0 * on.rms_error_rad);
@@ -66,7 +65,7 @@ TEST(ClosedLoop, EstimatesLearnTheLumpedStepOneTerm) {
 TEST(ClosedLoop, SaturatedValveRespectsLimitAndRecovers) {
   Scenario sc = paper();
   sc.plant.u_max_V = 0.35;  // below the start-up demand, above the steady one
-  sc.controller.u_max_V = 0.35;
+  sc.controller.nominal.u_max_V = 0.35;
   const RunSummary s = run(sc);
   EXPECT_GT(s.saturated_fraction, 0.0);
   EXPECT_LE(s.max_abs_u_V, 0.35);

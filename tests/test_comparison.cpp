@@ -12,10 +12,10 @@
 
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/eval/comparison.hpp"
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 using namespace hydroarc;
 namespace fs = std::filesystem;
@@ -68,29 +68,36 @@ CompareOptions shortRuns(const fs::path& suite) {
 
 TEST(Factory, ControllerTypeKeySelectsTheController) {
   Scenario sc;
-  EXPECT_EQ(sc.controller_type, ControllerType::kNnarc);
+  EXPECT_EQ(sc.controller.type, ControllerType::kNnarc);
   for (ControllerType t : kAllControllerTypes) {
     applyOverride(sc, "controller.type=" + std::string(controllerName(t)));
-    EXPECT_EQ(sc.controller_type, t);
+    EXPECT_EQ(sc.controller.type, t);
     EXPECT_NE(toToml(sc).find("type = \"" + std::string(controllerName(t)) + "\""),
               std::string::npos);
   }
-  sc.controller_type = ControllerType::kDrc;
-  EXPECT_FALSE(nnarcParams(sc).adapt);  // drc is nnarc with adaptation off
-  sc.controller_type = ControllerType::kNnarc;
-  EXPECT_TRUE(nnarcParams(sc).adapt);
+  // drc is nnarc with adaptation off: every sample flags frozen adaptation.
+  sc.controller.type = ControllerType::kDrc;
+  BuiltController drc = makeController(sc);
+  const ReferenceSample r{};
+  EXPECT_TRUE(drc.controller->step(Measurement{}, r).status & kStatusAdaptationFrozen);
+  sc.controller.type = ControllerType::kNnarc;
+  BuiltController nnarc = makeController(sc);
+  EXPECT_FALSE(nnarc.controller->step(Measurement{}, r).status & kStatusAdaptationFrozen);
 }
 
 TEST(Factory, EveryControllerFollowsTheControlPeriodAndSharedNominals) {
   Scenario sc;
   applyOverride(sc, "simulation.control_period_s=2e-4");
   applyOverride(sc, "controller.valve_gain=6e-8");
-  EXPECT_DOUBLE_EQ(nnarcParams(sc).period_s, 2e-4);
-  EXPECT_DOUBLE_EQ(pidParams(sc).nominal.period_s, 2e-4);
-  EXPECT_DOUBLE_EQ(arcParams(sc).nominal.period_s, 2e-4);
-  EXPECT_DOUBLE_EQ(pidParams(sc).nominal.valve_gain, 6e-8);
-  EXPECT_DOUBLE_EQ(arcParams(sc).nominal.valve_gain, 6e-8);
-  EXPECT_DOUBLE_EQ(arcParams(sc).observer.epsilon_s, sc.controller.observer.epsilon_s);
+  // One home: every controller the factory builds holds that nominal model.
+  for (ControllerType t : kAllControllerTypes) {
+    sc.controller.type = t;
+    const BuiltController b = makeController(sc);
+    EXPECT_DOUBLE_EQ(b.controller->nominal().period_s, 2e-4);
+    EXPECT_DOUBLE_EQ(b.controller->nominal().valve_gain, 6e-8);
+    EXPECT_DOUBLE_EQ(b.controller->nominal().observer.epsilon_s,
+                     sc.controller.nominal.observer.epsilon_s);
+  }
 }
 
 TEST(Factory, BadControllerKeysAreRejectedWithTheirNames) {
@@ -146,11 +153,11 @@ TEST(Tuning, SpendsTheBudgetDeterministicallyAndNeverEndsWorse) {
   EXPECT_NE(toml.find("budget 12"), std::string::npos);
   Scenario back;
   applyScenarioString(back, toml, "tuned");
-  EXPECT_EQ(back.controller_type, ControllerType::kPid);
-  EXPECT_EQ(back.pid.kp, a.best[0]);
-  EXPECT_EQ(back.pid.ki, a.best[1]);
-  EXPECT_EQ(back.pid.kd, a.best[2]);
-  EXPECT_EQ(back.pid.derivative_filter_s, a.best[3]);
+  EXPECT_EQ(back.controller.type, ControllerType::kPid);
+  EXPECT_EQ(back.controller.pid.kp, a.best[0]);
+  EXPECT_EQ(back.controller.pid.ki, a.best[1]);
+  EXPECT_EQ(back.controller.pid.kd, a.best[2]);
+  EXPECT_EQ(back.controller.pid.derivative_filter_s, a.best[3]);
   const RunSummary again = evaluateGains(sc, ControllerType::kPid, a.keys, a.best);
   EXPECT_EQ(tuningCost(again), a.best_cost);
 }

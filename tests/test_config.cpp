@@ -37,8 +37,8 @@ TEST(Config, PaperFileLoadsWithPaperValues) {
   EXPECT_DOUBLE_EQ(sc.plant.inertia_kgm2, 0.022);
   EXPECT_DOUBLE_EQ(sc.plant.supply_pressure_Pa, 10e6);
   EXPECT_DOUBLE_EQ(sc.disturbance.offset_Nm, 30.0);
-  EXPECT_DOUBLE_EQ(sc.controller.observer.epsilon_s, 1e-3);
-  EXPECT_TRUE(sc.controller.adapt);
+  EXPECT_DOUBLE_EQ(sc.controller.nominal.observer.epsilon_s, 1e-3);
+  EXPECT_TRUE(sc.controller.nnarc.adapt);
 }
 
 TEST(Config, UnknownKeyIsRejected) {
@@ -86,11 +86,11 @@ TEST(Config, UnparsableTomlNamesTheFile) {
 TEST(Config, OverridesUseTheSameValidation) {
   Scenario sc;
   applyOverride(sc, "controller.adapt=false");
-  EXPECT_FALSE(sc.controller.adapt);
+  EXPECT_FALSE(sc.controller.nnarc.adapt);
   applyOverride(sc, "plant.inertia_kgm2 = 0.03");
   EXPECT_DOUBLE_EQ(sc.plant.inertia_kgm2, 0.03);
   applyOverride(sc, "controller.robust_gain=nonlinear");
-  EXPECT_EQ(sc.controller.robust_gain, RobustGainMode::kNonlinear);
+  EXPECT_EQ(sc.controller.nnarc.robust_gain, RobustGainMode::kNonlinear);
   applyOverride(sc, "scenario.name=my run");
   EXPECT_EQ(sc.name, "my run");
   expectOverrideError("plant.inertia_kgm2=-1", "plant.inertia_kgm2");

@@ -30,7 +30,7 @@ struct Loop {
   SwingCylinder plant{pp};
   Eigen::Matrix<double, 4, 1> x = Eigen::Matrix<double, 4, 1>::Zero();
   double t = 0.0;
-  NnarcController c{NnarcParams{}};
+  NnarcController c{NominalModel{}};
   SeaDisturbance dist{};
 
   Measurement measure() const { return Measurement{t, x(0), x(2)}; }
@@ -73,7 +73,7 @@ TEST(Faults, NonFiniteAngleEntersSafeStateAndRecovers) {
   Loop L;
   L.settle(0.5);
   const double w = L.c.f2Net().weight(40);
-  const int recover = NnarcParams{}.guard.recover_samples;
+  const int recover = NominalModel{}.guard.recover_samples;
   for (int k = 0; k < 30; ++k) {
     Measurement m = L.measure();
     m.theta_rad = std::nan("");
@@ -118,8 +118,8 @@ TEST(Faults, OutOfRangePressureIsAFault) {
 TEST(Faults, FrozenEncoderIsDetectedOnlyWhileTheReferenceMoves) {
   const GuardParams g;
   // Reference moving at 0.785 rad/s: 200 identical angles = 20 ms = 0.016 rad of motion.
-  MeasurementGuard guard(g);
-  guard.reset(Measurement{}, ref(0.0));
+  MeasurementGuard guard(g, kT);
+  guard.reset();
   std::uint32_t seen = 0;
   for (int k = 0; k < 400; ++k) {
     const double t = k * kT;
@@ -127,9 +127,9 @@ TEST(Faults, FrozenEncoderIsDetectedOnlyWhileTheReferenceMoves) {
   }
   EXPECT_TRUE(seen & kFaultFrozen);
   // Reference at rest (a dwell): the same angle for ever is legitimate.
-  MeasurementGuard still(g);
+  MeasurementGuard still(g, kT);
   const ReferenceSample rest{0.1, 0.0, 0.0, 0.0};
-  still.reset(Measurement{}, rest);
+  still.reset();
   seen = 0;
   for (int k = 0; k < 5000; ++k)
     seen |= still.check(Measurement{k * kT, 0.1, 1e6 + k}, rest).status;
@@ -137,8 +137,8 @@ TEST(Faults, FrozenEncoderIsDetectedOnlyWhileTheReferenceMoves) {
 }
 
 TEST(Faults, StuckPressureTransducerIsDetected) {
-  MeasurementGuard guard{GuardParams{}};
-  guard.reset(Measurement{}, ref(0.0));
+  MeasurementGuard guard{GuardParams{}, kT};
+  guard.reset();
   std::uint32_t seen = 0;
   for (int k = 0; k < 300; ++k)
     seen |= guard.check(Measurement{k * kT, 1e-4 * k, 2e6}, ref(k * kT)).status;
@@ -218,7 +218,7 @@ TEST(Faults, SupplyPressureDropKeepsCommandBoundedAndWeightsInBounds) {
 }
 
 TEST(Faults, GarbageInputsNeverGiveANonFiniteCommand) {
-  NnarcController c{NnarcParams{}};
+  NnarcController c{NominalModel{}};
   c.reset(Measurement{});
   std::uint64_t s = 99;
   const auto next = [&s]() {

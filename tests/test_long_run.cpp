@@ -27,8 +27,7 @@ bool inBounds(const Net& net) {
 TEST(LongRun, OneHourBoundedWeightsAndNoErrorGrowth) {
   Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/paper.toml");
   sc.simulation.duration_s = 3600.0;
-  sc.controller.period_s = sc.simulation.control_period_s;
-  NnarcController c(sc.controller);
+  NnarcController c(sc.controller.nominal, sc.controller.nnarc);
 
   constexpr double kWindow = 100.0;  // s
   std::vector<double> sq(36, 0.0), worst(36, 0.0);

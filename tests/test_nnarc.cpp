@@ -45,13 +45,13 @@ TEST(Nnarc, EstimatesStayAboveDeclaredLowerBounds) {
   c.reset(Measurement{0.0, 0.0, 0.0});
   const ValveCommand cmd = c.step(Measurement{0.0, 0.01, 1e5}, sineRef(0.0));
   EXPECT_TRUE(std::isfinite(cmd.u_V));
-  EXPECT_DOUBLE_EQ(c.estimates().b2_hat, p.b2_min);
-  EXPECT_DOUBLE_EQ(c.estimates().b3_hat, p.b3_min);
+  EXPECT_DOUBLE_EQ(c.estimates().b2_hat, p.nominal.b2_min);
+  EXPECT_DOUBLE_EQ(c.estimates().b3_hat, p.nominal.b3_min);
 }
 
 TEST(Nnarc, SaturationFreezesAdaptation) {
   NnarcParams p;
-  p.u_max_V = 1e-3;  // every command saturates
+  p.nominal.u_max_V = 1e-3;  // every command saturates
   NnarcController c(p);
   c.reset(Measurement{0.0, 0.0, 0.0});
   const double w_before = c.f2Net().weight(40);
@@ -62,7 +62,7 @@ TEST(Nnarc, SaturationFreezesAdaptation) {
   EXPECT_EQ(c.f2Net().weight(40), w_before);
 
   // Unsaturated, the same error moves the weights.
-  p.u_max_V = 1e3;
+  p.nominal.u_max_V = 1e3;
   NnarcController c2(p);
   c2.reset(Measurement{0.0, 0.0, 0.0});
   const ValveCommand cmd2 = c2.step(Measurement{0.0, 0.2, 0.0}, sineRef(0.0));
@@ -77,7 +77,7 @@ TEST(Nnarc, AdaptOffKeepsInitialWeights) {
   c.reset(Measurement{0.0, 0.0, 0.0});
   const double w = c.f2Net().weight(40);
   for (int k = 0; k < 100; ++k) {
-    const double t = k * p.period_s;
+    const double t = k * p.nominal.period_s;
     c.step(Measurement{t, 0.1, 1e5}, sineRef(t));
   }
   EXPECT_EQ(c.f2Net().weight(40), w);
@@ -90,16 +90,17 @@ TEST(Nnarc, FlowToVoltageInvertsTheOrificeLaw) {
   c.reset(Measurement{0.0, 0.0, 0.0});
   const ValveCommand cmd = c.step(Measurement{0.0, 0.05, 2e6}, sineRef(0.0));
   const double q = c.signals().q;
-  const double drop = q > 0 ? p.supply_pressure_Pa - 2e6 : p.supply_pressure_Pa + 2e6;
-  EXPECT_NEAR(cmd.u_unsat_V, q / (p.valve_gain * std::sqrt(drop)), 1e-12);
+  const double drop =
+      q > 0 ? p.nominal.supply_pressure_Pa - 2e6 : p.nominal.supply_pressure_Pa + 2e6;
+  EXPECT_NEAR(cmd.u_unsat_V, q / (p.nominal.valve_gain * std::sqrt(drop)), 1e-12);
 }
 
 TEST(Nnarc, RejectsNonPositiveBounds) {
   NnarcParams p;
-  p.b2_min = 0.0;
+  p.nominal.b2_min = 0.0;
   EXPECT_THROW(NnarcController{p}, std::invalid_argument);
   p = NnarcParams{};
-  p.b3_min = -1.0;
+  p.nominal.b3_min = -1.0;
   EXPECT_THROW(NnarcController{p}, std::invalid_argument);
 }
 
@@ -115,12 +116,12 @@ TEST(Nnarc, KinematicFeedForwardAddsTheNominalFlow) {
   a.reset(Measurement{0.0, 0.0, 0.0});
   b.reset(Measurement{0.0, 0.0, 0.0});
   for (int k = 0; k < 50; ++k) {  // let the observer build a non-zero rate
-    const double t = k * p.period_s;
+    const double t = k * p.nominal.period_s;
     const Measurement m{t, 0.3 * t, 1e5};
     a.step(m, sineRef(t));
     b.step(m, sineRef(t));
     const double rate = b.signals().rate.omega_hat;
-    EXPECT_NEAR(b.signals().q - a.signals().q, q.displacement_m3_per_rad * rate, 1e-15);
+    EXPECT_NEAR(b.signals().q - a.signals().q, q.nominal.displacement_m3_per_rad * rate, 1e-15);
     if (k > 10) {
       EXPECT_GT(rate, 0.0);
     }

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "hydroarc/control/nnarc_state.hpp"
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
 #include "support.hpp"
 
@@ -17,7 +17,7 @@ using hydroarc::test::sineRef;
 namespace {}  // namespace
 
 TEST(NnarcState, RefusesToActWithoutATrueRateForThisSample) {
-  NnarcStateController c{NnarcParams{}};
+  NnarcStateController c{NominalModel{}};
   c.reset(Measurement{});
   // No rate at all.
   ValveCommand u = c.step(Measurement{0.0, 0.01, 1e5}, sineRef(0.0));
@@ -52,7 +52,7 @@ TEST(NnarcState, Alpha2DerivativesMatchCentralDifferences) {
 TEST(NnarcState, OnlyTheUpperBoundIsGivenTheTrueRate) {
   Scenario sc;
   for (ControllerType t : kAllControllerTypes) {
-    sc.controller_type = t;
+    sc.controller.type = t;
     const BuiltController b = makeController(sc);
     ASSERT_NE(b.controller, nullptr);
     EXPECT_EQ(b.true_rate != nullptr, isUpperBound(t)) << controllerName(t);
@@ -63,9 +63,9 @@ TEST(NnarcState, UpperBoundIsNotWorseThanTheObserverOnThePaperScenario) {
   Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/paper.toml");
   sc.simulation.duration_s = 6.0;
   sc.simulation.window_start_s = 3.0;
-  sc.controller_type = ControllerType::kNnarc;
+  sc.controller.type = ControllerType::kNnarc;
   const RunSummary obs = summarize(simulateScenario(sc), 3.0);
-  sc.controller_type = ControllerType::kNnarcState;
+  sc.controller.type = ControllerType::kNnarcState;
   const RunSummary state = summarize(simulateScenario(sc), 3.0);
   EXPECT_EQ(state.non_finite_values, 0);
   EXPECT_LT(state.rms_error_rad, obs.rms_error_rad);
@@ -80,7 +80,7 @@ TEST(NnarcState, FedTheObserversRateItIsExactlyNnarc) {
   nn.reset(Measurement{});
   st.reset(Measurement{});
   for (int k = 0; k < 5000; ++k) {
-    const double t = k * p.period_s;
+    const double t = k * p.nominal.period_s;
     const ReferenceSample r = sineRef(t);
     const Measurement m{t, r.theta + 2e-3 * std::sin(7.0 * t), 8e5 + 2e5 * std::cos(3.0 * t)};
     const ValveCommand a = nn.step(m, r);

@@ -28,7 +28,7 @@ struct Feeder {
   PidController& c;
   long k = 0;
   ValveCommand operator()(double e, double theta = 0.0) {
-    const double t = static_cast<double>(k) * c.params().nominal.period_s;
+    const double t = static_cast<double>(k) * c.nominal().period_s;
     ++k;
     return c.step(Measurement{t, theta, 1e5 + static_cast<double>(k % 7)},
                   ReferenceSample{e, 0.0, 0.0, 0.0});

@@ -19,8 +19,7 @@ Recording shortRun(const Scenario& sc_in, double duration) {
   Scenario sc = sc_in;
   sc.simulation.duration_s = duration;
   sc.simulation.window_start_s = 0.0;
-  sc.controller.period_s = sc.simulation.control_period_s;
-  NnarcController c(sc.controller);
+  NnarcController c(sc.controller.nominal, sc.controller.nnarc);
   return simulate(sc, c);
 }
 
@@ -100,7 +99,7 @@ TEST(ClosedLoopSensors, DefaultsPassTheTrueValuesThrough) {
 
 TEST(ClosedLoopSensors, DelayQuantisationAndNoiseAreApplied) {
   Scenario sc;
-  sc.simulation.control_period_s = 1e-3;
+  sc.controller.nominal.period_s = 1e-3;
   sc.simulation.computation_delay_samples = 1;
   sc.sensors.encoder_bits = 17;
   sc.sensors.pressure_noise_std_Pa = 2e4;

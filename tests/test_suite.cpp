@@ -81,9 +81,9 @@ TEST(Suite, S2HasTheStatedSensorsAndTiming) {
   EXPECT_EQ(s.sensors.encoder_bits, 17);
   EXPECT_GT(s.sensors.pressure_noise_std_Pa, 0.0);
   EXPECT_NEAR(1.0 / (2.0 * 3.141592653589793 * s.plant.valve_time_constant_s), 100.0, 2.0);
-  EXPECT_DOUBLE_EQ(s.simulation.control_period_s, 1e-3);
+  EXPECT_DOUBLE_EQ(s.controller.nominal.period_s, 1e-3);
   EXPECT_EQ(s.simulation.computation_delay_samples, 1);
-  EXPECT_EQ(substepsPerSample(s.simulation), 100);
+  EXPECT_EQ(substepsPerSample(s), 100);
 }
 
 TEST(Suite, S3ValuesFollowFromTheStatedGeometry) {
@@ -110,7 +110,7 @@ TEST(Suite, S3ValuesFollowFromTheStatedGeometry) {
   EXPECT_EQ(s.sensors.encoder_bits, s2.sensors.encoder_bits);
   EXPECT_EQ(s.sensors.pressure_noise_std_Pa, s2.sensors.pressure_noise_std_Pa);
   EXPECT_EQ(s.plant.valve_time_constant_s, s2.plant.valve_time_constant_s);
-  EXPECT_EQ(s.simulation.control_period_s, s2.simulation.control_period_s);
+  EXPECT_EQ(s.controller.nominal.period_s, s2.controller.nominal.period_s);
   EXPECT_EQ(s.simulation.computation_delay_samples, s2.simulation.computation_delay_samples);
 }
 
@@ -118,10 +118,10 @@ TEST(Suite, S4PlantIsThirtyPercentOffTheControllersNominal) {
   const Scenario s = load("s4_mismatch");
   const Scenario nominal{};
   EXPECT_NEAR(s.plant.bulk_modulus_Pa / nominal.plant.bulk_modulus_Pa, 0.7, 1e-12);
-  EXPECT_NEAR(s.plant.valve_gain / s.controller.valve_gain, 0.7, 1e-12);
+  EXPECT_NEAR(s.plant.valve_gain / s.controller.nominal.valve_gain, 0.7, 1e-12);
   EXPECT_NEAR(s.plant.viscous_Nms_per_rad / nominal.plant.viscous_Nms_per_rad, 1.3, 1e-12);
   EXPECT_NEAR(s.plant.inertia_kgm2 / nominal.plant.inertia_kgm2, 1.3, 1e-12);
-  EXPECT_NEAR(s.plant.supply_pressure_Pa / s.controller.supply_pressure_Pa, 0.7, 1e-12);
+  EXPECT_NEAR(s.plant.supply_pressure_Pa / s.controller.nominal.supply_pressure_Pa, 0.7, 1e-12);
   // The controller is the nominal one, untouched.
   Scenario c = s;
   c.name = nominal.name;
@@ -136,10 +136,9 @@ TEST(Suite, HalfASecondOfEveryScenarioRunsFinite) {
     applyOverride(sc, "simulation.duration_s=0.5");
     applyOverride(sc, "simulation.window_start_s=0.25");
     validate(sc);
-    sc.controller.period_s = sc.simulation.control_period_s;
-    NnarcController c(sc.controller);
+    NnarcController c(sc.controller.nominal, sc.controller.nnarc);
     const Recording rec = simulate(sc, c);
-    ASSERT_EQ(static_cast<long>(rec.rows.size()), sampleCount(sc.simulation));
+    ASSERT_EQ(static_cast<long>(rec.rows.size()), sampleCount(sc));
     for (const Row& r : rec.rows) {
       for (int col : {kColTheta, kColOmega, kColPLoad, kColU, kColThetaRef, kColThetaMeas,
                       kColPLoadMeas, kColUApplied, kColTauD, kColF2, kColB2}) {
@@ -150,7 +149,7 @@ TEST(Suite, HalfASecondOfEveryScenarioRunsFinite) {
     }
     EXPECT_EQ(summarize(rec, sc.simulation.window_start_s).non_finite_values, 0);
     // Seeded noise and all: the same scenario gives the same bits.
-    NnarcController c2(sc.controller);
+    NnarcController c2(sc.controller.nominal, sc.controller.nnarc);
     const Recording again = simulate(sc, c2);
     ASSERT_EQ(again.rows.size(), rec.rows.size());
     EXPECT_EQ(std::memcmp(again.rows.data(), rec.rows.data(), rec.rows.size() * sizeof(Row)), 0);

@@ -2,6 +2,7 @@
 
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -103,12 +104,24 @@ struct Registrar {
   }
 };
 
+std::string table(const std::string& key) {
+  return key.substr(0, key.rfind('.'));
+}
+
 class Registry {
  public:
   Registry() {
     const auto identity = [](Scenario& s) -> Scenario& { return s; };
     Registrar<decltype(identity)> r{specs_, identity, "", ""};
     Scenario::visitParams(r);
+    // Keys of one table together, tables in the order they first appear (a
+    // block may declare a key of another table: simulation.control_period_s
+    // lives in the nominal model). One [table] each in config.toml.
+    std::map<std::string, std::size_t> first;
+    for (std::size_t i = 0; i < specs_.size(); ++i) first.emplace(table(specs_[i].key), i);
+    std::stable_sort(specs_.begin(), specs_.end(), [&first](const Spec& a, const Spec& b) {
+      return first.at(table(a.key)) < first.at(table(b.key));
+    });
     for (std::size_t i = 0; i < specs_.size(); ++i) index_[specs_[i].key] = i;
   }
   const std::vector<Spec>& specs() const { return specs_; }
@@ -339,20 +352,14 @@ std::string keyValue(const Scenario& sc, std::string_view key) {
 std::string toToml(const Scenario& sc) {
   std::ostringstream os;
   os << "# hydroarc resolved scenario: every key, as used for this run.\n";
-  // One [table] each, in the order the tables first appear in the schema (a
-  // block may declare a key of another table, e.g. simulation.control_period_s).
-  std::vector<std::string> tables;
-  std::map<std::string, std::vector<const Spec*>> keys;
+  std::string current;
   for (const Spec& s : registry().specs()) {
-    const std::string t = s.key.substr(0, s.key.rfind('.'));
-    if (keys.find(t) == keys.end()) tables.push_back(t);
-    keys[t].push_back(&s);
-  }
-  for (const std::string& t : tables) {
-    os << "\n[" << t << "]\n";
-    for (const Spec* s : keys[t]) {
-      os << s->key.substr(t.size() + 1) << " = " << currentValue(*s, sc) << "\n";
+    const std::string t = table(s.key);
+    if (t != current) {
+      os << "\n[" << t << "]\n";
+      current = t;
     }
+    os << s.key.substr(t.size() + 1) << " = " << currentValue(s, sc) << "\n";
   }
   return os.str();
 }

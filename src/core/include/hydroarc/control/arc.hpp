@@ -50,10 +50,16 @@ struct ArcSignals {
   RateEstimate rate{};
 };
 
+/// All an ARC is built from: the shared nominal model and its own gains.
+struct ArcParams : ArcGains {
+  NominalModel nominal{};
+};
+
 class ArcController final : public Controller {
  public:
   /// Throws ConfigError naming the first value outside its range.
   explicit ArcController(const NominalModel& nominal, const ArcGains& gains = {});
+  explicit ArcController(const ArcParams& p) : ArcController(p.nominal, p) {}
 
   ControllerEstimates estimates() const override;
 

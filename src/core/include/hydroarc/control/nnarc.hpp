@@ -23,10 +23,16 @@ struct NnarcSignals {
   double f2_hat = 0.0, b2_hat = 0.0, f3_hat = 0.0, b3_hat = 0.0;
 };
 
+/// All an NNARC is built from: the shared nominal model and its own gains.
+struct NnarcParams : NnarcGains {
+  NominalModel nominal{};
+};
+
 class NnarcController : public Controller {
  public:
   /// Throws ConfigError naming the first value outside its range.
   explicit NnarcController(const NominalModel& nominal, const NnarcGains& gains = {});
+  explicit NnarcController(const NnarcParams& p) : NnarcController(p.nominal, p) {}
 
   ControllerEstimates estimates() const override;
 

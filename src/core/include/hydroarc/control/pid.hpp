@@ -31,10 +31,16 @@ struct PidSignals {
   bool integration_held = false;  ///< anti-windup held the integrator this step
 };
 
+/// All a PID is built from: the shared nominal model and its own gains.
+struct PidParams : PidGains {
+  NominalModel nominal{};
+};
+
 class PidController final : public Controller {
  public:
   /// Throws ConfigError naming the first value outside its range.
   explicit PidController(const NominalModel& nominal, const PidGains& gains = {});
+  explicit PidController(const PidParams& p) : PidController(p.nominal, p) {}
 
   ControllerEstimates estimates() const override { return ControllerEstimates{}; }
 

@@ -62,11 +62,6 @@ void Scenario::visitParams(V& v) {
       [](auto& s) -> auto& { return s.simulation.computation_delay_samples; });
   // reference
   v.field(
-      P{"reference.type", anyValue(), "", "ours",
-        "shape of theta_d: sine (the keys above), multisine, point_to_point (septic moves "
-        "with dwell), chirp (linear); all with analytic derivatives up to the third"},
-      [](auto& s) -> auto& { return s.reference.type; });
-  v.field(
       P{"reference.amplitude_rad", within(0.0, kPi), "rad", "notes",
         "theta_d = offset + amplitude sin(frequency t)"},
       [](auto& s) -> auto& { return s.reference.amplitude_rad; });
@@ -76,6 +71,11 @@ void Scenario::visitParams(V& v) {
   v.field(
       P{"reference.offset_rad", within(-kPi, kPi), "rad", "ours", "reference offset"},
       [](auto& s) -> auto& { return s.reference.offset_rad; });
+  v.field(
+      P{"reference.type", anyValue(), "", "ours",
+        "shape of theta_d: sine (the keys above), multisine, point_to_point (septic moves "
+        "with dwell), chirp (linear); all with analytic derivatives up to the third"},
+      [](auto& s) -> auto& { return s.reference.type; });
   for (std::size_t k = 0; k < 3; ++k) {
     const std::string p = "reference.multisine.";
     const std::string n = std::to_string(k + 1);
