@@ -23,7 +23,7 @@ namespace {
 // flag a bit-identical pressure as a stuck transducer and time only its
 // safe-state path.
 Measurement meas(double t, const ReferenceSample& r) {
-  return Measurement{t, r.theta + 1e-5 * std::sin(300.0 * t), -8e5 + 2e4 * std::sin(7.0 * t)};
+  return Measurement{t, r.theta_rad + 1e-5 * std::sin(300.0 * t), -8e5 + 2e4 * std::sin(7.0 * t)};
 }
 
 ReferenceSample ref(double t) {

@@ -79,7 +79,7 @@ TEST(RealTime, ControllerStepAndResetAllocateNothing) {
       const ReferenceSample r{0.5 * std::sin(1.5 * t), 0.75 * std::cos(1.5 * t),
                               -1.125 * std::sin(1.5 * t), -1.6875 * std::cos(1.5 * t)};
       // A plausible measurement, including saturation and a bad value.
-      const double theta = (k == 5000) ? std::nan("") : r.theta + 1e-3 * std::sin(0.01 * k);
+      const double theta = (k == 5000) ? std::nan("") : r.theta_rad + 1e-3 * std::sin(0.01 * k);
       sum += c.step(Measurement{t, theta, 1e6 * std::sin(0.003 * k)}, r).u_V;
     }
     EXPECT_EQ(g_allocations.load(), before);
@@ -102,8 +102,8 @@ TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
       const double t = k * 1e-4;
       const ReferenceSample r{0.5 * std::sin(1.5 * t), 0.75 * std::cos(1.5 * t),
                               -1.125 * std::sin(1.5 * t), -1.6875 * std::cos(1.5 * t)};
-      const double theta = (k == 5000) ? std::nan("") : r.theta + 1e-3 * std::sin(0.01 * k);
-      state.setTrueRate(t, r.dtheta);
+      const double theta = (k == 5000) ? std::nan("") : r.theta_rad + 1e-3 * std::sin(0.01 * k);
+      state.setTrueRate(t, r.dtheta_rad_s);
       const ValveCommand u = c->step(Measurement{t, theta, 1e6 * std::sin(0.003 * k)}, r);
       sum += u.u_V;
       (void)c->estimates();
@@ -139,7 +139,7 @@ TEST(RealTime, ControllerStepsTakeNoLock) {
     const ReferenceSample r{0.5 * std::sin(1.5 * t), 0.75 * std::cos(1.5 * t),
                             -1.125 * std::sin(1.5 * t), -1.6875 * std::cos(1.5 * t)};
     for (Controller* c : all)
-      sum += c->step(Measurement{t, r.theta, 1e6 * std::sin(0.003 * k)}, r).u_V;
+      sum += c->step(Measurement{t, r.theta_rad, 1e6 * std::sin(0.003 * k)}, r).u_V;
   }
   EXPECT_EQ(g_locks.load(), before);
   EXPECT_TRUE(std::isfinite(sum));

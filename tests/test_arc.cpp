@@ -23,10 +23,10 @@ ReferenceSample twoTone(double t) {
   ReferenceSample r{};
   for (std::size_t i = 0; i < 2; ++i) {
     const double c = std::cos(w[i] * t), s = std::sin(w[i] * t);
-    r.theta += a[i] * (1.0 - c);
-    r.dtheta += a[i] * w[i] * s;
-    r.ddtheta += a[i] * w[i] * w[i] * c;
-    r.d3theta -= a[i] * w[i] * w[i] * w[i] * s;
+    r.theta_rad += a[i] * (1.0 - c);
+    r.dtheta_rad_s += a[i] * w[i] * s;
+    r.ddtheta_rad_s2 += a[i] * w[i] * w[i] * c;
+    r.d3theta_rad_s3 -= a[i] * w[i] * w[i] * w[i] * s;
   }
   return r;
 }

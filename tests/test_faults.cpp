@@ -99,7 +99,7 @@ TEST(Faults, NonFiniteAngleEntersSafeStateAndRecovers) {
   double worst = 0.0;
   while (L.t < t_end) {
     L.stepNominal();
-    if (L.t > t_end - 0.2) worst = std::max(worst, std::fabs(L.x(0) - ref(L.t).theta));
+    if (L.t > t_end - 0.2) worst = std::max(worst, std::fabs(L.x(0) - ref(L.t).theta_rad));
   }
   EXPECT_LT(worst, 1e-3);
   EXPECT_TRUE(weightsInBounds(L.c));
@@ -176,7 +176,7 @@ TEST(Faults, SampleTimeJitterIsHandledWithoutSafeState) {
     seen |= cmd.status;
     EXPECT_TRUE(std::isfinite(cmd.u_V));
     L.advance(cmd.u_V, n);
-    if (L.t > 2.0) worst = std::max(worst, std::fabs(L.x(0) - ref(L.t).theta));
+    if (L.t > 2.0) worst = std::max(worst, std::fabs(L.x(0) - ref(L.t).theta_rad));
   }
   EXPECT_TRUE(seen & kStatusJitter);
   EXPECT_FALSE(seen & kStatusSafeState);
@@ -201,7 +201,7 @@ TEST(Faults, SupplyPressureDropKeepsCommandBoundedAndWeightsInBounds) {
       ASSERT_TRUE(std::isfinite(cmd.u_V));
       ASSERT_LE(std::fabs(cmd.u_V), 1.5);
       L.advance(cmd.u_V, 10);
-      if (L.t > 3.0) worst = std::max(worst, std::fabs(L.x(0) - ref(L.t).theta));
+      if (L.t > 3.0) worst = std::max(worst, std::fabs(L.x(0) - ref(L.t).theta_rad));
     }
     EXPECT_TRUE(weightsInBounds(L.c));
     EXPECT_FALSE(seen & kStatusLowSupply);  // 4 MPa is above the 3 MPa alarm

@@ -82,7 +82,7 @@ TEST(NnarcState, FedTheObserversRateItIsExactlyNnarc) {
   for (int k = 0; k < 5000; ++k) {
     const double t = k * p.nominal.period_s;
     const ReferenceSample r = sineRef(t);
-    const Measurement m{t, r.theta + 2e-3 * std::sin(7.0 * t), 8e5 + 2e5 * std::cos(3.0 * t)};
+    const Measurement m{t, r.theta_rad + 2e-3 * std::sin(7.0 * t), 8e5 + 2e5 * std::cos(3.0 * t)};
     const ValveCommand a = nn.step(m, r);
     st.setTrueRate(t, nn.signals().rate.omega_hat);
     const ValveCommand b = st.step(m, r);

@@ -93,7 +93,7 @@ TEST(ClosedLoopSensors, DefaultsPassTheTrueValuesThrough) {
     ASSERT_EQ(r[kColThetaMeas], r[kColTheta]);
     ASSERT_EQ(r[kColPLoadMeas], r[kColPLoad]);
     ASSERT_EQ(r[kColUApplied], r[kColU]);
-    ASSERT_EQ(r[kColTauD], 30.0 + 10.0 * std::sin(1.5707963267948966 * r[kColT]));
+    ASSERT_EQ(r[kColTauD], 30.0 + 10.0 * std::sin(kPaperFrequencyRadPerS * r[kColT]));
   }
 }
 

@@ -25,9 +25,11 @@ void expectDerivativesMatch(const R& ref, double t, double h, const double (&sca
   const ReferenceSample m = ref(t - h);
   const ReferenceSample c = ref(t);
   const ReferenceSample p = ref(t + h);
-  EXPECT_NEAR((p.theta - m.theta) / (2 * h), c.dtheta, rel * scale[0]) << "t = " << t;
-  EXPECT_NEAR((p.dtheta - m.dtheta) / (2 * h), c.ddtheta, rel * scale[1]) << "t = " << t;
-  EXPECT_NEAR((p.ddtheta - m.ddtheta) / (2 * h), c.d3theta, rel * scale[2]) << "t = " << t;
+  EXPECT_NEAR((p.theta_rad - m.theta_rad) / (2 * h), c.dtheta_rad_s, rel * scale[0]) << "t = " << t;
+  EXPECT_NEAR((p.dtheta_rad_s - m.dtheta_rad_s) / (2 * h), c.ddtheta_rad_s2, rel * scale[1])
+      << "t = " << t;
+  EXPECT_NEAR((p.ddtheta_rad_s2 - m.ddtheta_rad_s2) / (2 * h), c.d3theta_rad_s3, rel * scale[2])
+      << "t = " << t;
 }
 
 }  // namespace
@@ -80,10 +82,10 @@ TEST(Reference, DefaultIsThePaperSineBitForBit) {
   const SineReference s{};
   for (double t : {0.0, 0.3, 1.7, 9.9999}) {
     const ReferenceSample a = r.sample(t), b = s.sample(t);
-    EXPECT_EQ(a.theta, b.theta);
-    EXPECT_EQ(a.dtheta, b.dtheta);
-    EXPECT_EQ(a.ddtheta, b.ddtheta);
-    EXPECT_EQ(a.d3theta, b.d3theta);
+    EXPECT_EQ(a.theta_rad, b.theta_rad);
+    EXPECT_EQ(a.dtheta_rad_s, b.dtheta_rad_s);
+    EXPECT_EQ(a.ddtheta_rad_s2, b.ddtheta_rad_s2);
+    EXPECT_EQ(a.d3theta_rad_s3, b.d3theta_rad_s3);
   }
 }
 
@@ -109,9 +111,9 @@ TEST(Reference, MultiSineDerivativesAndHandValue) {
   // By hand at t = 0: theta = -0.05 + 0.15 sin 0.5 + 0.05 sin 1,
   // dtheta = 0.3*0.7 + 0.15*2.3 cos 0.5 + 0.05*5.1 cos 1.
   const ReferenceSample s0 = r.sample(0.0);
-  EXPECT_NEAR(s0.theta, -0.05 + 0.15 * std::sin(0.5) + 0.05 * std::sin(1.0), 1e-15);
-  EXPECT_NEAR(s0.dtheta, 0.21 + 0.345 * std::cos(0.5) + 0.255 * std::cos(1.0), 1e-15);
-  EXPECT_NEAR(s0.d3theta,
+  EXPECT_NEAR(s0.theta_rad, -0.05 + 0.15 * std::sin(0.5) + 0.05 * std::sin(1.0), 1e-15);
+  EXPECT_NEAR(s0.dtheta_rad_s, 0.21 + 0.345 * std::cos(0.5) + 0.255 * std::cos(1.0), 1e-15);
+  EXPECT_NEAR(s0.d3theta_rad_s3,
               -(0.3 * std::pow(0.7, 3) + 0.15 * std::pow(2.3, 3) * std::cos(0.5) +
                 0.05 * std::pow(5.1, 3) * std::cos(1.0)),
               1e-13);
@@ -122,8 +124,8 @@ TEST(Reference, MultiSineWithOneComponentIsTheSine) {
   ms.type = ReferenceType::kMultiSine;  // default component 1: 0.5 sin(pi/2 t)
   const SineReference s{};
   for (double t : {0.0, 0.3, 4.2}) {
-    EXPECT_EQ(ms.sample(t).theta, s.sample(t).theta);
-    EXPECT_EQ(ms.sample(t).dtheta, s.sample(t).dtheta);
+    EXPECT_EQ(ms.sample(t).theta_rad, s.sample(t).theta_rad);
+    EXPECT_EQ(ms.sample(t).dtheta_rad_s, s.sample(t).dtheta_rad_s);
   }
 }
 
@@ -151,18 +153,18 @@ TEST(Reference, PointToPointHandValuesAndDerivatives) {
   r.point_to_point = {-0.5, 0.5, 1.5, 0.5};  // a, b, move, dwell: period 4 s
   const double d = 1.0, tm = 1.5;
   // Dwell at a, then mid-move a -> b at t = 0.5 + 0.75.
-  EXPECT_EQ(r.sample(0.2).theta, -0.5);
-  EXPECT_EQ(r.sample(0.2).dtheta, 0.0);
+  EXPECT_EQ(r.sample(0.2).theta_rad, -0.5);
+  EXPECT_EQ(r.sample(0.2).dtheta_rad_s, 0.0);
   const ReferenceSample mid = r.sample(1.25);
-  EXPECT_NEAR(mid.theta, 0.0, 1e-15);
-  EXPECT_NEAR(mid.dtheta, d * 2.1875 / tm, 1e-14);
-  EXPECT_NEAR(mid.ddtheta, 0.0, 1e-12);
-  EXPECT_NEAR(mid.d3theta, d * -52.5 / (tm * tm * tm), 1e-12);
+  EXPECT_NEAR(mid.theta_rad, 0.0, 1e-15);
+  EXPECT_NEAR(mid.dtheta_rad_s, d * 2.1875 / tm, 1e-14);
+  EXPECT_NEAR(mid.ddtheta_rad_s2, 0.0, 1e-12);
+  EXPECT_NEAR(mid.d3theta_rad_s3, d * -52.5 / (tm * tm * tm), 1e-12);
   // Dwell at b, then the way back (mirror image), then the next period.
-  EXPECT_NEAR(r.sample(2.25).theta, 0.5, 1e-14);
-  EXPECT_NEAR(r.sample(3.25).theta, 0.0, 1e-15);
-  EXPECT_NEAR(r.sample(3.25).dtheta, -d * 2.1875 / tm, 1e-14);
-  EXPECT_NEAR(r.sample(5.25).dtheta, mid.dtheta, 1e-12);
+  EXPECT_NEAR(r.sample(2.25).theta_rad, 0.5, 1e-14);
+  EXPECT_NEAR(r.sample(3.25).theta_rad, 0.0, 1e-15);
+  EXPECT_NEAR(r.sample(3.25).dtheta_rad_s, -d * 2.1875 / tm, 1e-14);
+  EXPECT_NEAR(r.sample(5.25).dtheta_rad_s, mid.dtheta_rad_s, 1e-12);
   // Central differences inside moves and dwells (away from the joins).
   const double scale[3] = {2.0, 10.0, 40.0};
   for (double t : {0.3, 0.6, 0.9, 1.25, 1.7, 1.95, 2.2, 2.7, 3.1, 3.8, 4.75}) {
@@ -171,10 +173,10 @@ TEST(Reference, PointToPointHandValuesAndDerivatives) {
   // theta_d .. jerk continuous across every join of the sequence.
   for (double tj : {0.5, 2.0, 2.5, 4.0, 4.5}) {
     const ReferenceSample l = r.sample(tj - 1e-9), rr = r.sample(tj + 1e-9);
-    EXPECT_NEAR(l.theta, rr.theta, 1e-12) << tj;
-    EXPECT_NEAR(l.dtheta, rr.dtheta, 1e-12) << tj;
-    EXPECT_NEAR(l.ddtheta, rr.ddtheta, 1e-8) << tj;
-    EXPECT_NEAR(l.d3theta, rr.d3theta, 1e-5) << tj;
+    EXPECT_NEAR(l.theta_rad, rr.theta_rad, 1e-12) << tj;
+    EXPECT_NEAR(l.dtheta_rad_s, rr.dtheta_rad_s, 1e-12) << tj;
+    EXPECT_NEAR(l.ddtheta_rad_s2, rr.ddtheta_rad_s2, 1e-8) << tj;
+    EXPECT_NEAR(l.d3theta_rad_s3, rr.d3theta_rad_s3, 1e-5) << tj;
   }
 }
 
@@ -185,22 +187,22 @@ TEST(Reference, ChirpHandValuesAndDerivatives) {
   r.chirp = {0.2, 0.5, 12.0, 20.0};  // k = 11.5 / 20 = 0.575 rad/s^2
   const double a = 0.2, w0 = 0.5, k = 0.575;
   const ReferenceSample s0 = r.sample(0.0);
-  EXPECT_NEAR(s0.theta, 0.05, 1e-15);
-  EXPECT_NEAR(s0.dtheta, a * w0, 1e-15);
-  EXPECT_NEAR(s0.ddtheta, a * k, 1e-15);
-  EXPECT_NEAR(s0.d3theta, -a * w0 * w0 * w0, 1e-15);
+  EXPECT_NEAR(s0.theta_rad, 0.05, 1e-15);
+  EXPECT_NEAR(s0.dtheta_rad_s, a * w0, 1e-15);
+  EXPECT_NEAR(s0.ddtheta_rad_s2, a * k, 1e-15);
+  EXPECT_NEAR(s0.d3theta_rad_s3, -a * w0 * w0 * w0, 1e-15);
   // At t = 10 s: phi = 0.5*10 + 0.575*100/2 = 33.75 rad, w = 6.25 rad/s.
   const ReferenceSample s10 = r.sample(10.0);
-  EXPECT_NEAR(s10.theta, 0.05 + a * std::sin(33.75), 1e-13);
-  EXPECT_NEAR(s10.dtheta, a * 6.25 * std::cos(33.75), 1e-12);
+  EXPECT_NEAR(s10.theta_rad, 0.05 + a * std::sin(33.75), 1e-13);
+  EXPECT_NEAR(s10.dtheta_rad_s, a * 6.25 * std::cos(33.75), 1e-12);
   for (double t : {0.0, 1.0, 7.3, 15.0, 19.9, 20.5, 25.0}) {
     const double w = t < 20.0 ? w0 + k * t : 12.0;
     const double scale[3] = {a * w * w + 1.0, a * w * w * w + 1.0, a * w * w * w * w + 1.0};
     expectDerivativesMatch([&](double tt) { return r.sample(tt); }, t, 1e-5, scale);
   }
   // Phase and rate continuous where the sweep ends.
-  EXPECT_NEAR(r.sample(20.0 - 1e-9).theta, r.sample(20.0 + 1e-9).theta, 1e-8);
-  EXPECT_NEAR(r.sample(20.0 - 1e-9).dtheta, r.sample(20.0 + 1e-9).dtheta, 1e-7);
+  EXPECT_NEAR(r.sample(20.0 - 1e-9).theta_rad, r.sample(20.0 + 1e-9).theta_rad, 1e-8);
+  EXPECT_NEAR(r.sample(20.0 - 1e-9).dtheta_rad_s, r.sample(20.0 + 1e-9).dtheta_rad_s, 1e-7);
 }
 
 TEST(Disturbance, DefaultIsThePaperTorqueBitForBit) {

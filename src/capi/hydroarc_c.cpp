@@ -61,9 +61,10 @@ hydroarc_controller* makeHandle(const hydroarc::Scenario& sc) {
 }
 
 hydroarc::Measurement toCpp(const hydroarc_measurement& m) {
-  hydroarc::Measurement out{m.t_s, m.theta_rad, m.p_load_Pa};
-  out.p_supply_Pa = m.p_supply_Pa;
-  return out;
+  return hydroarc::Measurement{.t_s = m.t_s,
+                               .theta_rad = m.theta_rad,
+                               .p_load_Pa = m.p_load_Pa,
+                               .p_supply_Pa = m.p_supply_Pa};
 }
 
 }  // namespace
@@ -90,8 +91,11 @@ int hydroarc_controller_reset(hydroarc_controller* c, const hydroarc_measurement
 int hydroarc_controller_step(hydroarc_controller* c, const hydroarc_measurement* m,
                              const hydroarc_reference* r, hydroarc_command* out) {
   if (c == nullptr || m == nullptr || r == nullptr || out == nullptr) return -1;
-  const hydroarc::ValveCommand cmd = c->impl->step(
-      toCpp(*m), hydroarc::ReferenceSample{r->theta, r->dtheta, r->ddtheta, r->d3theta});
+  const hydroarc::ValveCommand cmd =
+      c->impl->step(toCpp(*m), hydroarc::ReferenceSample{.theta_rad = r->theta,
+                                                         .dtheta_rad_s = r->dtheta,
+                                                         .ddtheta_rad_s2 = r->ddtheta,
+                                                         .d3theta_rad_s3 = r->d3theta});
   out->u_V = cmd.u_V;
   out->u_unsat_V = cmd.u_unsat_V;
   out->status = cmd.status;
@@ -101,7 +105,11 @@ int hydroarc_controller_step(hydroarc_controller* c, const hydroarc_measurement*
 int hydroarc_controller_estimates(const hydroarc_controller* c, hydroarc_estimates* out) {
   if (c == nullptr || out == nullptr) return -1;
   const hydroarc::ControllerEstimates e = c->impl->estimates();
-  *out = hydroarc_estimates{e.omega_hat, e.f2_hat, e.b2_hat, e.f3_hat, e.b3_hat};
+  *out = hydroarc_estimates{.omega_hat = e.omega_hat,
+                            .f2_hat = e.f2_hat,
+                            .b2_hat = e.b2_hat,
+                            .f3_hat = e.f3_hat,
+                            .b3_hat = e.b3_hat};
   return 0;
 }
 
@@ -122,14 +130,20 @@ hydroarc_plant* hydroarc_plant_create(const char* toml_text, char* err, size_t n
 int hydroarc_plant_measure(const hydroarc_plant* p, hydroarc_measurement* out) {
   if (p == nullptr || out == nullptr) return -1;
   const hydroarc::Measurement m = p->impl.measure();
-  *out = hydroarc_measurement{m.t_s, m.theta_rad, m.p_load_Pa, m.p_supply_Pa};
+  *out = hydroarc_measurement{.t_s = m.t_s,
+                              .theta_rad = m.theta_rad,
+                              .p_load_Pa = m.p_load_Pa,
+                              .p_supply_Pa = m.p_supply_Pa};
   return 0;
 }
 
 int hydroarc_plant_reference(const hydroarc_plant* p, hydroarc_reference* out) {
   if (p == nullptr || out == nullptr) return -1;
   const hydroarc::ReferenceSample r = p->impl.reference();
-  *out = hydroarc_reference{r.theta, r.dtheta, r.ddtheta, r.d3theta};
+  *out = hydroarc_reference{.theta = r.theta_rad,
+                            .dtheta = r.dtheta_rad_s,
+                            .ddtheta = r.ddtheta_rad_s2,
+                            .d3theta = r.d3theta_rad_s3};
   return 0;
 }
 

@@ -6,16 +6,16 @@ namespace hydroarc {
 
 ReferenceSample MultiSineReference::sample(double t, double offset_rad) const {
   ReferenceSample r;
-  r.theta = offset_rad;
+  r.theta_rad = offset_rad;
   for (const SineComponent& c : components) {
     if (c.amplitude == 0.0) continue;
     const double w = c.frequency_rad_s;
     const double s = std::sin(w * t + c.phase_rad);
     const double co = std::cos(w * t + c.phase_rad);
-    r.theta += c.amplitude * s;
-    r.dtheta += c.amplitude * w * co;
-    r.ddtheta -= c.amplitude * w * w * s;
-    r.d3theta -= c.amplitude * w * w * w * co;
+    r.theta_rad += c.amplitude * s;
+    r.dtheta_rad_s += c.amplitude * w * co;
+    r.ddtheta_rad_s2 -= c.amplitude * w * w * s;
+    r.d3theta_rad_s3 -= c.amplitude * w * w * w * co;
   }
   return r;
 }
@@ -43,16 +43,16 @@ ReferenceSample PointToPointReference::sample(double t) const {
   }
   ReferenceSample r;
   if (tc < dwell_s) {
-    r.theta = from;
+    r.theta_rad = from;
     return r;
   }
   const double tm = move_time_s;
   const std::array<double, 4> s = septic((tc - dwell_s) / tm);
   const double d = to - from;
-  r.theta = from + d * s[0];
-  r.dtheta = d * s[1] / tm;
-  r.ddtheta = d * s[2] / (tm * tm);
-  r.d3theta = d * s[3] / (tm * tm * tm);
+  r.theta_rad = from + d * s[0];
+  r.dtheta_rad_s = d * s[1] / tm;
+  r.ddtheta_rad_s2 = d * s[2] / (tm * tm);
+  r.d3theta_rad_s3 = d * s[3] / (tm * tm * tm);
   return r;
 }
 
@@ -74,10 +74,10 @@ ReferenceSample ChirpReference::sample(double t, double offset_rad) const {
   const double c = std::cos(phi);
   const double a = amplitude_rad;
   ReferenceSample r;
-  r.theta = offset_rad + a * s;
-  r.dtheta = a * w * c;
-  r.ddtheta = a * (dw * c - w * w * s);
-  r.d3theta = -a * (w * w * w * c + 3.0 * dw * w * s);  // phi''' = 0
+  r.theta_rad = offset_rad + a * s;
+  r.dtheta_rad_s = a * w * c;
+  r.ddtheta_rad_s2 = a * (dw * c - w * w * s);
+  r.d3theta_rad_s3 = -a * (w * w * w * c + 3.0 * dw * w * s);  // phi''' = 0
   return r;
 }
 

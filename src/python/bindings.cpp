@@ -91,10 +91,10 @@ py::dict measurementDict(const Measurement& m) {
 
 py::dict referenceDict(const ReferenceSample& r) {
   py::dict d;
-  d["theta"] = r.theta;
-  d["dtheta"] = r.dtheta;
-  d["ddtheta"] = r.ddtheta;
-  d["d3theta"] = r.d3theta;
+  d["theta"] = r.theta_rad;
+  d["dtheta"] = r.dtheta_rad_s;
+  d["ddtheta"] = r.ddtheta_rad_s2;
+  d["d3theta"] = r.d3theta_rad_s3;
   return d;
 }
 

@@ -46,7 +46,7 @@ void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
 
     Row row{};
     row[kColT] = t;
-    row[kColThetaRef] = ref.theta;
+    row[kColThetaRef] = ref.theta_rad;
     row[kColTheta] = xs.theta_rad;
     row[kColOmega] = xs.omega_rad_s;
     row[kColOmegaHat] = est.omega_hat;

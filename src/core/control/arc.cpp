@@ -60,17 +60,18 @@ ArcController::Alpha2 ArcController::alpha2(double x1, double x2hat,
   const double lam = p_.lambda;
   const double b2 = theta_[0], damp = theta_[1], dist = theta_[2];
   const double kb = p_.k2 / nominal().b2_min;
-  const double s = (x2hat - r.dtheta) + lam * (x1 - r.theta);
+  const double s = (x2hat - r.dtheta_rad_s) + lam * (x1 - r.theta_rad);
   // f2_hat = -theta2 x2_hat + theta3 is linear in x2_hat and free of x1.
   const double f2h = -damp * x2hat + dist;
-  const double n = r.ddtheta - lam * (x2hat - r.dtheta) - f2h;
+  const double n = r.ddtheta_rad_s2 - lam * (x2hat - r.dtheta_rad_s) - f2h;
   Alpha2 out{};
   out.alpha2a = n / b2;
   out.s_hat = s;
   out.value = out.alpha2a - kb * s;
   out.d_x1 = -kb * lam;
   out.d_x2hat = (damp - lam) / b2 - kb;
-  out.d_t = (r.d3theta + lam * r.ddtheta) / b2 - kb * (-r.ddtheta - lam * r.dtheta);
+  out.d_t = (r.d3theta_rad_s3 + lam * r.ddtheta_rad_s2) / b2 -
+            kb * (-r.ddtheta_rad_s2 - lam * r.dtheta_rad_s);
   return out;
 }
 
@@ -90,7 +91,7 @@ double ArcController::doStep(const Measurement& m, const ReferenceSample& r, dou
 
   // Tuning functions, for doAdapt.
   tau_ = {a2.s_hat * (a2.alpha2a + z3), -x2h * a2.s_hat, a2.s_hat, a3a * z3, -x3 * z3};
-  sig_.z1 = x1 - r.theta;
+  sig_.z1 = x1 - r.theta_rad;
   sig_.s_hat = a2.s_hat;
   sig_.alpha2a = a2.alpha2a;
   sig_.alpha2 = a2.value;

@@ -29,18 +29,18 @@ GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample
   }
   // The frozen-encoder check measures the reference's motion from the first
   // sample on (not from whatever reset() was given).
-  if (!have_last_) frozen_ref_start_ = r.theta;
+  if (!have_last_) frozen_ref_start_ = r.theta_rad;
   if (fault == 0 && have_last_) {
     // Stuck values: counted on bit-identical readings.
     if (m.theta_rad == last_theta_) {
       ++same_theta_;
     } else {
       same_theta_ = 0;
-      frozen_ref_start_ = r.theta;
+      frozen_ref_start_ = r.theta_rad;
     }
     same_p_ = (m.p_load_Pa == last_p_) ? same_p_ + 1 : 0;
     const bool theta_frozen = same_theta_ >= p_.frozen_samples &&
-                              std::fabs(r.theta - frozen_ref_start_) > p_.frozen_ref_motion_rad;
+                              std::fabs(r.theta_rad - frozen_ref_start_) > p_.frozen_ref_motion_rad;
     const bool p_frozen = same_p_ >= p_.pressure_frozen_samples;
     if (theta_frozen || p_frozen) fault |= kFaultFrozen;
   }

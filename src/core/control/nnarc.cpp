@@ -44,10 +44,10 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
                                                 const ReferenceSample& r) noexcept {
   const double lam = p_.lambda;
   // Eqs. 14, 19: s_hat = (x2_hat - dtheta_d) + lambda (x1 - theta_d).
-  const double s = (x2hat - r.dtheta) + lam * (x1 - r.theta);
+  const double s = (x2hat - r.dtheta_rad_s) + lam * (x1 - r.theta_rad);
   const double ds_dx1 = lam;
   const double ds_dx2 = 1.0;
-  const double ds_dt = -r.ddtheta - lam * r.dtheta;
+  const double ds_dt = -r.ddtheta_rad_s2 - lam * r.dtheta_rad_s;
 
   const RbfOutput<2> f2o = f2_.evaluate({x1, x2hat});
   const RbfOutput<1> b2o = b2_.evaluate({x1});
@@ -57,10 +57,10 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
   const double db2_dx1 = b2_clamped ? 0.0 : b2o.grad[0];
 
   // Eq. 21 (typo fixed): alpha2a = (ddtheta_d - lambda (x2_hat - dtheta_d) - f2_hat) / b2_hat.
-  const double n = r.ddtheta - lam * (x2hat - r.dtheta) - f2o.value;
+  const double n = r.ddtheta_rad_s2 - lam * (x2hat - r.dtheta_rad_s) - f2o.value;
   const double dn_dx1 = -f2o.grad[0];
   const double dn_dx2 = -lam - f2o.grad[1];
-  const double dn_dt = r.d3theta + lam * r.ddtheta;
+  const double dn_dt = r.d3theta_rad_s3 + lam * r.ddtheta_rad_s2;
   const double a2a = n / b2h;
   const double inv_b2 = 1.0 / b2h;
   const double da_dx1 = (dn_dx1 - a2a * db2_dx1) * inv_b2;
@@ -130,7 +130,7 @@ double NnarcController::doStep(const Measurement& m, const ReferenceSample& r,
   // to learn from zero (the f3 network keeps the remainder).
   if (p_.kinematic_feedforward) q += nom.displacement_m3_per_rad * x2h;
 
-  sig_.z1 = x1 - r.theta;
+  sig_.z1 = x1 - r.theta_rad;
   sig_.s_hat = a2.s_hat;
   sig_.alpha2a = a2.alpha2a;
   sig_.alpha2 = a2.value;
@@ -143,7 +143,8 @@ double NnarcController::doStep(const Measurement& m, const ReferenceSample& r,
   sig_.q = q;
   sig_.k2 = a2.k2;
   sig_.k3 = k3;
-  sig_.rate = RateEstimate{est.theta_hat, x2h, est.domega_hat};
+  sig_.rate =
+      RateEstimate{.theta_hat = est.theta_hat, .omega_hat = x2h, .domega_hat = est.domega_hat};
   sig_.f2_hat = a2.f2_hat;
   sig_.b2_hat = a2.b2_hat;
   sig_.f3_hat = f3o.value;

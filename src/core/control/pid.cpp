@@ -36,7 +36,7 @@ void PidController::doSafeSample(const Measurement& /*m*/, double /*dt_s*/,
 double PidController::doStep(const Measurement& m, const ReferenceSample& r, double dt_s) noexcept {
   const double T = dt_s;
   const double umax = nominal().u_max_V;
-  const double e = r.theta - m.theta_rad;
+  const double e = r.theta_rad - m.theta_rad;
 
   // Derivative of the filtered error; the first sample has no previous error
   // (bumpless: d = 0).
@@ -56,9 +56,9 @@ double PidController::doStep(const Measurement& m, const ReferenceSample& r, dou
   }
   if (std::isfinite(d_next)) derivative_ = d_next;
 
-  const double u_ff = p_.feedforward
-                          ? flowToVolts(nominal(), nominal().displacement_m3_per_rad * r.dtheta, m)
-                          : 0.0;
+  const double u_ff =
+      p_.feedforward ? flowToVolts(nominal(), nominal().displacement_m3_per_rad * r.dtheta_rad_s, m)
+                     : 0.0;
   const double u_raw = u_ff + p_.kp * e + integral_ + derivative_;
 
   if (std::isfinite(e)) {

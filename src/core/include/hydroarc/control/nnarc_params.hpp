@@ -4,6 +4,7 @@
 // NominalModel every controller shares.
 
 #include <array>
+#include <numbers>
 #include <string_view>
 #include <utility>
 
@@ -58,14 +59,13 @@ struct B3Inputs {
   static constexpr std::string_view kUnit = "1/m^3", kDoc = "b3_hat(x1)";
 };
 
-inline constexpr double kHalfTurnRad = 3.14159265358979323846;  ///< pi [rad]
-
 // Input boxes cover the elbow's range of motion (|theta| <= 1 rad), rate
 // (|omega| <= pi rad/s) and pressure (|p_L| <= 2 S_c = P_s). Output scales are
 // the orders of magnitude of the paper's functions (design notes s. 2), so
 // weights are O(1).
 inline RbfNetworkParams<2> defaultF2Network() {
-  return {.axes = {RbfAxis{-1.0, 1.0, 9}, RbfAxis{-kHalfTurnRad, kHalfTurnRad, 9}},
+  return {.axes = {RbfAxis{.min = -1.0, .max = 1.0, .centres = 9},
+                   RbfAxis{.min = -std::numbers::pi, .max = std::numbers::pi, .centres = 9}},
           .output_scale = 1000.0,  // rad/s^2
           .w_min = -10.0,
           .w_max = 10.0,
@@ -73,7 +73,7 @@ inline RbfNetworkParams<2> defaultF2Network() {
           .initial_output = 0.0};
 }
 inline RbfNetworkParams<1> defaultB2Network() {
-  return {.axes = {RbfAxis{-1.0, 1.0, 9}},
+  return {.axes = {RbfAxis{.min = -1.0, .max = 1.0, .centres = 9}},
           .output_scale = 1e4,  // rad/s^2 per unit x3
           .w_min = 0.0,
           .w_max = 5.0,
@@ -84,7 +84,8 @@ inline RbfNetworkParams<1> defaultB2Network() {
 // slopes that act as pressure feedback and excite the lightly damped hydraulic
 // mode (~920 Hz) in long runs (README, "Tuning").
 inline RbfNetworkParams<2> defaultF3Network() {
-  return {.axes = {RbfAxis{-kHalfTurnRad, kHalfTurnRad, 9}, RbfAxis{-2.0, 2.0, 5}},
+  return {.axes = {RbfAxis{.min = -std::numbers::pi, .max = std::numbers::pi, .centres = 9},
+                   RbfAxis{.min = -2.0, .max = 2.0, .centres = 5}},
           .output_scale = 1e4,  // 1/s
           .w_min = -10.0,
           .w_max = 10.0,
@@ -92,7 +93,7 @@ inline RbfNetworkParams<2> defaultF3Network() {
           .initial_output = 0.0};
 }
 inline RbfNetworkParams<1> defaultB3Network() {
-  return {.axes = {RbfAxis{-1.0, 1.0, 9}},
+  return {.axes = {RbfAxis{.min = -1.0, .max = 1.0, .centres = 9}},
           .output_scale = 1e8,  // 1/m^3
           .w_min = 0.0,
           .w_max = 5.0,

@@ -21,10 +21,10 @@ struct Measurement {
 
 /// The desired trajectory and its first three time derivatives, analytic.
 struct ReferenceSample {
-  double theta = 0.0;    ///< theta_d [rad]
-  double dtheta = 0.0;   ///< d(theta_d)/dt [rad/s]
-  double ddtheta = 0.0;  ///< d^2(theta_d)/dt^2 [rad/s^2]
-  double d3theta = 0.0;  ///< d^3(theta_d)/dt^3 [rad/s^3]
+  double theta_rad = 0.0;       ///< theta_d [rad]
+  double dtheta_rad_s = 0.0;    ///< d(theta_d)/dt [rad/s]
+  double ddtheta_rad_s2 = 0.0;  ///< d^2(theta_d)/dt^2 [rad/s^2]
+  double d3theta_rad_s3 = 0.0;  ///< d^3(theta_d)/dt^3 [rad/s^3]
 };
 
 /// Status flags of a controller step (bit set).

@@ -11,28 +11,33 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 
 #include "hydroarc/interface/types.hpp"
 #include "hydroarc/model/random.hpp"
 
 namespace hydroarc {
 
+/// pi/2 rad/s: the frequency of the paper's reference and of its sea
+/// disturbance (Sec. V).
+inline constexpr double kPaperFrequencyRadPerS = std::numbers::pi / 2.0;
+
 /// theta_d(t) = offset + amplitude * sin(frequency * t). The paper says only
 /// "sinusoidal"; the design notes choose 0.5 rad at pi/2 rad/s.
 struct SineReference {
   double offset_rad = 0.0;
   double amplitude_rad = 0.5;
-  double frequency_rad_s = 1.5707963267948966;
+  double frequency_rad_s = kPaperFrequencyRadPerS;
 
   ReferenceSample sample(double t) const {
     const double w = frequency_rad_s;
     const double s = std::sin(w * t);
     const double c = std::cos(w * t);
     ReferenceSample r;
-    r.theta = offset_rad + amplitude_rad * s;
-    r.dtheta = amplitude_rad * w * c;
-    r.ddtheta = -amplitude_rad * w * w * s;
-    r.d3theta = -amplitude_rad * w * w * w * c;
+    r.theta_rad = offset_rad + amplitude_rad * s;
+    r.dtheta_rad_s = amplitude_rad * w * c;
+    r.ddtheta_rad_s2 = -amplitude_rad * w * w * s;
+    r.d3theta_rad_s3 = -amplitude_rad * w * w * w * c;
     return r;
   }
 };
@@ -47,7 +52,7 @@ struct SineComponent {
 /// theta_d(t) = offset + sum_{i<3} A_i sin(w_i t + phi_i).
 struct MultiSineReference {
   std::array<SineComponent, 3> components{
-      {{0.5, 1.5707963267948966, 0.0}, {0.0, 0.0, 0.0}, {0.0, 0.0, 0.0}}};
+      {{.amplitude = 0.5, .frequency_rad_s = kPaperFrequencyRadPerS, .phase_rad = 0.0}, {}, {}}};
 
   ReferenceSample sample(double t, double offset_rad) const;
 };
@@ -92,7 +97,7 @@ struct Reference {
   ReferenceType type = ReferenceType::kSine;
   double offset_rad = 0.0;
   double amplitude_rad = 0.5;
-  double frequency_rad_s = 1.5707963267948966;
+  double frequency_rad_s = kPaperFrequencyRadPerS;
   MultiSineReference multisine{};
   PointToPointReference point_to_point{};
   ChirpReference chirp{};
@@ -108,7 +113,10 @@ struct Reference {
       case ReferenceType::kSine:
         break;
     }
-    return SineReference{offset_rad, amplitude_rad, frequency_rad_s}.sample(t);
+    return SineReference{.offset_rad = offset_rad,
+                         .amplitude_rad = amplitude_rad,
+                         .frequency_rad_s = frequency_rad_s}
+        .sample(t);
   }
 };
 
@@ -118,7 +126,7 @@ struct Reference {
 struct SeaDisturbance {
   double offset_Nm = 30.0;
   double amplitude_Nm = 10.0;
-  double frequency_rad_s = 1.5707963267948966;
+  double frequency_rad_s = kPaperFrequencyRadPerS;
   SineComponent sine2{};  ///< amplitude [N m]; 0 = off
   SineComponent sine3{};
   double step_time_s = 0.0;  ///< a step of step_Nm from this time on

@@ -6,6 +6,7 @@
 // resolved config.toml, `hydroarc keys` and docs/parameters.md.
 
 #include <array>
+#include <numbers>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -39,7 +40,7 @@ struct ChoiceNames<ReferenceType> {
 template <class V>
 void Scenario::visitParams(V& v) {
   using P = ParamInfo;
-  constexpr double kPi = kHalfTurnRad;
+  constexpr double kPi = std::numbers::pi;
   v.field(
       P{"scenario.name", anyValue(), "", "ours", "name of the scenario, copied to the outputs"},
       [](auto& s) -> auto& { return s.name; });
