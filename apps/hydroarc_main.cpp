@@ -24,14 +24,15 @@
 #include <vector>
 
 #include "hydroarc/eval/comparison.hpp"
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
 #include "hydroarc/io/progress.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
+#include "hydroarc/version.hpp"
 
 // The interpreter and the source tree's python/ directory, set by CMake.
 #ifndef HYDROARC_PYTHON_EXECUTABLE
@@ -46,6 +47,20 @@ extern char** environ;
 namespace {
 
 constexpr int kExitBadInput = 2;
+
+// "hydroarc 0.1.0 (commit abc1234)"; without the parenthesis outside a git checkout.
+std::string versionLine() {
+  std::string v = std::string("hydroarc ") + hydroarc::kVersion;
+  if (*hydroarc::kCommit != '\0') v += std::string(" (commit ") + hydroarc::kCommit + ")";
+  return v;
+}
+
+// The leading comment of a written config.toml: what produced it.
+std::string provenanceComment() {
+  std::string c = std::string("# hydroarc ") + hydroarc::kVersion;
+  if (*hydroarc::kCommit != '\0') c += std::string(", commit ") + hydroarc::kCommit;
+  return c + "\n";
+}
 
 hydroarc::Scenario resolveScenario(const std::string& config, const std::vector<std::string>& withs,
                                    const std::vector<std::string>& sets) {
@@ -72,9 +87,10 @@ int runCommand(const std::string& config, const std::string& out_dir,
   info.scenario_name = sc.name;
   info.wall_time_s = std::chrono::duration<double>(t1 - t0).count();
 
-  hydroarc::writeFilesAtomically(out_dir, {{"timeseries.csv", hydroarc::renderTimeseriesCsv(rec)},
-                                           {"summary.json", hydroarc::renderSummaryJson(sum, info)},
-                                           {"config.toml", hydroarc::toToml(sc)}});
+  hydroarc::writeFilesAtomically(out_dir,
+                                 {{"timeseries.csv", hydroarc::renderTimeseriesCsv(rec)},
+                                  {"summary.json", hydroarc::renderSummaryJson(sum, info)},
+                                  {"config.toml", provenanceComment() + hydroarc::toToml(sc)}});
 
   std::printf("hydroarc run: scenario '%s', controller '%s'%s, %ld samples, results in %s\n",
               sc.name.c_str(), std::string(hydroarc::controllerName(sc.controller_type)).c_str(),
@@ -287,6 +303,7 @@ int keysCommand(bool markdown) {
 int main(int argc, char** argv) {
   CLI::App app{"hydroarc: observer-based NN adaptive robust control of a hydraulic swing cylinder"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", versionLine());
 
   std::string config;
   std::string out_dir;

@@ -18,7 +18,8 @@ add_executable(hydroarc_tests
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
-target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HYDROARC_PROJECT_VERSION="${PROJECT_VERSION}")  # what hydroarc_version() must return
 gtest_discover_tests(hydroarc_tests DISCOVERY_TIMEOUT 60)
 
 # Baseline controllers (pid, arc, nnarc_state), the controller factory, tuning

@@ -23,6 +23,19 @@ for k in rms_error_rad max_error_rad window_s max_abs_u_V u_total_variation_V_pe
   saturated_fraction wall_time_s; do
   check "summary has $k" "grep -q '\"$k\"' '$out/summary.json'"
 done
+# One version: project(VERSION) of CMakeLists.txt, in --version, summary.json and
+# config.toml's first line, with the same commit (empty outside a git checkout).
+version=$(sed -n 's/^project(hydroarc VERSION \([0-9.]*\).*/\1/p' "$src/CMakeLists.txt")
+check "CMakeLists.txt declares a version" "[ -n '$version' ]"
+"$bin" --version > "$tmp/version" 2>&1
+check "--version exits 0" "[ $? -eq 0 ]"
+check "--version prints the project version" \
+  "grep -Eqx 'hydroarc ${version//./\\.}( \(commit [0-9a-f]{4,}\))?' '$tmp/version'"
+commit=$(sed -n 's/.*(commit \(.*\))$/\1/p' "$tmp/version")
+check "summary records the version" "grep -qx '  \"version\": \"$version\",' '$out/summary.json'"
+check "summary records the commit" "grep -qx '  \"commit\": \"$commit\",' '$out/summary.json'"
+if [ -n "$commit" ]; then first="# hydroarc $version, commit $commit"; else first="# hydroarc $version"; fi
+check "config.toml starts with the version" "[ \"\$(head -1 '$out/config.toml')\" = '$first' ]"
 check "no temporary files left" "[ -z \"\$(ls -A '$out' | grep tmp)\" ]"
 check "summary table printed" "grep -q 'RMS tracking error' '$tmp/stdout'"
 

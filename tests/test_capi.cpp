@@ -91,3 +91,8 @@ TEST(CApi, ControllerTypeIsHonouredAndTheUpperBoundRefused) {
             nullptr);
   EXPECT_NE(std::string(err).find("upper bound"), std::string::npos) << err;
 }
+
+TEST(CApi, VersionIsTheProjectVersion) {
+  // HYDROARC_PROJECT_VERSION: project(VERSION) of the top-level CMakeLists.txt.
+  EXPECT_STREQ(hydroarc_version(), HYDROARC_PROJECT_VERSION);
+}

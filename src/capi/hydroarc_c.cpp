@@ -6,10 +6,11 @@
 #include <string>
 
 #include "hydroarc/control/controller_type.hpp"
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/hydroarc.h"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
+#include "hydroarc/version.hpp"
 
 struct hydroarc_controller {
   std::unique_ptr<hydroarc::Controller> impl;  ///< the scenario's controller.type
@@ -149,7 +150,7 @@ void hydroarc_plant_destroy(hydroarc_plant* p) {
 }
 
 const char* hydroarc_version(void) {
-  return "0.1.0";
+  return HYDROARC_VERSION;
 }
 
 }  // extern "C"

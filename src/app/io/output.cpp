@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/version.hpp"
 
 namespace hydroarc {
 namespace fs = std::filesystem;
@@ -61,6 +62,8 @@ std::string renderSummaryJson(const RunSummary& s, const RunInfo& info) {
     o += "\": " + v + (last ? "\n" : ",\n");
   };
   field("scenario", jsonString(info.scenario_name));
+  field("version", jsonString(kVersion));
+  field("commit", jsonString(kCommit));
   field("rms_error_rad", jsonNumber(s.rms_error_rad));
   field("max_error_rad", jsonNumber(s.max_error_rad));
   field("window_s",
