@@ -7,10 +7,24 @@
 
 #include "hydroarc/control/controller_type.hpp"
 #include "hydroarc/hydroarc.h"
+#include "hydroarc/interface/types.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
 #include "hydroarc/version.hpp"
+
+// The C header's status bits are the C++ ControlStatus bits, one for one.
+static_assert(HYDROARC_STATUS_SATURATED == hydroarc::kStatusSaturated);
+static_assert(HYDROARC_STATUS_ADAPTATION_FROZEN == hydroarc::kStatusAdaptationFrozen);
+static_assert(HYDROARC_STATUS_NONFINITE_COMMAND == hydroarc::kStatusNonFiniteCommand);
+static_assert(HYDROARC_STATUS_SAFE_STATE == hydroarc::kStatusSafeState);
+static_assert(HYDROARC_FAULT_NONFINITE == hydroarc::kFaultNonFinite);
+static_assert(HYDROARC_FAULT_OUT_OF_RANGE == hydroarc::kFaultOutOfRange);
+static_assert(HYDROARC_FAULT_FROZEN == hydroarc::kFaultFrozen);
+static_assert(HYDROARC_FAULT_TIMESTAMP == hydroarc::kFaultTimestamp);
+static_assert(HYDROARC_STATUS_RECOVERING == hydroarc::kStatusRecovering);
+static_assert(HYDROARC_STATUS_JITTER == hydroarc::kStatusJitter);
+static_assert(HYDROARC_STATUS_LOW_SUPPLY == hydroarc::kStatusLowSupply);
 
 struct hydroarc_controller {
   std::unique_ptr<hydroarc::Controller> impl;  ///< the scenario's controller.type
