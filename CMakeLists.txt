@@ -43,6 +43,8 @@ endif()
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(cmake/HydroarcLayer.cmake)
 add_subdirectory(src/interface)
+# The installed headers need C++20: say so to every consumer of the layers.
+target_compile_features(hydroarc_interface INTERFACE cxx_std_20)
 include(cmake/HydroarcVersion.cmake)
 add_subdirectory(src/core)
 add_subdirectory(src/model)
@@ -82,6 +84,8 @@ if(HYDROARC_BUILD_PYTHON)
     DEPENDS ${HYDROARC_PY_SOURCES}
     COMMENT "Copying the Python package into ${HYDROARC_PYDIR}")
 endif()
+
+include(cmake/HydroarcInstall.cmake)
 
 if(HYDROARC_BUILD_TESTS)
   enable_testing()

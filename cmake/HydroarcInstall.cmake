@@ -1,0 +1,44 @@
+# cmake --install BUILD --prefix P: the headers (each layer's file set and the
+# generated hydroarc/version.hpp), every layer's library (static; the C library
+# shared), the hydroarc command line, a CMake package (find_package(hydroarc):
+# hydroarc::interface, core, model, sim, config, app, c) and hydroarc.pc for the
+# C library.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+set(HYDROARC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hydroarc)
+
+install(TARGETS hydroarc_interface hydroarc_core hydroarc_model hydroarc_sim hydroarc_config
+                hydroarc_app hydroarc_c
+  EXPORT hydroarcTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${HYDROARC_GENERATED_INCLUDE_DIR}/hydroarc/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hydroarc)
+install(TARGETS hydroarc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+install(EXPORT hydroarcTargets NAMESPACE hydroarc:: DESTINATION ${HYDROARC_INSTALL_CMAKEDIR})
+configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/hydroarcConfig.cmake.in
+  ${PROJECT_BINARY_DIR}/hydroarcConfig.cmake
+  INSTALL_DESTINATION ${HYDROARC_INSTALL_CMAKEDIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/hydroarcConfigVersion.cmake
+  VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/hydroarcConfig.cmake
+              ${PROJECT_BINARY_DIR}/hydroarcConfigVersion.cmake
+        DESTINATION ${HYDROARC_INSTALL_CMAKEDIR})
+
+# pkg-config, for C programs: cc $(pkg-config --cflags --libs hydroarc) prog.c -lm.
+# libhydroarc_c.so carries its C++ dependencies itself (the static layers, and
+# libstdc++ as a NEEDED entry), so nothing private has to be listed. Written at
+# install time, so that its prefix is the one installed to (--prefix P).
+install(CODE "
+  set(HYDROARC_PC_PREFIX \"\${CMAKE_INSTALL_PREFIX}\")
+  set(HYDROARC_PC_LIBDIR \"${CMAKE_INSTALL_LIBDIR}\")
+  set(HYDROARC_PC_INCLUDEDIR \"${CMAKE_INSTALL_INCLUDEDIR}\")
+  set(HYDROARC_PC_VERSION \"${PROJECT_VERSION}\")
+  configure_file(\"${CMAKE_CURRENT_LIST_DIR}/hydroarc.pc.in\"
+                 \"${PROJECT_BINARY_DIR}/pkgconfig/hydroarc.pc\" @ONLY)")
+install(FILES ${PROJECT_BINARY_DIR}/pkgconfig/hydroarc.pc
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
