@@ -60,6 +60,16 @@ add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
 
+# cmake --install into a temporary prefix, then consumers of the installed tree:
+# find_package(hydroarc) (hydroarc::core, hydroarc::c) and pkg-config (C); and
+# the layering of what is installed: hydroarc::core's link interface names no
+# toml++ and no threads, libhydroarc_c.so holds nothing of the tuner, the
+# comparison or the thread pool.
+add_test(NAME install.consumers
+  COMMAND ${CMAKE_COMMAND} -E env CMAKE=${CMAKE_COMMAND}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR})
+
 # The example C program: runs the controller against the plant through the C API.
 add_test(NAME capi.c_loop_example COMMAND c_loop)
 set_tests_properties(capi.c_loop_example PROPERTIES PASS_REGULAR_EXPRESSION "bad commands 0")
