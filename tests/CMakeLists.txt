@@ -18,7 +18,8 @@ add_executable(hydroarc_tests
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
-target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(hydroarc_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  HYDROARC_PROJECT_VERSION="${PROJECT_VERSION}")  # what hydroarc_version() must return
 gtest_discover_tests(hydroarc_tests DISCOVERY_TIMEOUT 60)
 
 # Baseline controllers (pid, arc, nnarc_state), the controller factory, tuning
@@ -57,6 +58,16 @@ add_test(NAME cli.tune_and_compare
 # The command line as a user meets it: outputs, exit codes, no partial files.
 add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})
+
+# cmake --install into a temporary prefix, then consumers of the installed tree:
+# find_package(hydroarc) (hydroarc::core, hydroarc::c) and pkg-config (C); and
+# the layering of what is installed: hydroarc::core's link interface names no
+# toml++ and no threads, libhydroarc_c.so holds nothing of the tuner, the
+# comparison or the thread pool.
+add_test(NAME install.consumers
+  COMMAND ${CMAKE_COMMAND} -E env CMAKE=${CMAKE_COMMAND}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 
 # The example C program: runs the controller against the plant through the C API.
