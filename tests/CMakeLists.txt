@@ -29,6 +29,7 @@ add_executable(hydroarc_baseline_tests
   test_arc.cpp
   test_nnarc_state.cpp
   test_comparison.cpp
+  test_skeleton.cpp
 )
 target_link_libraries(hydroarc_baseline_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_baseline_tests PRIVATE ${HYDROARC_WARNINGS})
@@ -84,3 +85,25 @@ add_test(NAME python.pytest
           ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/tests/python
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# Layering enforced by the build: a layer sees only the headers of the layers
+# it links. The first two probes must fail to compile, for exactly the header
+# they reach for; the third (the same includes through hydroarc::sim) must build.
+foreach(probe core_includes_model:core:hydroarc/model/swing_cylinder.hpp
+              model_includes_control:model:hydroarc/control/controller.hpp)
+  string(REPLACE ":" ";" parts ${probe})
+  list(GET parts 0 name)
+  list(GET parts 1 layer)
+  list(GET parts 2 header)
+  add_executable(layering_${name} EXCLUDE_FROM_ALL layering/${name}.cpp)
+  target_link_libraries(layering_${name} PRIVATE hydroarc::${layer})
+  add_test(NAME layering.${name}
+    COMMAND bash -c "! out=$(\"$0\" --build \"$1\" --target \"$2\" 2>&1) && grep -q \"$3: No such file\" <<< \"$out\""
+            ${CMAKE_COMMAND} ${CMAKE_BINARY_DIR} layering_${name} ${header})
+endforeach()
+add_executable(layering_sim_includes_both EXCLUDE_FROM_ALL layering/sim_includes_both.cpp)
+target_link_libraries(layering_sim_includes_both PRIVATE hydroarc::sim)
+add_test(NAME layering.sim_includes_both
+  COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layering_sim_includes_both)
+set_tests_properties(layering.core_includes_model layering.model_includes_control
+  layering.sim_includes_both PROPERTIES RESOURCE_LOCK build_tree)
