@@ -23,9 +23,13 @@ try:
         run,
         STATUS_SATURATED,
         STATUS_SAFE_STATE,
+        __commit__,
+        __version__,
     )
 except ImportError as _err:  # pure-Python use (plotting) from the source tree
     _core_error = _err
+
+    __version__ = None  # the version lives in the compiled core (CMakeLists.txt)
 
     def __getattr__(name):
         raise AttributeError(
@@ -33,4 +37,3 @@ except ImportError as _err:  # pure-Python use (plotting) from the source tree
             f"`make`): {_core_error}"
         )
 
-__version__ = "0.1.0"

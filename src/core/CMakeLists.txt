@@ -1,5 +1,6 @@
 # What an embedded target links: networks, observer, controllers. No toml++,
-# no threads, no file I/O (tests/layering_test.cmake checks the link interface).
+# no threads, no file I/O (tests/install_test.sh checks the installed link
+# interface; tests/layering/ probes the include boundaries).
 hydroarc_layer(core STATIC VERIFY
   SOURCES
     nn/rbf_network.cpp

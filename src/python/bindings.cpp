@@ -18,6 +18,7 @@
 #include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
+#include "hydroarc/version.hpp"
 
 namespace py = pybind11;
 using namespace hydroarc;
@@ -111,6 +112,8 @@ Measurement measurementFrom(const py::dict& d) {
 
 PYBIND11_MODULE(_core, mod) {
   mod.doc() = "hydroarc core: swing-cylinder plant, NNARC controller, closed-loop runs";
+  mod.attr("__version__") = kVersion;  // project(VERSION) of CMakeLists.txt
+  mod.attr("__commit__") = kCommit;
 
   static py::exception<ConfigError> config_error(mod, "ConfigError", PyExc_ValueError);
   py::register_exception_translator([](std::exception_ptr p) {

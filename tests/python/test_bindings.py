@@ -195,3 +195,9 @@ def test_controller_type_is_honoured():
     sc.set("controller.type", "nnarc_state")
     ub = hydroarc.Controller(sc)
     assert ub.is_upper_bound
+
+
+def test_version_is_the_projects():
+    cmake = (Path(__file__).resolve().parents[2] / "CMakeLists.txt").read_text()
+    version = re.search(r"project\(hydroarc VERSION ([0-9.]+)", cmake).group(1)
+    assert hydroarc.__version__ == version
