@@ -331,13 +331,13 @@ int main(int argc, char** argv) {
   tune->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
   std::string suite = "configs/suite";
-  std::string tuned_dir = "configs/tuned";
+  std::string tuned_dir = hydroarc::kTunedBesideSuite;
   CLI::App* compare =
       app.add_subcommand("compare", "run every controller on every scenario of a suite");
   compare->add_option("--suite", suite, "directory of scenario files (default configs/suite)");
   compare->add_option("--tuned", tuned_dir,
-                      "directory of tuned gains <controller>.toml (default configs/tuned; "
-                      "\"\" = defaults)");
+                      "directory of tuned gains <controller>.toml (default: the folder 'tuned' "
+                      "beside the suite's folder, e.g. configs/tuned; \"\" = defaults)");
   compare->add_option("--controller", names, "a controller name or all (repeatable; default all)");
   compare->add_option("--out,-o", out_dir, "output directory")->required();
   compare->add_option("--threads", threads, "worker threads (default: all cores)");

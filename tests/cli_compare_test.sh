@@ -96,5 +96,20 @@ printf '[controller]\ntype = "arc"\n' > "$tmp/wrong.toml"
 mkdir -p "$tmp/wrongdir" && cp "$tmp/wrong.toml" "$tmp/wrongdir/pid.toml"
 bad "tuned file for another controller" "controller.type" compare --suite "$tmp/suite" \
   --tuned "$tmp/wrongdir" --controller pid "${short[@]}"
+# --tuned that does not exist or holds no gains once meant: silently the defaults.
+bad "--tuned that does not exist" "--tuned" compare --suite "$tmp/suite" --tuned "$tmp/nope" \
+  "${short[@]}"
+mkdir -p "$tmp/no_gains"
+bad "--tuned with no gains" "--tuned" compare --suite "$tmp/suite" --tuned "$tmp/no_gains" \
+  "${short[@]}"
+# The default gains folder is 'tuned' beside the suite's folder, whatever the
+# working directory ($tmp/suite -> $tmp/tuned).
+(cd / && "$bin" compare --quiet --suite "$tmp/suite" --controller pid --out "$tmp/cmp_beside" \
+  "${short[@]}" > /dev/null 2>&1)
+check "compare from another directory finds the tuned folder beside the suite" \
+  "grep -q '^pid,a_paper,0,tuned,' '$tmp/cmp_beside/comparison.csv'"
+"$bin" compare --quiet --suite "$tmp/suite" --tuned "" --controller pid --out "$tmp/cmp_none" \
+  "${short[@]}" > /dev/null 2>&1
+check "--tuned \"\" runs the defaults" "grep -q '^pid,a_paper,0,default,' '$tmp/cmp_none/comparison.csv'"
 
 exit $fail

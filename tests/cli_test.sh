@@ -85,6 +85,17 @@ bad "step ratio" "simulation.plant_step_s" --set simulation.plant_step_s=3e-5
 printf '[plant]\nbulk_modulus_Pa = "stiff"\n' > "$tmp/bad.toml"
 bad "bad file value" "plant.bulk_modulus_Pa" "$tmp/bad.toml"
 bad "missing file" "nope.toml" "$tmp/nope.toml"
+# Inputs that once passed and gave nonsense with exit code 0.
+mkdir -p "$tmp/a_dir"
+bad "directory as CONFIG" "directory" "$tmp/a_dir"
+bad "directory as --with" "directory" --with "$tmp/a_dir"
+bad "plant step too small to finish" "simulation.plant_step_s" --set simulation.plant_step_s=1e-300
+bad "plant step beyond RK4's stability" "stability limit" \
+  --set simulation.control_period_s=1e-3 --set simulation.plant_step_s=5e-4
+bad "window with no sample" "simulation.window_start_s" \
+  --set simulation.duration_s=1 --set simulation.window_start_s=0.99995
+printf '[plant\n' > "$tmp/syntax.toml"
+bad "TOML syntax error: file:line:column" "syntax.toml:1:" "$tmp/syntax.toml"
 
 "$bin" run > /dev/null 2>&1
 check "missing --out exits 2" "[ $? -eq 2 ]"

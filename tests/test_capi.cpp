@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 
 #include "hydroarc/control/nnarc.hpp"
@@ -15,6 +16,9 @@ TEST(CApi, BadTomlGivesNullAndAMessageNamingTheKey) {
   EXPECT_NE(std::string(err).find("observer.epsilon_s"), std::string::npos) << err;
   EXPECT_EQ(hydroarc_controller_create(nullptr, err, sizeof err), nullptr);
   EXPECT_EQ(hydroarc_controller_create_from_file("/nonexistent.toml", err, sizeof err), nullptr);
+  // A directory once opened as an empty scenario: silently the paper's defaults.
+  EXPECT_EQ(hydroarc_controller_create_from_file("/tmp", err, sizeof err), nullptr);
+  EXPECT_NE(std::string(err).find("directory"), std::string::npos) << err;
   EXPECT_EQ(hydroarc_plant_create("[[", err, sizeof err), nullptr);
   char tiny[8];
   EXPECT_EQ(hydroarc_controller_create("[plant]\nx = 1\n", tiny, sizeof tiny), nullptr);
@@ -32,6 +36,22 @@ TEST(CApi, NullArgumentsAreRefused) {
   EXPECT_EQ(hydroarc_plant_advance(nullptr, 0.0), -1);
   hydroarc_controller_destroy(nullptr);
   hydroarc_plant_destroy(nullptr);
+}
+
+TEST(CApi, ANonFiniteCommandDoesNotAdvanceThePlant) {
+  char err[256];
+  hydroarc_plant* p = hydroarc_plant_create("", err, sizeof err);
+  ASSERT_NE(p, nullptr) << err;
+  hydroarc_measurement before{}, after{};
+  hydroarc_plant_measure(p, &before);
+  EXPECT_EQ(hydroarc_plant_advance(p, std::numeric_limits<double>::quiet_NaN()), -1);
+  EXPECT_EQ(hydroarc_plant_advance(p, std::numeric_limits<double>::infinity()), -1);
+  hydroarc_plant_measure(p, &after);
+  EXPECT_EQ(after.t_s, before.t_s);
+  EXPECT_EQ(hydroarc_plant_advance(p, 0.1), 0);
+  hydroarc_plant_measure(p, &after);
+  EXPECT_GT(after.t_s, before.t_s);
+  hydroarc_plant_destroy(p);
 }
 
 TEST(CApi, SameBitsAsTheCppController) {

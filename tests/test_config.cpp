@@ -78,7 +78,11 @@ TEST(Config, UnparsableTomlNamesTheFile) {
     loadScenarioString("[plant\ninertia_kgm2 = 1", "broken.toml");
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_EQ(e.key(), "broken.toml");
+    // file:line:column, then the TOML parser's own words.
+    EXPECT_EQ(e.key().rfind("broken.toml:1:", 0), 0u) << e.key();
+    const std::string what = e.what();
+    EXPECT_EQ(what.rfind(e.key() + ": not valid TOML: ", 0), 0u) << what;
+    EXPECT_GT(what.size(), e.key().size() + 20) << "the parser's message is missing: " << what;
   }
   EXPECT_THROW(loadScenarioFile("/nonexistent/file.toml"), ConfigError);
 }
@@ -119,5 +123,69 @@ TEST(Config, SchemaDocumentsEveryKey) {
     EXPECT_FALSE(k.doc.empty()) << k.key;
     EXPECT_FALSE(k.source.empty()) << k.key;
     EXPECT_FALSE(k.default_value.empty()) << k.key;
+  }
+}
+
+// Inputs that passed validation once and gave nonsense with exit code 0.
+TEST(Config, ADirectoryOrSpecialFileIsNotAScenario) {
+  for (const char* path : {"/tmp", "/dev/null"}) {
+    try {
+      loadScenarioFile(path);
+      ADD_FAILURE() << path << " loaded as a scenario";
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "CONFIG");
+      EXPECT_NE(e.value().find(path), std::string::npos);
+    }
+    Scenario sc;
+    EXPECT_THROW(applyScenarioFile(sc, path), ConfigError);  // --with
+  }
+}
+
+TEST(Config, APlantStepThatCouldNotFinishIsRefused) {
+  // 1e-300 once overflowed the substep count; the plant never moved.
+  expectError("[simulation]\nplant_step_s = 1e-300\n", "simulation.plant_step_s", "1e-300");
+  // 1e-9: 1e5 steps a period is allowed, but 10 s of them are 1e10 + ... steps.
+  expectError("[simulation]\nplant_step_s = 1e-9\nduration_s = 100.0\n", "simulation.plant_step_s",
+              "RK4 steps");
+}
+
+TEST(Config, APlantStepOutsideRk4sStableRegionIsRefusedWithTheBound) {
+  // 5e-4 at 1 kHz gave RMS 0.34 rad with exit 0, 1e-3 NaN.
+  for (const char* step : {"5e-4", "1e-3"}) {
+    const std::string toml =
+        std::string("[simulation]\ncontrol_period_s = 1e-3\nplant_step_s = ") + step + "\n";
+    try {
+      loadScenarioString(toml);
+      ADD_FAILURE() << step;
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "simulation.plant_step_s");
+      EXPECT_NE(e.allowed().find("RK4's stability limit"), std::string::npos) << e.what();
+    }
+  }
+  // Inside the bound (4.2e-4 for the paper's plant) it runs and is accepted.
+  EXPECT_NO_THROW(
+      loadScenarioString("[simulation]\ncontrol_period_s = 1e-3\nplant_step_s = 2.5e-4\n"));
+  // A softer plant (10x the oil volume) allows a larger step.
+  EXPECT_NO_THROW(
+      loadScenarioString("[simulation]\ncontrol_period_s = 1e-3\nplant_step_s = "
+                         "5e-4\n[plant]\ntotal_volume_m3 = 7e-5\n"));
+}
+
+TEST(Config, AWindowWithNoSampleIsRefused) {
+  // Samples at k T for k < duration / T: the last is at 0.9999 s.
+  expectError("[simulation]\nduration_s = 1.0\nwindow_start_s = 0.99995\n",
+              "simulation.window_start_s", "0.99995");
+  EXPECT_NO_THROW(loadScenarioString("[simulation]\nduration_s = 1.0\nwindow_start_s = 0.9999\n"));
+}
+
+TEST(Config, LongKeysAndValuesAreCutInMessages) {
+  Scenario sc;
+  const std::string key(10'000'000, 'k');
+  try {
+    applyOverride(sc, key + "=1");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_LT(std::string(e.what()).size(), 600u);
+    EXPECT_NE(std::string(e.what()).find("(10000000 characters)"), std::string::npos);
   }
 }

@@ -8,10 +8,12 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/rk4.hpp"
 
 using namespace hydroarc;
@@ -239,4 +241,36 @@ TEST(Faults, GarbageInputsNeverGiveANonFiniteCommand) {
     ASSERT_LE(std::fabs(cmd.u_V), 1.5);
   }
   EXPECT_TRUE(weightsInBounds(c));
+}
+
+// A NaN or infinite reference (a broken planner) is a fault like a broken
+// sensor, for every controller: valve centred, nothing learnt, then recovery.
+TEST(Faults, NonFiniteReferenceDrivesEveryControllerToItsSafeState) {
+  for (ControllerType type : kAllControllerTypes) {
+    if (isUpperBound(type)) continue;
+    Scenario sc;
+    sc.controller.type = type;
+    BuiltController b = makeController(sc);
+    Controller& c = *b.controller;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    int k = 0;
+    const auto meas = [&k] {
+      return Measurement{.t_s = k * kT, .theta_rad = 0.0, .p_load_Pa = 1e6 + k};
+    };
+    for (; k < 10; ++k) c.step(meas(), ReferenceSample{});
+    for (const ReferenceSample bad :
+         {ReferenceSample{.theta_rad = nan}, ReferenceSample{.dtheta_rad_s = inf},
+          ReferenceSample{.ddtheta_rad_s2 = -inf}, ReferenceSample{.d3theta_rad_s3 = nan}}) {
+      const ValveCommand cmd = c.step(meas(), bad);
+      ++k;
+      EXPECT_EQ(cmd.u_V, 0.0) << controllerName(type);
+      EXPECT_TRUE(cmd.status & kFaultReference) << controllerName(type);
+      EXPECT_TRUE(cmd.status & kStatusSafeState) << controllerName(type);
+      EXPECT_EQ(c.guardState(), GuardState::kSafe);
+    }
+    for (int i = 0; i < 60; ++i, ++k) c.step(meas(), ReferenceSample{});
+    EXPECT_EQ(c.guardState(), GuardState::kNormal) << controllerName(type);
+    EXPECT_TRUE(std::isfinite(c.step(meas(), ReferenceSample{}).u_V));
+  }
 }

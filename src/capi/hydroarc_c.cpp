@@ -1,4 +1,5 @@
 // C linkage around the C++ core. No exception crosses this boundary.
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <memory>
@@ -25,6 +26,7 @@ static_assert(HYDROARC_FAULT_TIMESTAMP == hydroarc::kFaultTimestamp);
 static_assert(HYDROARC_STATUS_RECOVERING == hydroarc::kStatusRecovering);
 static_assert(HYDROARC_STATUS_JITTER == hydroarc::kStatusJitter);
 static_assert(HYDROARC_STATUS_LOW_SUPPLY == hydroarc::kStatusLowSupply);
+static_assert(HYDROARC_FAULT_REFERENCE == hydroarc::kFaultReference);
 
 struct hydroarc_controller {
   std::unique_ptr<hydroarc::Controller> impl;  ///< the scenario's controller.type
@@ -163,7 +165,7 @@ int hydroarc_plant_reference(const hydroarc_plant* p, hydroarc_reference* out) {
 }
 
 int hydroarc_plant_advance(hydroarc_plant* p, double u_V) {
-  if (p == nullptr) return -1;
+  if (p == nullptr || !std::isfinite(u_V)) return -1;  // a valve driver holds no NaN
   p->impl.advance(u_V);
   return 0;
 }

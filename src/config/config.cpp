@@ -3,8 +3,11 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
@@ -287,17 +290,34 @@ void applyScenarioString(Scenario& sc, std::string_view toml_text, std::string_v
   try {
     t = toml::parse(toml_text, source_name);
   } catch (const toml::parse_error& e) {
-    std::ostringstream where;
-    where << e.source().begin;
-    throw ConfigError(std::string(source_name), "(unparsable TOML at " + where.str() + ")",
-                      "valid TOML: " + std::string(e.description()));
+    // file:line:column and the parser's own words, as a compiler reports.
+    const auto& b = e.source().begin;
+    throw ConfigError::syntax(
+        std::string(source_name) + ":" + std::to_string(b.line) + ":" + std::to_string(b.column),
+        std::string(e.description()));
   }
   applyTable(sc, t, "");
 }
 
 void applyScenarioFile(Scenario& sc, const std::string& path) {
+  // A directory, a FIFO or a device opens as a stream too (a directory then
+  // reads as empty: silently the defaults). Only a regular file is a scenario.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw ConfigError("CONFIG", "\"" + path + "\"", "an existing TOML file (no such file)");
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    throw ConfigError("CONFIG", "\"" + path + "\"",
+                      std::filesystem::is_directory(status)
+                          ? "a TOML file, not a directory"
+                          : "a regular TOML file, not a special file");
+  }
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError("CONFIG", "\"" + path + "\"", "a readable TOML file");
+  if (!in) {
+    throw ConfigError("CONFIG", "\"" + path + "\"",
+                      std::string("a readable TOML file (") + std::strerror(errno) + ")");
+  }
   std::ostringstream ss;
   ss << in.rdbuf();
   applyScenarioString(sc, ss.str(), path);

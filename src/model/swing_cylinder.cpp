@@ -108,4 +108,29 @@ double SwingCylinder::storedEnergy(const PlantState& x) const {
   return 0.5 * inertiaAt(x.theta_rad) * x.omega_rad_s * x.omega_rad_s + hydraulic + potential;
 }
 
+PlantModes plantModes(const SwingCylinderParams& p) {
+  const double inertia = p.inertia_kgm2 + p.added_inertia_kgm2;
+  const double stiff = 4.0 * p.bulk_modulus_Pa / p.total_volume_m3;
+  // d/dt [w, p_L] = M [w, p_L]
+  const double m11 = -p.viscous_Nms_per_rad / inertia;
+  const double m12 = p.torque_arm_m * p.ram_area_m2 / inertia;
+  const double m21 = -stiff * p.ram_area_m2 * p.displacement_per_rad_m;
+  // The valve's flow-pressure coefficient dQ/dp_L at full opening and the
+  // maximum-power load pressure (2/3 P_s, so a drop of P_s/3): the oil's
+  // damping that the orifice adds, and with it the fastest real mode.
+  const double valve_coeff =
+      p.valve_gain * p.u_max_V / (2.0 * std::sqrt(p.supply_pressure_Pa / 3.0));
+  const double m22 = -stiff * (p.leakage_m3_per_sPa + valve_coeff);
+  const double half_trace = 0.5 * (m11 + m22);
+  const double det = m11 * m22 - m12 * m21;
+  PlantModes modes;
+  modes.hydraulic = half_trace + std::sqrt(std::complex<double>(half_trace * half_trace - det));
+  // A real pair: the faster of the two is the one that limits the step.
+  if (modes.hydraulic.imag() == 0.0) {
+    modes.hydraulic = half_trace - std::sqrt(half_trace * half_trace - det);
+  }
+  if (p.valve_time_constant_s > 0.0) modes.spool = -1.0 / p.valve_time_constant_s;
+  return modes;
+}
+
 }  // namespace hydroarc

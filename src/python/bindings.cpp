@@ -27,9 +27,11 @@ namespace {
 
 // A Python value as the TOML text of a --set override, so the same parser and
 // the same validation apply as on the command line.
-std::string tomlLiteral(const py::handle& v) {
+std::string tomlLiteral(const std::string& key, const py::handle& v) {
   if (py::isinstance<py::bool_>(v)) return v.cast<bool>() ? "true" : "false";
-  if (py::isinstance<py::int_>(v)) return std::to_string(v.cast<long long>());
+  // Python's own digits, of any size: one past TOML's 64-bit range is then the
+  // loader's ConfigError, not a failed C++ cast.
+  if (py::isinstance<py::int_>(v)) return py::str(v).cast<std::string>();
   if (py::isinstance<py::float_>(v)) {
     const double d = v.cast<double>();
     if (std::isnan(d)) return "nan";
@@ -47,7 +49,8 @@ std::string tomlLiteral(const py::handle& v) {
     }
     return q + "\"";
   }
-  return "(" + py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>() + ")";
+  throw py::type_error(key + ": expected bool, int, float or str (or a dict of them), got " +
+                       py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
 }
 
 void applyDict(Scenario& sc, const py::dict& d, const std::string& prefix) {
@@ -57,7 +60,7 @@ void applyDict(Scenario& sc, const py::dict& d, const std::string& prefix) {
     if (py::isinstance<py::dict>(v)) {
       applyDict(sc, v.cast<py::dict>(), key);
     } else {
-      applyOverride(sc, key + "=" + tomlLiteral(v));
+      applyOverride(sc, key + "=" + tomlLiteral(key, v));
     }
   }
 }
@@ -99,12 +102,25 @@ py::dict referenceDict(const ReferenceSample& r) {
   return d;
 }
 
+// A number from a dict of floats: a missing key is a KeyError, a wrong type a
+// TypeError, as Python users expect (not pybind11's RuntimeError of a cast).
+double numberAt(const py::dict& d, const char* key) {
+  if (!d.contains(key)) throw py::key_error(key);
+  const py::handle v = d[key];
+  if (!(py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v)) ||
+      py::isinstance<py::bool_>(v)) {
+    throw py::type_error(std::string(key) + ": expected a number, got " +
+                         py::str(py::type::handle_of(v).attr("__name__")).cast<std::string>());
+  }
+  return v.cast<double>();
+}
+
 Measurement measurementFrom(const py::dict& d) {
   Measurement m;
-  m.t_s = d["t_s"].cast<double>();
-  m.theta_rad = d["theta_rad"].cast<double>();
-  m.p_load_Pa = d["p_load_Pa"].cast<double>();
-  if (d.contains("p_supply_Pa")) m.p_supply_Pa = d["p_supply_Pa"].cast<double>();
+  m.t_s = numberAt(d, "t_s");
+  m.theta_rad = numberAt(d, "theta_rad");
+  m.p_load_Pa = numberAt(d, "p_load_Pa");
+  if (d.contains("p_supply_Pa")) m.p_supply_Pa = numberAt(d, "p_supply_Pa");
   return m;
 }
 
@@ -150,7 +166,7 @@ PYBIND11_MODULE(_core, mod) {
       .def(
           "set",
           [](Scenario& sc, const std::string& key, const py::object& value) {
-            applyOverride(sc, key + "=" + tomlLiteral(value));
+            applyOverride(sc, key + "=" + tomlLiteral(key, value));
           },
           py::arg("key"), py::arg("value"),
           "Override one key (type and range checked now, as --set; relations between keys "
@@ -231,8 +247,10 @@ PYBIND11_MODULE(_core, mod) {
       .def(
           "step",
           [](BuiltController& c, const py::dict& m, const py::dict& r) {
-            const ReferenceSample ref{r["theta"].cast<double>(), r["dtheta"].cast<double>(),
-                                      r["ddtheta"].cast<double>(), r["d3theta"].cast<double>()};
+            const ReferenceSample ref{.theta_rad = numberAt(r, "theta"),
+                                      .dtheta_rad_s = numberAt(r, "dtheta"),
+                                      .ddtheta_rad_s2 = numberAt(r, "ddtheta"),
+                                      .d3theta_rad_s3 = numberAt(r, "d3theta")};
             const ValveCommand cmd = c.controller->step(measurementFrom(m), ref);
             return py::make_tuple(cmd.u_V, cmd.status);
           },

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <complex>
 
 #include "hydroarc/control/arc.hpp"
+#include "hydroarc/sim/rk4.hpp"
 #include "hydroarc/sim/scenario_schema.hpp"
 
 namespace hydroarc {
@@ -14,12 +16,57 @@ bool isWholeMultiple(double big, double small) {
   return std::fabs(r - std::round(r)) <= 1e-9 * std::max(1.0, r) && std::round(r) >= 1.0;
 }
 
+// The largest RK4 step that is stable for every mode (bisection; the stable
+// steps along a ray from the origin form one interval).
+double largestStableStep(const PlantModes& m) {
+  const auto stable = [&m](double h) {
+    return rk4Stable(h * m.hydraulic) && rk4Stable(std::complex<double>(h * m.spool, 0.0));
+  };
+  double lo = 0.0, hi = 1.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (stable(mid) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 }  // namespace
 
 void validate(const Scenario& sc) {
   checkParams(sc, KeyPath{});  // every key against its range
   const SimulationParams& s = sc.simulation;
   const double period = sc.controlPeriod();
+  // A step so small that the run could not finish (or the counts overflow).
+  const double substeps = period / s.plant_step_s;
+  if (!(substeps <= kMaxSubstepsPerSample)) {
+    throw ConfigError("simulation.plant_step_s", formatDouble(s.plant_step_s),
+                      ">= simulation.control_period_s / " + formatDouble(kMaxSubstepsPerSample) +
+                          " = " + formatDouble(period / kMaxSubstepsPerSample) + " s (at most " +
+                          formatDouble(kMaxSubstepsPerSample) + " plant steps per control period)");
+  }
+  const double steps = s.duration_s / s.plant_step_s;
+  if (!(steps <= kMaxPlantSteps)) {
+    throw ConfigError("simulation.plant_step_s", formatDouble(s.plant_step_s),
+                      ">= simulation.duration_s / " + formatDouble(kMaxPlantSteps) + " = " +
+                          formatDouble(s.duration_s / kMaxPlantSteps) + " s (the run would take " +
+                          formatDouble(steps) + " RK4 steps, more than " +
+                          formatDouble(kMaxPlantSteps) + ")");
+  }
+  // A step beyond RK4's stability for this plant's fastest mode gives a
+  // wrong run, not an error: refuse it, with the bound.
+  const PlantModes modes = plantModes(sc.plant);
+  const bool stable = rk4Stable(s.plant_step_s * modes.hydraulic) &&
+                      rk4Stable(std::complex<double>(s.plant_step_s * modes.spool, 0.0));
+  if (!stable) {
+    throw ConfigError(
+        "simulation.plant_step_s", formatDouble(s.plant_step_s),
+        "<= " + formatDouble(largestStableStep(modes)) +
+            " s, RK4's stability limit for this plant (fastest linearised mode |lambda| = " +
+            formatDouble(std::round(std::abs(modes.hydraulic))) + " 1/s" +
+            (modes.spool < 0.0 ? ", spool lag " + formatDouble(-1.0 / modes.spool) + " s"
+                               : std::string()) +
+            "); a step well inside it, e.g. a tenth, is also accurate");
+  }
   if (!isWholeMultiple(period, s.plant_step_s)) {
     throw ConfigError("simulation.plant_step_s", formatDouble(s.plant_step_s),
                       "a step that divides simulation.control_period_s = " + formatDouble(period) +
@@ -29,9 +76,13 @@ void validate(const Scenario& sc) {
     throw ConfigError("simulation.duration_s", formatDouble(s.duration_s),
                       ">= simulation.control_period_s = " + formatDouble(period));
   }
-  if (!(s.window_start_s < s.duration_s)) {
+  // The metrics' window [window_start_s, duration_s] must hold a sample:
+  // samples are at k T, k = 0 .. n - 1.
+  const double last_sample_s = static_cast<double>(std::lround(s.duration_s / period) - 1) * period;
+  if (!(s.window_start_s <= last_sample_s)) {
     throw ConfigError("simulation.window_start_s", formatDouble(s.window_start_s),
-                      "< simulation.duration_s = " + formatDouble(s.duration_s));
+                      "<= " + formatDouble(last_sample_s) +
+                          " s, the last control sample's time (the window must hold a sample)");
   }
   if (std::fabs(sc.initial.p_load_Pa) >= sc.plant.supply_pressure_Pa) {
     throw ConfigError(

@@ -201,3 +201,28 @@ def test_version_is_the_projects():
     cmake = (Path(__file__).resolve().parents[2] / "CMakeLists.txt").read_text()
     version = re.search(r"project\(hydroarc VERSION ([0-9.]+)", cmake).group(1)
     assert hydroarc.__version__ == version
+
+
+def test_wrong_values_raise_config_error_and_wrong_types_type_error():
+    sc = hydroarc.Scenario()
+    key = "simulation.computation_delay_samples"
+    with pytest.raises(hydroarc.ConfigError) as e:
+        sc.set(key, 10**30)  # past TOML's 64-bit integers: a range error, not a failed cast
+    assert e.value.key == key
+    with pytest.raises(hydroarc.ConfigError):
+        sc.set(key, 2.5)
+    for wrong in ([1], None, {1, 2}):
+        with pytest.raises(TypeError):
+            sc.set(key, wrong)
+    c = hydroarc.Controller(sc)
+    ref = {"theta": 0.0, "dtheta": 0.0, "ddtheta": 0.0, "d3theta": 0.0}
+    with pytest.raises(TypeError):
+        c.step({"t_s": "0", "theta_rad": 0.0, "p_load_Pa": 0.0}, ref)
+    with pytest.raises(KeyError):
+        c.step({"t_s": 0.0, "theta_rad": 0.0}, ref)
+
+
+def test_a_directory_is_not_a_scenario_file(tmp_path):
+    with pytest.raises(hydroarc.ConfigError) as e:
+        hydroarc.Scenario.from_file(str(tmp_path))
+    assert "directory" in str(e.value)

@@ -47,11 +47,35 @@ void applyTuned(Scenario& sc, const std::string& path, ControllerType t) {
 
 }  // namespace
 
+std::string tunedDirFor(const CompareOptions& opt) {
+  if (opt.tuned_dir != kTunedBesideSuite) return opt.tuned_dir;
+  // Beside the suite, not in the working directory: configs/suite -> configs/tuned.
+  fs::path suite = fs::path(opt.suite_dir).lexically_normal();
+  if (suite.filename().empty()) suite = suite.parent_path();  // "configs/suite/"
+  return (suite.parent_path() / "tuned").string();
+}
+
 Comparison runComparison(const CompareOptions& opt) {
   Comparison out;
   out.controllers = opt.controllers;
   out.overrides = opt.overrides;
   const std::vector<std::string> files = suiteFiles(opt.suite_dir);
+  const std::string tuned_dir = tunedDirFor(opt);
+  if (!tuned_dir.empty()) {
+    // A directory that is not there, or that holds no gains for any of the
+    // controllers compared, would silently compare the defaults.
+    std::error_code ec;
+    bool any = false;
+    for (ControllerType t : opt.controllers) {
+      any = any || fs::is_regular_file(
+                       fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml"), ec);
+    }
+    if (!any) {
+      throw ConfigError("--tuned", "\"" + tuned_dir + "\"",
+                        "a directory with <controller>.toml gains (hydroarc tune writes them) for "
+                        "at least one compared controller, or --tuned \"\" for the defaults");
+    }
+  }
   std::vector<Scenario> runs;
   for (const std::string& file : files) {
     const Scenario sc = loadScenarioFile(file);
@@ -62,8 +86,8 @@ Comparison runComparison(const CompareOptions& opt) {
       CompareEntry e;
       e.type = t;
       e.scenario = out.scenarios.back();
-      const fs::path tuned = fs::path(opt.tuned_dir) / (std::string(controllerName(t)) + ".toml");
-      if (!opt.tuned_dir.empty() && fs::exists(tuned)) {
+      const fs::path tuned = fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml");
+      if (!tuned_dir.empty() && fs::exists(tuned)) {
         applyTuned(s, tuned.string(), t);
         e.tuned = true;
       }

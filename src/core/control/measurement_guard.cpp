@@ -18,6 +18,11 @@ GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample
   std::uint32_t fault = 0;
   if (!std::isfinite(m.t_s) || !std::isfinite(m.theta_rad) || !std::isfinite(m.p_load_Pa)) {
     fault |= kFaultNonFinite;
+  } else if (!std::isfinite(r.theta_rad) || !std::isfinite(r.dtheta_rad_s) ||
+             !std::isfinite(r.ddtheta_rad_s2) || !std::isfinite(r.d3theta_rad_s3)) {
+    // A broken planner is a fault like a broken sensor: the law would turn it
+    // into a non-finite command and the adaptation into garbage weights.
+    fault |= kFaultReference;
   } else if (std::fabs(m.theta_rad) > p_.theta_limit_rad ||
              std::fabs(m.p_load_Pa) > p_.p_limit_Pa) {
     fault |= kFaultOutOfRange;
@@ -29,7 +34,7 @@ GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample
   }
   // The frozen-encoder check measures the reference's motion from the first
   // sample on (not from whatever reset() was given).
-  if (!have_last_) frozen_ref_start_ = r.theta_rad;
+  if (!have_last_ && std::isfinite(r.theta_rad)) frozen_ref_start_ = r.theta_rad;
   if (fault == 0 && have_last_) {
     // Stuck values: counted on bit-identical readings.
     if (m.theta_rad == last_theta_) {

@@ -14,11 +14,18 @@
 
 namespace hydroarc {
 
+/// CompareOptions::tuned_dir's default: the folder `tuned` beside the suite's
+/// folder (configs/suite -> configs/tuned), whatever the working directory.
+inline constexpr const char* kTunedBesideSuite = "<beside the suite>";
+
 struct CompareOptions {
   std::string suite_dir = "configs/suite";
-  std::string tuned_dir = "configs/tuned";  ///< "" = defaults for everyone
-  unsigned threads = 0;                     ///< 0 = all cores
-  std::vector<std::string> overrides;       ///< key=value, applied to every run
+  /// Gains <controller>.toml; kTunedBesideSuite, a path (relative to the
+  /// working directory) or "" = defaults for everyone. A directory holding no
+  /// gains for any compared controller is refused (ConfigError).
+  std::string tuned_dir = kTunedBesideSuite;
+  unsigned threads = 0;                ///< 0 = all cores
+  std::vector<std::string> overrides;  ///< key=value, applied to every run
   std::vector<ControllerType> controllers{kAllControllerTypes.begin(), kAllControllerTypes.end()};
   /// Progress hooks (optional; they never change a result): on_start(n) once
   /// all n runs are loaded and checked, before the first simulation;

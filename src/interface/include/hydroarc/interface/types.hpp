@@ -43,6 +43,7 @@ enum ControlStatus : std::uint32_t {
   kStatusRecovering = 1u << 8,  ///< inputs good again; waiting out the hysteresis
   kStatusJitter = 1u << 9,      ///< sample interval differs from the period (handled)
   kStatusLowSupply = 1u << 10,  ///< measured supply pressure below its declared minimum
+  kFaultReference = 1u << 11,   ///< the reference (theta_d or a derivative) was NaN or infinite
 };
 
 /// The controller's answer for one sample: held by the valve driver until the next.

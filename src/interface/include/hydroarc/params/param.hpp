@@ -30,6 +30,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -42,18 +43,39 @@ namespace hydroarc {
 /// Bad input: the key, the value as written and what is allowed.
 class ConfigError : public std::invalid_argument {
  public:
+  /// A key or value longer than kMaxShown characters is cut in the message
+  /// (and in key()/value()), with its length: a 10 MB typo is not echoed.
+  static constexpr std::size_t kMaxShown = 200;
+
   ConfigError(std::string key, std::string value, std::string allowed)
       : std::invalid_argument(
-            "config key '" + key + "' = " + value + ": " +
+            "config key '" + shorten(key) + "' = " + shorten(value) + ": " +
             (allowed.rfind("no such key", 0) == 0 ? allowed : "allowed " + allowed)),
-        key_(std::move(key)),
-        value_(std::move(value)),
+        key_(shorten(std::move(key))),
+        value_(shorten(std::move(value))),
         allowed_(std::move(allowed)) {}
+  /// A file that is not TOML: "path:line:column: not valid TOML: <the parser's
+  /// message>", as a compiler reports it; key() is path:line:column.
+  static ConfigError syntax(std::string where, const std::string& parser_message) {
+    return ConfigError(where + ": not valid TOML: " + parser_message, where, "(not valid TOML)",
+                       "valid TOML: " + parser_message);
+  }
   const std::string& key() const { return key_; }
   const std::string& value() const { return value_; }
   const std::string& allowed() const { return allowed_; }
 
  private:
+  ConfigError(const std::string& message, std::string key, std::string value, std::string allowed)
+      : std::invalid_argument(message),
+        key_(std::move(key)),
+        value_(std::move(value)),
+        allowed_(std::move(allowed)) {}
+  static std::string shorten(std::string s) {
+    if (s.size() <= kMaxShown) return s;
+    const std::size_t n = s.size();
+    s.resize(kMaxShown);
+    return s + "... (" + std::to_string(n) + " characters)";
+  }
   std::string key_, value_, allowed_;
 };
 

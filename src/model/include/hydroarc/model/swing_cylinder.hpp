@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <complex>
 
 #include "hydroarc/params/param.hpp"
 
@@ -61,6 +62,20 @@ namespace hydroarc {
 struct SwingCylinderParams {
   HYDROARC_PARAMS(SwingCylinderParams, HYDROARC_SWING_CYLINDER)
 };
+
+/// The plant's fast modes, from its parameters, linearised at full valve
+/// opening and the maximum-power load pressure (drop P_s/3, flow-pressure
+/// coefficient K_c = K_q K_v u_max / (2 sqrt(P_s/3))) and at the least inertia
+/// I + I_a: the eigenvalues of
+///   I dw/dt = K_T A p_L - b w,
+///   V_t/(4 beta_e) dp_L/dt = -A K_theta w - (C_m + K_c) p_L
+/// and, with a spool lag, -1/tau. Gravity's stiffness and the drag are left
+/// out (small beside the oil's). [1/s]
+struct PlantModes {
+  std::complex<double> hydraulic;  ///< the upper (or, if real, the faster) eigenvalue
+  double spool = 0.0;              ///< -1/tau, 0 without a spool lag
+};
+PlantModes plantModes(const SwingCylinderParams& p);
 
 /// Standard gravity [m/s^2] (CGPM 1901).
 inline constexpr double kStandardGravity = 9.80665;

@@ -58,8 +58,15 @@ struct Scenario {
   double controlPeriod() const { return controller.nominal.period_s; }
 };
 
+/// Bounds on the work of one run: plant steps per control period, and in all.
+inline constexpr double kMaxSubstepsPerSample = 1e5;
+inline constexpr double kMaxPlantSteps = 1e10;  ///< ~35 min at ~0.2 us per RK4 step
+
 /// Checks every value against its key's range, then the relations between
-/// keys (step ratios, windows, bounds); throws ConfigError naming the key.
+/// keys: the plant step (a whole fraction of the period, within the bounds
+/// above, inside RK4's stable region for the plant's fastest mode), the
+/// metrics' window (it holds a sample), the initial pressure, the noise's
+/// resolution, ARC's divisors; throws ConfigError naming the key.
 void validate(const Scenario& sc);
 
 }  // namespace hydroarc
