@@ -18,6 +18,27 @@ struct RunSummary {
   long non_finite_values = 0;  ///< non-finite entries in the plant/command columns
 };
 
+/// The summary of a run computed one row at a time, in O(1) memory, for
+/// streaming runs of any length: add() every row in order, then finish().
+/// summarize(Recording) is this accumulator over the stored rows, so both give
+/// the same bits.
+class SummaryAccumulator {
+ public:
+  explicit SummaryAccumulator(double window_start_s);
+  void add(const Row& row);
+  RunSummary finish() const;
+
+ private:
+  RunSummary s_;
+  double sq_ = 0.0;
+  double tv_ = 0.0;
+  long in_window_ = 0;
+  long saturated_ = 0;
+  bool has_prev_ = false;
+  double prev_t_ = 0.0;
+  double prev_u_ = 0.0;
+};
+
 RunSummary summarize(const Recording& rec, double window_start_s);
 
 }  // namespace hydroarc
