@@ -2,4 +2,5 @@
 # factory that builds a scenario's controller.
 hydroarc_layer(sim STATIC VERIFY
   SOURCES scenario.cpp closed_loop.cpp plant_simulator.cpp metrics.cpp controller_factory.cpp
+          output_params.cpp
   LINK hydroarc::core hydroarc::model)

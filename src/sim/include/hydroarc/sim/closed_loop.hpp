@@ -53,6 +53,38 @@ inline constexpr std::array<std::string_view, kColumnCount> kColumnNames = {
     "f2",     "d2",        "f2_hat",     "b2",          "b2_hat",    "f3",     "f3_hat", "b3",
     "b3_hat", "status",    "theta_meas", "p_load_meas", "u_applied", "tau_d"};
 
+/// Unit of each column (the "unit" attribute of timeseries.h5). The eq. 10 terms
+/// are in the controller's scaled units (x3 = p_L / S_c, model/swing_cylinder.hpp);
+/// status is a bit set (interface/types.hpp), "" = dimensionless.
+inline constexpr std::array<std::string_view, kColumnCount> kColumnUnits = {"s",
+                                                                            "rad",
+                                                                            "rad",
+                                                                            "rad/s",
+                                                                            "rad/s",
+                                                                            "Pa",
+                                                                            "V",
+                                                                            "V",
+                                                                            "rad/s^2",
+                                                                            "rad/s^2",
+                                                                            "rad/s^2",
+                                                                            "rad/s^2 per unit x3",
+                                                                            "rad/s^2 per unit x3",
+                                                                            "1/s",
+                                                                            "1/s",
+                                                                            "1/m^3",
+                                                                            "1/m^3",
+                                                                            "",
+                                                                            "rad",
+                                                                            "Pa",
+                                                                            "V",
+                                                                            "N m"};
+
+/// The columns named by `spec` (output.columns: comma-separated names of
+/// kColumnNames, blanks around names ignored), as indices in the order given;
+/// an empty spec gives every column. Throws ConfigError naming output.columns,
+/// the bad name and the allowed names for an unknown or repeated name.
+std::vector<int> selectColumns(std::string_view spec);
+
 using Row = std::array<double, kColumnCount>;
 
 struct Recording {

@@ -6,7 +6,10 @@
 // and visitParams, params/param.hpp) and composed in scenario_schema.hpp.
 // Built from TOML by io/config; consumed by sim/closed_loop and the factory.
 
+#include <array>
 #include <string>
+#include <string_view>
+#include <utility>
 
 #include "hydroarc/control/arc_params.hpp"
 #include "hydroarc/control/controller_type.hpp"
@@ -16,6 +19,7 @@
 #include "hydroarc/model/sensors.hpp"
 #include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
+#include "hydroarc/params/param.hpp"
 
 namespace hydroarc {
 
@@ -28,6 +32,35 @@ struct SimulationParams {
   double window_start_s = 5.0;  ///< steady-state window is [window_start_s, duration_s]
   /// The command computed at sample k is applied from sample k + N (0: at once).
   int computation_delay_samples = 0;
+};
+
+/// What `hydroarc run` writes (the time series; the summary always covers every sample).
+enum class OutputFormat { kCsv, kHdf5 };
+
+template <>
+struct ChoiceNames<OutputFormat> {
+  static constexpr std::array<std::pair<OutputFormat, std::string_view>, 2> values = {{
+      {OutputFormat::kCsv, "csv"},
+      {OutputFormat::kHdf5, "hdf5"},
+  }};
+};
+
+// X: type, name, default, range, unit, source, description (keys output.*).
+#define HYDROARC_OUTPUT(X)                                                                    \
+  X(int, decimation, 1, within(1, 2147483647.0), "", "ours",                                  \
+    "write every N-th control sample to the time series (1 = all); the metrics of "           \
+    "summary.json still use every sample")                                                    \
+  X(std::string, columns, "", anyValue(), "", "ours",                                         \
+    "columns of the time series, comma-separated names of the full header in that order "     \
+    "(e.g. \"t,theta_ref,theta\"; empty = all)")                                              \
+  X(OutputFormat, format, OutputFormat::kCsv, anyValue(), "", "ours",                         \
+    "time-series file: csv (timeseries.csv) or hdf5 (timeseries.h5: one float64 dataset per " \
+    "column with its unit; config and summary as file attributes)")
+
+struct OutputParams {
+  HYDROARC_PARAMS(OutputParams, HYDROARC_OUTPUT)
+  /// Every name of `columns` is a column of the time series (kColumnNames).
+  static void checkRelations(const OutputParams& p, const KeyPath& path);
 };
 
 /// [controller] and the gain blocks: which controller runs, what every
@@ -49,6 +82,7 @@ struct Scenario {
   PlantState initial{};
   SensorParams sensors{};  ///< between plant and controller; ideal by default
   ControllerConfig controller{};
+  OutputParams output{};  ///< what a run writes, not what it computes
 
   /// Every key of the scenario (scenario_schema.hpp).
   template <class V>

@@ -208,6 +208,9 @@ void Scenario::visitParams(V& v) {
       "pid.", [](auto& s) -> auto& { return s.controller.pid; });
   v.block(
       "arc.", [](auto& s) -> auto& { return s.controller.arc; });
+  // output: what `hydroarc run` writes
+  v.block(
+      "output.", [](auto& s) -> auto& { return s.output; });
 }
 
 }  // namespace hydroarc
