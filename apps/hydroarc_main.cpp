@@ -4,9 +4,12 @@
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
 //   hydroarc plot DIR                  (figures and report.html: python3 -m hydroarc.plot)
 //   hydroarc keys                      (every scenario key, its range, unit and source)
-// tune and compare report progress on stderr (--quiet: none).
-// Exit codes: 0 success, 2 bad input (nothing written), 1 other failure; plot
-// returns the exit code of the Python process (2 for a bad directory).
+// run (after ~2 s), tune and compare report progress on stderr (--quiet: none).
+// Exit codes: 0 success, 2 bad input (nothing written; also a time series that
+// would not fit in the free space), 1 other failure (a write error, another run
+// writing the same --out), 130 / 143 SIGINT / SIGTERM (nothing written, the
+// previous contents intact); plot returns the exit code of the Python process
+// (2 for a bad directory). docs/outputs.md: the run directory and its files.
 
 #include <spawn.h>
 #include <sys/wait.h>
@@ -29,6 +32,7 @@
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
 #include "hydroarc/io/progress.hpp"
+#include "hydroarc/io/run_output.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
@@ -72,24 +76,69 @@ hydroarc::Scenario resolveScenario(const std::string& config, const std::vector<
   return sc;
 }
 
+// Seconds of wall time after which `hydroarc run` starts to show progress.
+constexpr double kRunProgressAfterS = 2.0;
+
 int runCommand(const std::string& config, const std::string& out_dir,
-               const std::vector<std::string>& withs, const std::vector<std::string>& sets) {
+               const std::vector<std::string>& withs, const std::vector<std::string>& sets,
+               bool quiet) {
   const hydroarc::Scenario sc = resolveScenario(config, withs, sets);
+  const hydroarc::OutputParams& op = sc.output;
+  const std::vector<int> columns = hydroarc::selectColumns(op.columns);
+  const long n = hydroarc::sampleCount(sc);
+  // Refused before anything is created (exit 2): the time series must fit.
+  hydroarc::checkFreeSpace(
+      out_dir, hydroarc::estimateTimeseriesBytes(op.format, n, op.decimation, columns.size()));
   // controller.type picks the controller; only nnarc_state gets the true rate.
   hydroarc::BuiltController built = hydroarc::makeController(sc);
 
+  // Everything goes into a temporary sibling directory, published at the end.
+  hydroarc::RunDirectory dir(out_dir);
+  const char* ts_name = hydroarc::TimeseriesWriter::fileName(op.format);
+  const auto writer =
+      hydroarc::makeTimeseriesWriter(op.format, dir.tempDir() / ts_name, columns, op.decimation);
+
+  // The loop streams: each row goes to the metrics (every sample) and the
+  // writer (every decimation-th), and is gone. wall_time_s is the loop's time
+  // less the time spent writing: the simulation alone, as before.
+  hydroarc::SummaryAccumulator acc(sc.simulation.window_start_s);
+  std::unique_ptr<hydroarc::Progress> progress;
+  long k = 0;
+  long reported = 0;
+  std::chrono::steady_clock::duration writing{};
   const auto t0 = std::chrono::steady_clock::now();
-  const hydroarc::Recording rec = hydroarc::simulate(sc, *built.controller, built.true_rate);
+  hydroarc::simulate(
+      sc, *built.controller,
+      [&](const hydroarc::Row& row) {
+        hydroarc::throwIfStopped();
+        acc.add(row);
+        const auto w0 = std::chrono::steady_clock::now();
+        writer->write(row);
+        writing += std::chrono::steady_clock::now() - w0;
+        if ((++k & 4095) == 0 && !quiet) {
+          if (!progress && std::chrono::duration<double>(w0 - t0).count() > kRunProgressAfterS) {
+            progress = std::make_unique<hydroarc::Progress>("hydroarc run", n, stderr, -1, t0);
+          }
+          if (progress) {
+            progress->advance(k - reported);
+            reported = k;
+          }
+        }
+      },
+      built.true_rate);
   const auto t1 = std::chrono::steady_clock::now();
-  const hydroarc::RunSummary sum = hydroarc::summarize(rec, sc.simulation.window_start_s);
+  if (progress) progress->finish();
+  const hydroarc::RunSummary sum = acc.finish();
   hydroarc::RunInfo info;
   info.scenario_name = sc.name;
-  info.wall_time_s = std::chrono::duration<double>(t1 - t0).count();
+  info.wall_time_s = std::chrono::duration<double>(t1 - t0 - writing).count();
 
-  hydroarc::writeFilesAtomically(out_dir,
-                                 {{"timeseries.csv", hydroarc::renderTimeseriesCsv(rec)},
-                                  {"summary.json", hydroarc::renderSummaryJson(sum, info)},
-                                  {"config.toml", provenanceComment() + hydroarc::toToml(sc)}});
+  const std::string summary_json = hydroarc::renderSummaryJson(sum, info);
+  const std::string config_toml = provenanceComment() + hydroarc::toToml(sc);
+  writer->finish(config_toml, summary_json);
+  dir.writeFile("summary.json", summary_json);
+  dir.writeFile("config.toml", config_toml);
+  dir.publish();
 
   std::printf("hydroarc run: scenario '%s', controller '%s'%s, %ld samples, results in %s\n",
               sc.name.c_str(), std::string(hydroarc::controllerName(sc.controller.type)).c_str(),
@@ -103,6 +152,8 @@ int runCommand(const std::string& config, const std::string& out_dir,
   std::printf("  %-28s %.4g V/s\n", "u total variation", sum.u_total_variation_V_per_s);
   std::printf("  %-28s %.4f\n", "saturated fraction", sum.saturated_fraction);
   std::printf("  %-28s %.3f s\n", "wall time (simulation)", info.wall_time_s);
+  // A signal held back while publishing: the run is complete and published whole.
+  if (hydroarc::stopSignal() != 0) return 128 + hydroarc::stopSignal();
   if (sum.non_finite_values > 0) {
     std::fprintf(stderr, "hydroarc: warning: %ld non-finite values in the run\n",
                  sum.non_finite_values);
@@ -314,6 +365,8 @@ int main(int argc, char** argv) {
   run->add_option("--with", withs,
                   "apply a TOML fragment after CONFIG, e.g. configs/tuned/pid.toml (repeatable)");
   run->add_option("--set", sets, "override a key: --set key=value (repeatable)");
+  bool quiet = false;
+  run->add_flag("--quiet,-q", quiet, "no progress on stderr (shown for runs over ~2 s)");
 
   std::vector<std::string> names;
   std::string tune_config = "configs/tuning.toml";
@@ -327,7 +380,6 @@ int main(int argc, char** argv) {
   tune->add_option("--out,-o", out_dir, "output directory, e.g. configs/tuned")->required();
   tune->add_option("--threads", threads, "worker threads (default: all cores)");
   tune->add_option("--set", sets, "override a key of the tuning scenario (repeatable)");
-  bool quiet = false;
   tune->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
   std::string suite = "configs/suite";
@@ -361,13 +413,21 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : kExitBadInput;
   }
   try {
-    if (run->parsed()) return runCommand(config, out_dir, withs, sets);
+    if (run->parsed()) {
+      hydroarc::installStopHandlers();
+      return runCommand(config, out_dir, withs, sets, quiet);
+    }
     if (tune->parsed())
       return tuneCommand(names, tune_config, out_dir, budget, threads, sets, quiet);
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
     if (plot->parsed()) return plotCommand(plot_dir);
     return keysCommand(markdown);
+  } catch (const hydroarc::Interrupted& e) {
+    // The temporary directory is gone (RunDirectory); --out is as it was.
+    std::fprintf(stderr, "hydroarc: %s; nothing written, the output directory is as it was\n",
+                 e.what());
+    return 128 + e.signo();
   } catch (const hydroarc::ConfigError& e) {
     std::fprintf(stderr, "hydroarc: error: %s\n", e.what());
     return kExitBadInput;

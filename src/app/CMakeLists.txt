@@ -1,4 +1,9 @@
 # The application layer: run outputs, progress, tuning, comparison, thread pool.
+# HDF5 (Debian's libhdf5, C API) writes timeseries.h5: linked here only, never
+# by core or the C library.
+find_package(HDF5 REQUIRED COMPONENTS C)
 hydroarc_layer(app STATIC
-  SOURCES io/output.cpp io/progress.cpp eval/parallel.cpp eval/tuning.cpp eval/comparison.cpp
-  LINK hydroarc::config Threads::Threads)
+  SOURCES io/output.cpp io/progress.cpp io/run_output.cpp eval/parallel.cpp eval/tuning.cpp
+          eval/comparison.cpp
+  LINK hydroarc::config Threads::Threads
+  PRIVATE_LINK HDF5::HDF5)

@@ -7,11 +7,15 @@
 namespace hydroarc {
 
 Progress::Progress(std::string label, long total, std::FILE* out, int tty)
+    : Progress(std::move(label), total, out, tty, std::chrono::steady_clock::now()) {}
+
+Progress::Progress(std::string label, long total, std::FILE* out, int tty,
+                   std::chrono::steady_clock::time_point start)
     : label_(std::move(label)),
       total_(total > 0 ? total : 1),
       out_(out),
       tty_(tty < 0 ? (out != nullptr && ::isatty(::fileno(out)) == 1) : tty == 1),
-      start_(std::chrono::steady_clock::now()) {}
+      start_(start) {}
 
 Progress::~Progress() {
   finish();

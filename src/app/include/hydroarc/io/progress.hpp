@@ -14,6 +14,9 @@ class Progress {
  public:
   /// `tty` < 0 detects whether `out` is a terminal; 0 / 1 force plain / bar.
   Progress(std::string label, long total, std::FILE* out = stderr, int tty = -1);
+  /// The same, for work that began at `start` (the rate and the time left count from it).
+  Progress(std::string label, long total, std::FILE* out, int tty,
+           std::chrono::steady_clock::time_point start);
   ~Progress();
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;

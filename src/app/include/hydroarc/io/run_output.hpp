@@ -1,0 +1,113 @@
+#pragma once
+// Streaming outputs of `hydroarc run` (docs/outputs.md):
+// - the time series is written while the loop runs, in bounded memory
+//   (timeseries.csv or timeseries.h5, output.* keys);
+// - a run directory is published whole or not at all: everything is written
+//   into a fresh sibling `.NAME.tmp.<pid>` and renamed onto NAME at the end,
+//   under an flock on `.NAME.lock` that refuses a second concurrent run;
+// - SIGINT / SIGTERM stop the loop between samples, the temporary directory is
+//   removed and the previous contents stay (exit 128 + signal);
+// - a run whose time series would not fit in the free space is refused first.
+
+#include <csignal>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "hydroarc/sim/closed_loop.hpp"
+
+namespace hydroarc {
+
+/// The run was stopped by a signal (SIGINT, SIGTERM); the exit code is 128 + signo.
+class Interrupted : public std::runtime_error {
+ public:
+  explicit Interrupted(int signo);
+  int signo() const { return signo_; }
+
+ private:
+  int signo_;
+};
+
+/// The time series would not fit in the target file system (a bad-input
+/// error: nothing was written; the message has the estimate, the free space
+/// and the hint to raise output.decimation).
+class InsufficientSpace : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Installs handlers for SIGINT and SIGTERM that only record the signal
+/// (checked by throwIfStopped between samples), and ignores SIGXFSZ so that
+/// a file-size limit is a write error with a message, not a kill.
+void installStopHandlers();
+/// The signal received since installStopHandlers (0: none).
+int stopSignal();
+/// Throws Interrupted if a signal was received.
+void throwIfStopped();
+
+/// An upper bound of the bytes of the time-series file of `samples` control
+/// samples written every `decimation`-th, with `columns` columns.
+std::uintmax_t estimateTimeseriesBytes(OutputFormat format, long samples, int decimation,
+                                       std::size_t columns);
+
+/// Throws InsufficientSpace if `bytes` exceed the free space (std::filesystem::space)
+/// of the file system that will hold `out_dir` (its nearest existing ancestor).
+void checkFreeSpace(const std::string& out_dir, std::uintmax_t bytes);
+
+/// The files a run directory may hold from an earlier run: the run's outputs
+/// and what `hydroarc plot` writes there. Anything else makes RunDirectory
+/// refuse to replace the directory.
+bool isRunDirectoryFile(const std::string& name);
+
+/// A run directory being written. The constructor takes the lock, checks that
+/// an existing directory holds only run files, and creates the temporary
+/// sibling; publish() renames it onto the directory (the earlier contents,
+/// figures and report included, are removed); the destructor removes the
+/// temporary directory if it was not published and releases the lock. Errors
+/// are std::runtime_error naming the path and the operating system's reason.
+class RunDirectory {
+ public:
+  explicit RunDirectory(const std::string& out_dir);
+  ~RunDirectory();
+  RunDirectory(const RunDirectory&) = delete;
+  RunDirectory& operator=(const RunDirectory&) = delete;
+
+  /// Where the files go until publish().
+  const std::filesystem::path& tempDir() const { return temp_; }
+  const std::filesystem::path& finalDir() const { return final_; }
+  /// Writes a whole small file into the temporary directory.
+  void writeFile(const std::string& name, const std::string& content) const;
+  /// Publishes the directory (SIGINT/SIGTERM are held back while it renames).
+  /// Throws Interrupted, publishing nothing, if a signal arrived before.
+  void publish();
+
+ private:
+  std::filesystem::path final_;
+  std::filesystem::path temp_;
+  std::filesystem::path lock_path_;
+  int lock_fd_ = -1;
+  bool published_ = false;
+};
+
+/// Receives the rows of a run and writes the selected columns of every
+/// decimation-th one; finish() completes the file (the HDF5 file gets the
+/// config and summary texts as attributes).
+class TimeseriesWriter {
+ public:
+  virtual ~TimeseriesWriter() = default;
+  virtual void write(const Row& row) = 0;
+  virtual void finish(const std::string& config_toml, const std::string& summary_json) = 0;
+  /// timeseries.csv or timeseries.h5.
+  static const char* fileName(OutputFormat format);
+};
+
+/// The writer of `format` for the file `path`, with the columns (indices of
+/// kColumnNames) given.
+std::unique_ptr<TimeseriesWriter> makeTimeseriesWriter(OutputFormat format,
+                                                       const std::filesystem::path& path,
+                                                       std::vector<int> columns, int decimation);
+
+}  // namespace hydroarc

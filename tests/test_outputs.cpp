@@ -1,0 +1,208 @@
+// Streaming outputs: the metrics accumulator gives the bits of the stored-run
+// summary (and of the summary as it was computed before streaming), the
+// output.* keys are checked, and the CSV writer gives the bytes of
+// renderTimeseriesCsv.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "hydroarc/interface/types.hpp"
+#include "hydroarc/io/config.hpp"
+#include "hydroarc/io/output.hpp"
+#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
+#include "hydroarc/sim/metrics.hpp"
+
+using namespace hydroarc;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// summarize() as it was before the accumulator (commit b663614), kept to
+/// check that the streaming version gives the same bits.
+RunSummary legacySummarize(const Recording& rec, double window_start_s) {
+  RunSummary s;
+  s.samples = static_cast<long>(rec.rows.size());
+  s.window_start_s = window_start_s;
+  if (rec.rows.empty()) return s;
+  s.window_end_s = rec.rows.back()[kColT];
+  double sq = 0.0;
+  long in_window = 0;
+  long saturated = 0;
+  double tv = 0.0;
+  const Row* prev = nullptr;
+  for (const auto& row : rec.rows) {
+    for (int c : {kColTheta, kColOmega, kColPLoad, kColU}) {
+      if (!std::isfinite(row[static_cast<std::size_t>(c)])) ++s.non_finite_values;
+    }
+    s.max_abs_u_V = std::max(s.max_abs_u_V, std::fabs(row[kColU]));
+    if (static_cast<unsigned>(row[kColStatus]) & kStatusSaturated) ++saturated;
+    if (row[kColT] >= window_start_s) {
+      const double e = row[kColTheta] - row[kColThetaRef];
+      sq += e * e;
+      s.max_error_rad = std::max(s.max_error_rad, std::fabs(e));
+      ++in_window;
+      if (prev != nullptr && (*prev)[kColT] >= window_start_s)
+        tv += std::fabs(row[kColU] - (*prev)[kColU]);
+    }
+    prev = &row;
+  }
+  if (in_window > 0) s.rms_error_rad = std::sqrt(sq / static_cast<double>(in_window));
+  const double len = s.window_end_s - window_start_s;
+  if (len > 0.0) s.u_total_variation_V_per_s = tv / len;
+  s.saturated_fraction = static_cast<double>(saturated) / static_cast<double>(rec.rows.size());
+  return s;
+}
+
+bool sameBits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+void expectSameBits(const RunSummary& a, const RunSummary& b) {
+  EXPECT_TRUE(sameBits(a.window_start_s, b.window_start_s));
+  EXPECT_TRUE(sameBits(a.window_end_s, b.window_end_s));
+  EXPECT_TRUE(sameBits(a.rms_error_rad, b.rms_error_rad))
+      << a.rms_error_rad << " " << b.rms_error_rad;
+  EXPECT_TRUE(sameBits(a.max_error_rad, b.max_error_rad));
+  EXPECT_TRUE(sameBits(a.max_abs_u_V, b.max_abs_u_V));
+  EXPECT_TRUE(sameBits(a.u_total_variation_V_per_s, b.u_total_variation_V_per_s));
+  EXPECT_TRUE(sameBits(a.saturated_fraction, b.saturated_fraction));
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.non_finite_values, b.non_finite_values);
+}
+
+Scenario shortRun(const char* file, double duration, double window) {
+  Scenario sc = loadScenarioFile(std::string(HYDROARC_SOURCE_DIR "/configs/") + file);
+  sc.simulation.duration_s = duration;
+  sc.simulation.window_start_s = window;
+  return sc;
+}
+
+}  // namespace
+
+TEST(Outputs, StreamingSummaryHasTheBitsOfTheStoredOne) {
+  for (auto [file, type] : {std::pair{"paper.toml", ControllerType::kNnarc},
+                            std::pair{"suite/s2_sensors.toml", ControllerType::kPid},
+                            std::pair{"suite/s3_underwater_arm.toml", ControllerType::kArc}}) {
+    Scenario sc = shortRun(file, 1.5, 0.7);
+    sc.controller.type = type;
+    const Recording rec = simulateScenario(sc);
+    BuiltController built = makeController(sc);
+    SummaryAccumulator acc(sc.simulation.window_start_s);
+    long rows = 0;
+    simulate(
+        sc, *built.controller,
+        [&](const Row& r) {
+          acc.add(r);
+          ++rows;
+        },
+        built.true_rate);
+    const RunSummary streamed = acc.finish();
+    SCOPED_TRACE(file);
+    EXPECT_EQ(rows, static_cast<long>(rec.rows.size()));
+    expectSameBits(streamed, summarize(rec, sc.simulation.window_start_s));
+    expectSameBits(streamed, legacySummarize(rec, sc.simulation.window_start_s));
+    EXPECT_GT(streamed.u_total_variation_V_per_s, 0.0);  // the window held samples
+  }
+}
+
+TEST(Outputs, EmptyAccumulatorIsTheEmptySummary) {
+  expectSameBits(SummaryAccumulator(2.0).finish(), legacySummarize(Recording{}, 2.0));
+}
+
+TEST(Outputs, ColumnsAreSelectedByName) {
+  EXPECT_EQ(selectColumns("").size(), static_cast<std::size_t>(kColumnCount));
+  EXPECT_EQ(selectColumns("t, theta_ref ,theta"),
+            (std::vector<int>{kColT, kColThetaRef, kColTheta}));
+  EXPECT_EQ(selectColumns("tau_d,t"), (std::vector<int>{kColTauD, kColT}));
+}
+
+TEST(Outputs, UnknownColumnIsRefusedNamingKeyNameAndAllowed) {
+  Scenario sc;
+  sc.output.columns = "t,thetta";
+  try {
+    validate(sc);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "output.columns");
+    const std::string what = e.what();
+    EXPECT_NE(what.find("\"thetta\" is not a column"), std::string::npos) << what;
+    EXPECT_NE(what.find("t theta_ref theta omega"), std::string::npos) << what;
+  }
+  sc.output.columns = "t,t";
+  EXPECT_THROW(validate(sc), ConfigError);
+  sc.output.columns = "t,";
+  EXPECT_THROW(validate(sc), ConfigError);
+}
+
+TEST(Outputs, OutputKeysParseAndRangeCheck) {
+  Scenario sc;
+  applyOverride(sc, "output.decimation=10");
+  applyOverride(sc, "output.format=hdf5");
+  applyOverride(sc, "output.columns=t,u");
+  EXPECT_EQ(sc.output.decimation, 10);
+  EXPECT_EQ(sc.output.format, OutputFormat::kHdf5);
+  EXPECT_EQ(sc.output.columns, "t,u");
+  validate(sc);
+  EXPECT_THROW(applyOverride(sc, "output.format=xlsx"), ConfigError);
+  sc.output.decimation = 0;
+  EXPECT_THROW(validate(sc), ConfigError);
+}
+
+TEST(Outputs, UnitsNameEveryColumn) {
+  EXPECT_EQ(kColumnUnits[kColT], "s");
+  EXPECT_EQ(kColumnUnits[kColPLoad], "Pa");
+  EXPECT_EQ(kColumnUnits[kColTauD], "N m");
+}
+
+TEST(Outputs, StreamedCsvHasTheBytesOfTheRenderedOne) {
+  Scenario sc = shortRun("paper.toml", 0.3, 0.1);
+  Recording rec = simulateScenario(sc);
+  rec.rows[3][kColU] = -0.0;  // printed as 0
+  rec.rows[4][kColU] = std::nan("");
+  rec.rows[5][kColU] = -INFINITY;
+  const fs::path dir =
+      fs::temp_directory_path() / ("hydroarc_outputs_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    auto w = makeTimeseriesWriter(OutputFormat::kCsv, dir / "ts.csv", selectColumns(""), 1);
+    for (const auto& r : rec.rows) w->write(r);
+    w->finish("", "");
+  }
+  std::ifstream in(dir / "ts.csv", std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str(), renderTimeseriesCsv(rec));
+  // Decimation 7 and two columns: rows 0, 7, 14, ...
+  {
+    auto w = makeTimeseriesWriter(OutputFormat::kCsv, dir / "dec.csv", selectColumns("u,t"), 7);
+    for (const auto& r : rec.rows) w->write(r);
+    w->finish("", "");
+  }
+  std::ifstream dec(dir / "dec.csv");
+  std::string line;
+  std::getline(dec, line);
+  EXPECT_EQ(line, "u,t");
+  std::size_t n = 0;
+  while (std::getline(dec, line)) {
+    EXPECT_EQ(line,
+              formatDouble(rec.rows[n * 7][kColU]) + "," + formatDouble(rec.rows[n * 7][kColT]));
+    ++n;
+  }
+  EXPECT_EQ(n, (rec.rows.size() + 6) / 7);
+  fs::remove_all(dir);
+}
+
+TEST(Outputs, EstimateBoundsTheCsvSize) {
+  // The paper run's CSV is 39.6 MB; the estimate must be at least that.
+  EXPECT_GE(estimateTimeseriesBytes(OutputFormat::kCsv, 100000, 1, kColumnCount), 39554219u);
+  EXPECT_LE(estimateTimeseriesBytes(OutputFormat::kCsv, 100000, 1, kColumnCount), 60000000u);
+  EXPECT_LT(estimateTimeseriesBytes(OutputFormat::kCsv, 100000, 100, kColumnCount), 600000u);
+}
