@@ -107,25 +107,30 @@ int runCommand(const std::string& config, const std::string& out_dir,
   long reported = 0;
   std::chrono::steady_clock::duration writing{};
   const auto t0 = std::chrono::steady_clock::now();
-  hydroarc::simulate(
-      sc, *built.controller,
-      [&](const hydroarc::Row& row) {
-        hydroarc::throwIfStopped();
-        acc.add(row);
-        const auto w0 = std::chrono::steady_clock::now();
-        writer->write(row);
-        writing += std::chrono::steady_clock::now() - w0;
-        if ((++k & 4095) == 0 && !quiet) {
-          if (!progress && std::chrono::duration<double>(w0 - t0).count() > kRunProgressAfterS) {
-            progress = std::make_unique<hydroarc::Progress>("hydroarc run", n, stderr, -1, t0);
-          }
-          if (progress) {
-            progress->advance(k - reported);
-            reported = k;
-          }
-        }
-      },
-      built.true_rate);
+  const auto sink = [&](const hydroarc::Row& row) {
+    hydroarc::throwIfStopped();
+    acc.add(row);
+    const auto w0 = std::chrono::steady_clock::now();
+    writer->write(row);
+    writing += std::chrono::steady_clock::now() - w0;
+    if ((++k & 4095) == 0 && !quiet) {
+      if (!progress && std::chrono::duration<double>(w0 - t0).count() > kRunProgressAfterS) {
+        progress = std::make_unique<hydroarc::Progress>("hydroarc run", n, stderr, -1, t0);
+        progress->advance(k);
+        progress->report();  // a long run says so at once, then every 10 %
+        reported = k;
+      } else if (progress) {
+        progress->advance(k - reported);
+        reported = k;
+      }
+    }
+  };
+  try {
+    hydroarc::simulate(sc, *built.controller, sink, built.true_rate);
+  } catch (...) {
+    if (progress) progress->cancel();  // stopped or failed: no "done" line
+    throw;
+  }
   const auto t1 = std::chrono::steady_clock::now();
   if (progress) progress->finish();
   const hydroarc::RunSummary sum = acc.finish();

@@ -62,6 +62,12 @@ add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
 
+# hydroarc run's outputs: decimation, columns, HDF5, free space, a run directory
+# published whole (concurrent runs, stale figures), signals, write errors.
+add_test(NAME cli.outputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})
+
 # cmake --install into a temporary prefix, then consumers of the installed tree:
 # find_package(hydroarc) (hydroarc::core, hydroarc::c) and pkg-config (C); and
 # the layering of what is installed: hydroarc::core's link interface names no

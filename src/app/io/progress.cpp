@@ -62,6 +62,20 @@ void Progress::finish() {
   finished_ = true;
 }
 
+void Progress::report() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (finished_) return;
+  last_decile_ = static_cast<int>((10 * done_) / total_);
+  print(false);
+}
+
+void Progress::cancel() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (finished_) return;
+  if (tty_ && out_ != nullptr) std::fputc('\n', out_);
+  finished_ = true;
+}
+
 void Progress::print(bool final_line) {
   if (out_ == nullptr) return;
   const double elapsed =

@@ -24,6 +24,10 @@ class Progress {
   void advance(long n = 1);
   /// Prints the final line (idempotent; also done by the destructor).
   void finish();
+  /// Prints the current state now (a line in a log, the bar on a terminal).
+  void report();
+  /// Ends without the final line (the work was stopped; a bar gets its newline).
+  void cancel();
 
   /// "1m05s" style; exposed for tests.
   static std::string formatSeconds(double s);
