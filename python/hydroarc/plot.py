@@ -4,7 +4,7 @@ Command line (PYTHONPATH=python, Debian's /usr/bin/python3)::
 
     python3 -m hydroarc.plot DIR
 
-DIR is a run directory (``hydroarc run --out DIR``: timeseries.csv,
+DIR is a run directory (``hydroarc run --out DIR``: timeseries.csv or .h5,
 summary.json, config.toml) or a comparison directory (comparison.csv). The
 figures and report.html are written into DIR. Exit code 2 if DIR holds neither.
 """
@@ -316,7 +316,7 @@ def _limit_estimate_axis(ax, true, est, settle: float, unit: str) -> None:
 def plot_run(run_dir) -> list[Path]:
     """Writes fig2_tracking.{png,svg} and fig3_estimates.{png,svg} into run_dir."""
     run_dir = Path(run_dir)
-    tr = rundir.load_traces(run_dir / rundir.TIMESERIES, MAX_POINTS)
+    tr = rundir.load_traces(rundir.timeseries_path(run_dir) or run_dir / rundir.TIMESERIES, MAX_POINTS)
     summary = rundir.read_summary(run_dir / rundir.SUMMARY) if (run_dir / rundir.SUMMARY).is_file() else {}
     config = rundir.read_config(run_dir / rundir.CONFIG) if (run_dir / rundir.CONFIG).is_file() else {}
     scenario = _scenario_name(run_dir, summary, config)
@@ -417,7 +417,7 @@ def main(argv: list[str] | None = None) -> int:
     if not (run or comp):
         why = "does not exist" if not d.exists() else (
             "is not a directory" if not d.is_dir() else
-            f"has neither {rundir.TIMESERIES} nor {rundir.COMPARISON}")
+            f"has neither {rundir.TIMESERIES}, {rundir.TIMESERIES_H5} nor {rundir.COMPARISON}")
         print(f"hydroarc.plot: error: '{d}' {why}", file=sys.stderr)
         return 2
     from hydroarc import report  # noqa: PLC0415  (report does not need matplotlib)

@@ -204,7 +204,8 @@ def write_report(dir) -> Path:
     d = Path(dir)
     run, comp = rundir.is_run_dir(d), rundir.is_comparison_dir(d)
     if not (run or comp):
-        raise FileNotFoundError(f"{d}: neither {rundir.TIMESERIES} nor {rundir.COMPARISON}")
+        raise FileNotFoundError(
+            f"{d}: neither {rundir.TIMESERIES}, {rundir.TIMESERIES_H5} nor {rundir.COMPARISON}")
     sections, title = [], "hydroarc report"
     if run:
         scenario, sec = _run_section(d)

@@ -1,7 +1,8 @@
 """Reading hydroarc result directories, and writing files atomically.
 
-A run directory (``hydroarc run --out DIR``) holds ``timeseries.csv``,
-``summary.json`` and ``config.toml``; a comparison directory holds
+A run directory (``hydroarc run --out DIR``) holds ``timeseries.csv`` (or,
+with ``output.format = "hdf5"``, ``timeseries.h5``), ``summary.json`` and
+``config.toml``; ``read_columns`` and ``load_traces`` read either format; a comparison directory holds
 ``comparison.csv``. Everything written here goes to a temporary name in the
 destination folder first and is renamed into place only when complete, so a
 reader never sees a half-written file.
@@ -26,6 +27,7 @@ from typing import Any, BinaryIO
 import numpy as np
 
 TIMESERIES = "timeseries.csv"
+TIMESERIES_H5 = "timeseries.h5"
 SUMMARY = "summary.json"
 CONFIG = "config.toml"
 COMPARISON = "comparison.csv"
@@ -46,8 +48,50 @@ COMPARISON_METRICS = (
 )
 
 
+def timeseries_path(d: Path) -> Path | None:
+    """The time series of a run directory: timeseries.csv, else timeseries.h5, else None."""
+    for name in (TIMESERIES, TIMESERIES_H5):
+        if (Path(d) / name).is_file():
+            return Path(d) / name
+    return None
+
+
 def is_run_dir(d: Path) -> bool:
-    return (Path(d) / TIMESERIES).is_file()
+    return timeseries_path(d) is not None
+
+
+def _h5_column_names(f) -> list[str]:
+    """Column order of a timeseries.h5: its "columns" attribute (the CSV header)."""
+    cols = f.attrs.get("columns")
+    if isinstance(cols, bytes):
+        cols = cols.decode("utf-8")
+    return str(cols).split(",") if cols else sorted(f.keys())
+
+
+def read_columns(path: Path) -> dict[str, np.ndarray]:
+    """Every column of a run's time series by name, as float64 arrays in file order.
+
+    ``path`` is a run directory, a timeseries.csv or a timeseries.h5 (h5py needed
+    for the latter). Any subset of columns (output.columns) is fine.
+    """
+    path = Path(path)
+    if path.is_dir():
+        found = timeseries_path(path)
+        if found is None:
+            raise FileNotFoundError(f"{path}: neither {TIMESERIES} nor {TIMESERIES_H5}")
+        path = found
+    if path.suffix == ".h5":
+        import h5py  # noqa: PLC0415  (only needed for HDF5 runs)
+        with h5py.File(path, "r") as f:
+            return {name: np.asarray(f[name][...], dtype=np.float64) for name in _h5_column_names(f)}
+    with open(path, encoding="utf-8") as f:
+        header = f.readline().strip().split(",")
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            data = np.loadtxt(f, delimiter=",", ndmin=2, dtype=np.float64)
+    if data.shape[0] and data.shape[1] != len(header):
+        raise ValueError(f"{path}: {data.shape[1]} fields per row, header has {len(header)}")
+    return {name: (data[:, i] if data.shape[0] else np.empty(0)) for i, name in enumerate(header)}
 
 
 def is_comparison_dir(d: Path) -> bool:
@@ -186,6 +230,8 @@ def load_traces(path: Path, max_points: int = 5000, chunk_rows: int = 200_000) -
     Raises ValueError if the header lacks a known column or there are no rows.
     """
     path = Path(path)
+    if path.suffix == ".h5":
+        return _load_traces_h5(path, max_points, chunk_rows)
     k = _bucket_size(max(_count_lines(path) - 1, 1), max_points)
     chunk_rows = max(k, chunk_rows // k * k)  # whole buckets per chunk
     with open(path, encoding="utf-8") as f:
@@ -208,6 +254,26 @@ def load_traces(path: Path, max_points: int = 5000, chunk_rows: int = 200_000) -
     if tr.rows == 0:
         raise ValueError(f"{path}: no data rows")
     return tr
+
+
+def _load_traces_h5(path: Path, max_points: int, chunk_rows: int) -> Traces:
+    """load_traces for a timeseries.h5: the datasets read a chunk of rows at a time."""
+    import h5py  # noqa: PLC0415
+    with h5py.File(path, "r") as f:
+        header = _h5_column_names(f)
+        missing = [c for c in TIMESERIES_COLUMNS if c not in header]
+        if missing:
+            raise ValueError(f"{path}: lacks column(s) {', '.join(missing)}")
+        rows = len(f["t"])
+        if rows == 0:
+            raise ValueError(f"{path}: no data rows")
+        k = _bucket_size(rows, max_points)
+        chunk_rows = max(k, chunk_rows // k * k)
+        b = _TraceBuilder(header, k)
+        for start in range(0, rows, chunk_rows):
+            b.add({name: np.asarray(f[name][start:start + chunk_rows], dtype=np.float64)
+                   for name in header})
+    return b.finish()
 
 
 def read_summary(path: Path) -> dict[str, Any]:
