@@ -15,6 +15,7 @@ add_executable(hydroarc_tests
   test_faults.cpp
   test_capi.cpp
   test_progress.cpp
+  test_outputs.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
@@ -59,6 +60,12 @@ add_test(NAME cli.tune_and_compare
 # The command line as a user meets it: outputs, exit codes, no partial files.
 add_test(NAME cli.end_to_end
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})
+
+# hydroarc run's outputs: decimation, columns, HDF5, free space, a run directory
+# published whole (concurrent runs, stale figures), signals, write errors.
+add_test(NAME cli.outputs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
 
 # cmake --install into a temporary prefix, then consumers of the installed tree:

@@ -7,11 +7,15 @@
 namespace hydroarc {
 
 Progress::Progress(std::string label, long total, std::FILE* out, int tty)
+    : Progress(std::move(label), total, out, tty, std::chrono::steady_clock::now()) {}
+
+Progress::Progress(std::string label, long total, std::FILE* out, int tty,
+                   std::chrono::steady_clock::time_point start)
     : label_(std::move(label)),
       total_(total > 0 ? total : 1),
       out_(out),
       tty_(tty < 0 ? (out != nullptr && ::isatty(::fileno(out)) == 1) : tty == 1),
-      start_(std::chrono::steady_clock::now()) {}
+      start_(start) {}
 
 Progress::~Progress() {
   finish();
@@ -55,6 +59,20 @@ void Progress::finish() {
   std::lock_guard<std::mutex> lock(mu_);
   if (finished_) return;
   print(true);
+  finished_ = true;
+}
+
+void Progress::report() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (finished_) return;
+  last_decile_ = static_cast<int>((10 * done_) / total_);
+  print(false);
+}
+
+void Progress::cancel() {
+  std::lock_guard<std::mutex> lock(mu_);
+  if (finished_) return;
+  if (tty_ && out_ != nullptr) std::fputc('\n', out_);
   finished_ = true;
 }
 

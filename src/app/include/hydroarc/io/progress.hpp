@@ -14,6 +14,9 @@ class Progress {
  public:
   /// `tty` < 0 detects whether `out` is a terminal; 0 / 1 force plain / bar.
   Progress(std::string label, long total, std::FILE* out = stderr, int tty = -1);
+  /// The same, for work that began at `start` (the rate and the time left count from it).
+  Progress(std::string label, long total, std::FILE* out, int tty,
+           std::chrono::steady_clock::time_point start);
   ~Progress();
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
@@ -21,6 +24,10 @@ class Progress {
   void advance(long n = 1);
   /// Prints the final line (idempotent; also done by the destructor).
   void finish();
+  /// Prints the current state now (a line in a log, the bar on a terminal).
+  void report();
+  /// Ends without the final line (the work was stopped; a bar gets its newline).
+  void cancel();
 
   /// "1m05s" style; exposed for tests.
   static std::string formatSeconds(double s);
