@@ -16,6 +16,11 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 option(HYDROARC_BUILD_PYTHON "Build the Python bindings (pybind11)" ON)
+# Debian's interpreter by default: the one python3-matplotlib, numpy and
+# pybind11 are built for (not whichever python3 is first on PATH).
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter")
+endif()
 if(HYDROARC_BUILD_PYTHON)
   find_package(Python3 COMPONENTS Interpreter Development.Module REQUIRED)
 else()

@@ -6,8 +6,8 @@
 #include <cstdint>
 #include <string_view>
 
-#include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string_view text(reinterpret_cast<const char*>(data), size);
@@ -18,9 +18,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const hydroarc::ConfigError&) {
     return 0;
   }
-  hydroarc::NnarcController c(sc.controller);  // must not throw for a valid scenario
-  c.reset(hydroarc::Measurement{});
-  const hydroarc::ValveCommand cmd = c.step(hydroarc::Measurement{}, hydroarc::ReferenceSample{});
+  // The scenario's controller (any controller.type) must build for a valid scenario.
+  hydroarc::BuiltController b = hydroarc::makeController(sc);
+  b.controller->reset(hydroarc::Measurement{});
+  const hydroarc::ValveCommand cmd =
+      b.controller->step(hydroarc::Measurement{}, hydroarc::ReferenceSample{});
   if (!(cmd.u_V == cmd.u_V)) __builtin_trap();  // NaN command
   return 0;
 }
