@@ -151,17 +151,26 @@ int runCommand(const std::string& config, const std::string& out_dir,
               sum.samples, out_dir.c_str());
   std::printf("  %-28s %s\n", "metric", "value");
   std::printf("  %-28s [%g, %g] s\n", "steady-state window", sum.window_start_s, sum.window_end_s);
-  std::printf("  %-28s %.3e rad\n", "RMS tracking error", sum.rms_error_rad);
-  std::printf("  %-28s %.3e rad\n", "max tracking error", sum.max_error_rad);
+  const bool diverged = hydroarc::diverged(sum);
+  if (diverged) {
+    std::printf("  %-28s DIVERGED: %s\n", "status", hydroarc::divergence(sum).c_str());
+  }
+  if (sum.non_finite_values > 0) {  // errors over non-finite samples mean nothing
+    std::printf("  %-28s n/a (diverged)\n", "RMS tracking error");
+    std::printf("  %-28s n/a (diverged)\n", "max tracking error");
+  } else {
+    std::printf("  %-28s %.3e rad\n", "RMS tracking error", sum.rms_error_rad);
+    std::printf("  %-28s %.3e rad\n", "max tracking error", sum.max_error_rad);
+  }
   std::printf("  %-28s %.4f V\n", "max |u|", sum.max_abs_u_V);
   std::printf("  %-28s %.4g V/s\n", "u total variation", sum.u_total_variation_V_per_s);
   std::printf("  %-28s %.4f\n", "saturated fraction", sum.saturated_fraction);
   std::printf("  %-28s %.3f s\n", "wall time (simulation)", info.wall_time_s);
   // A signal held back while publishing: the run is complete and published whole.
   if (hydroarc::stopSignal() != 0) return 128 + hydroarc::stopSignal();
-  if (sum.non_finite_values > 0) {
-    std::fprintf(stderr, "hydroarc: warning: %ld non-finite values in the run\n",
-                 sum.non_finite_values);
+  if (diverged) {
+    std::fprintf(stderr, "hydroarc: the run diverged (%s); its files are in %s\n",
+                 hydroarc::divergence(sum).c_str(), out_dir.c_str());
     return 1;
   }
   return 0;

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "hydroarc/interface/types.hpp"
@@ -205,4 +206,34 @@ TEST(Outputs, EstimateBoundsTheCsvSize) {
   EXPECT_GE(estimateTimeseriesBytes(OutputFormat::kCsv, 100000, 1, kColumnCount), 39554219u);
   EXPECT_LE(estimateTimeseriesBytes(OutputFormat::kCsv, 100000, 1, kColumnCount), 60000000u);
   EXPECT_LT(estimateTimeseriesBytes(OutputFormat::kCsv, 100000, 100, kColumnCount), 600000u);
+}
+
+// Metrics never lie: a run with non-finite values is diverged, says from
+// when, and reports no error figures (not "max tracking error 0").
+TEST(Outputs, ANonFiniteRunIsDivergedWithNullErrors) {
+  SummaryAccumulator acc(0.0);
+  Row row{};
+  for (int k = 0; k < 10; ++k) {
+    row[kColT] = k * 1e-4;
+    row[kColTheta] = k < 6 ? 0.0 : std::numeric_limits<double>::quiet_NaN();
+    acc.add(row);
+  }
+  const RunSummary s = acc.finish();
+  EXPECT_TRUE(diverged(s));
+  EXPECT_EQ(divergence(s), "non-finite values from t = " + formatDouble(6 * 1e-4) + " s");
+  const std::string json = renderSummaryJson(s, RunInfo{});
+  EXPECT_NE(json.find("\"status\": \"diverged\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"rms_error_rad\": null"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"max_error_rad\": null"), std::string::npos) << json;
+}
+
+TEST(Outputs, AnErrorPastTheBoundIsDiverged) {
+  RunSummary s;
+  s.max_error_rad = kDivergedErrorRad;
+  EXPECT_TRUE(diverged(s));
+  EXPECT_NE(divergence(s).find(">= 0.1 rad"), std::string::npos);
+  s.max_error_rad = 0.099;
+  EXPECT_FALSE(diverged(s));
+  EXPECT_EQ(divergence(s), "");
+  EXPECT_NE(renderSummaryJson(s, RunInfo{}).find("\"status\": \"ok\""), std::string::npos);
 }

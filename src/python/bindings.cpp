@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 #include <string>
 
@@ -72,8 +73,11 @@ Scenario finish(Scenario sc) {
 
 py::dict summaryDict(const RunSummary& s, double wall) {
   py::dict d;
-  d["rms_error_rad"] = s.rms_error_rad;
-  d["max_error_rad"] = s.max_error_rad;
+  d["status"] = diverged(s) ? "diverged" : "ok";
+  if (diverged(s)) d["diverged"] = divergence(s);
+  const double nan = std::numeric_limits<double>::quiet_NaN();  // meaningless when non-finite
+  d["rms_error_rad"] = s.non_finite_values > 0 ? nan : s.rms_error_rad;
+  d["max_error_rad"] = s.non_finite_values > 0 ? nan : s.max_error_rad;
   d["window_s"] = py::make_tuple(s.window_start_s, s.window_end_s);
   d["max_abs_u_V"] = s.max_abs_u_V;
   d["u_total_variation_V_per_s"] = s.u_total_variation_V_per_s;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "hydroarc/interface/types.hpp"
+#include "hydroarc/params/param.hpp"  // formatDouble
 
 namespace hydroarc {
 
@@ -14,7 +15,10 @@ SummaryAccumulator::SummaryAccumulator(double window_start_s) {
 void SummaryAccumulator::add(const Row& row) {
   ++s_.samples;
   for (int c : {kColTheta, kColOmega, kColPLoad, kColU}) {
-    if (!std::isfinite(row[static_cast<std::size_t>(c)])) ++s_.non_finite_values;
+    if (!std::isfinite(row[static_cast<std::size_t>(c)])) {
+      if (s_.non_finite_values == 0) s_.first_non_finite_t_s = row[kColT];
+      ++s_.non_finite_values;
+    }
   }
   s_.max_abs_u_V = std::max(s_.max_abs_u_V, std::fabs(row[kColU]));
   if (static_cast<unsigned>(row[kColStatus]) & kStatusSaturated) ++saturated_;
@@ -39,6 +43,23 @@ RunSummary SummaryAccumulator::finish() const {
   if (len > 0.0) s.u_total_variation_V_per_s = tv_ / len;
   s.saturated_fraction = static_cast<double>(saturated_) / static_cast<double>(s.samples);
   return s;
+}
+
+bool diverged(const RunSummary& s) {
+  return s.non_finite_values > 0 || !(s.max_error_rad < kDivergedErrorRad) ||
+         !std::isfinite(s.rms_error_rad);
+}
+
+std::string divergence(const RunSummary& s) {
+  if (s.non_finite_values > 0) {
+    return "non-finite values from t = " + formatDouble(s.first_non_finite_t_s) + " s";
+  }
+  if (!std::isfinite(s.rms_error_rad)) return "non-finite tracking error";
+  if (!(s.max_error_rad < kDivergedErrorRad)) {
+    return "max error " + formatDouble(s.max_error_rad) +
+           " rad >= " + formatDouble(kDivergedErrorRad) + " rad";
+  }
+  return "";
 }
 
 RunSummary summarize(const Recording& rec, double window_start_s) {

@@ -14,8 +14,7 @@
 namespace hydroarc {
 
 bool isUnstable(const RunSummary& s) {
-  return s.non_finite_values > 0 || !(s.max_error_rad < kUnstableErrorRad) ||
-         !std::isfinite(s.rms_error_rad);
+  return diverged(s);
 }
 
 double tuningCost(const RunSummary& s) {

@@ -64,8 +64,12 @@ std::string renderSummaryJson(const RunSummary& s, const RunInfo& info) {
   field("scenario", jsonString(info.scenario_name));
   field("version", jsonString(kVersion));
   field("commit", jsonString(kCommit));
-  field("rms_error_rad", jsonNumber(s.rms_error_rad));
-  field("max_error_rad", jsonNumber(s.max_error_rad));
+  // A diverged run says so; its errors over non-finite samples mean nothing.
+  field("status", jsonString(diverged(s) ? "diverged" : "ok"));
+  if (diverged(s)) field("diverged", jsonString(divergence(s)));
+  const bool meaningless = s.non_finite_values > 0;
+  field("rms_error_rad", meaningless ? "null" : jsonNumber(s.rms_error_rad));
+  field("max_error_rad", meaningless ? "null" : jsonNumber(s.max_error_rad));
   field("window_s",
         std::string("[") + jsonNumber(s.window_start_s) + ", " + jsonNumber(s.window_end_s) + "]");
   field("max_abs_u_V", jsonNumber(s.max_abs_u_V));

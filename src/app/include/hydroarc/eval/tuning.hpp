@@ -27,11 +27,8 @@
 
 namespace hydroarc {
 
-/// A run counts as unstable when it produced non-finite values or its max
-/// error over the window reached this [rad].
-inline constexpr double kUnstableErrorRad = 0.1;
 /// Cost of an unstable or rejected run [rad]: worse than any run that stays
-/// finite and within kUnstableErrorRad (whose cost is at most a few rad even
+/// finite and within kDivergedErrorRad (sim/metrics.hpp) (whose cost is at most a few rad even
 /// when limit-cycling, so the search still has a slope there).
 inline constexpr double kFailedCostRad = 1e3;
 /// Weight of the saturated fraction in the cost.

@@ -1,9 +1,17 @@
 #pragma once
 // Figures of merit of one run (design notes s. 6).
 
+#include <limits>
+#include <string>
+
 #include "hydroarc/sim/closed_loop.hpp"
 
 namespace hydroarc {
+
+/// A run has diverged when it produced non-finite values (plant state or
+/// command), or when its max tracking error over the window reached this
+/// bound [rad] (0.1 rad at the elbow: the arm is no longer following).
+inline constexpr double kDivergedErrorRad = 0.1;
 
 struct RunSummary {
   double window_start_s = 0.0;  ///< steady-state window [window_start_s, window_end_s]
@@ -16,7 +24,16 @@ struct RunSummary {
   double saturated_fraction = 0.0;  ///< samples with a clipped command, whole run
   long samples = 0;
   long non_finite_values = 0;  ///< non-finite entries in the plant/command columns
+  /// Time of the first row with a non-finite entry [s]; NaN if none.
+  double first_non_finite_t_s = std::numeric_limits<double>::quiet_NaN();
 };
+
+/// Whether the run diverged (kDivergedErrorRad), and why: "" when it did
+/// not, else e.g. "non-finite values from t = 2.31 s" or "max error 0.42 rad
+/// >= 0.1 rad". The RMS and max error of a run with non-finite values are
+/// not meaningful and are reported as null.
+bool diverged(const RunSummary& s);
+std::string divergence(const RunSummary& s);
 
 /// The summary of a run computed one row at a time, in O(1) memory, for
 /// streaming runs of any length: add() every row in order, then finish().
