@@ -50,10 +50,7 @@ struct ArcSignals {
   RateEstimate rate{};
 };
 
-/// All an ARC is built from: the shared nominal model and its own gains.
-struct ArcParams : ArcGains {
-  NominalModel nominal{};
-};
+using ArcParams = WithNominal<ArcGains>;  ///< nominal model + gains
 
 class ArcController final : public Controller {
  public:

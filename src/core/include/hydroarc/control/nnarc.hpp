@@ -23,10 +23,7 @@ struct NnarcSignals {
   double f2_hat = 0.0, b2_hat = 0.0, f3_hat = 0.0, b3_hat = 0.0;
 };
 
-/// All an NNARC is built from: the shared nominal model and its own gains.
-struct NnarcParams : NnarcGains {
-  NominalModel nominal{};
-};
+using NnarcParams = WithNominal<NnarcGains>;  ///< nominal model + gains
 
 class NnarcController : public Controller {
  public:

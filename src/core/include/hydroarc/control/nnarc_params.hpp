@@ -82,7 +82,7 @@ inline RbfNetworkParams<1> defaultB2Network() {
 }
 // Only 5 centres along x3: a finer pressure grid let the network learn steep x3
 // slopes that act as pressure feedback and excite the lightly damped hydraulic
-// mode (~920 Hz) in long runs (README, "Tuning").
+// mode (~920 Hz) in long runs (docs/tuning.md).
 inline RbfNetworkParams<2> defaultF3Network() {
   return {.axes = {RbfAxis{.min = -std::numbers::pi, .max = std::numbers::pi, .centres = 9},
                    RbfAxis{.min = -2.0, .max = 2.0, .centres = 5}},

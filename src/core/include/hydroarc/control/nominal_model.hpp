@@ -53,6 +53,14 @@ struct NominalModel {
   }
 };
 
+/// All a controller is built from, in one object for library users: the
+/// shared nominal model and the controller's own gains (PidParams =
+/// WithNominal<PidGains>, ...).
+template <class Gains>
+struct WithNominal : Gains {
+  NominalModel nominal{};
+};
+
 /// Where the nominal model's keys are: controller.*, observer.* from the root.
 inline const KeyPath kNominalKeys{"controller.", ""};
 

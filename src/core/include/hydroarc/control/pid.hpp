@@ -31,10 +31,7 @@ struct PidSignals {
   bool integration_held = false;  ///< anti-windup held the integrator this step
 };
 
-/// All a PID is built from: the shared nominal model and its own gains.
-struct PidParams : PidGains {
-  NominalModel nominal{};
-};
+using PidParams = WithNominal<PidGains>;  ///< nominal model + gains
 
 class PidController final : public Controller {
  public:
