@@ -155,4 +155,13 @@ check "file too large: names timeseries.csv and the reason" \
 check "file too large: no temporary left, previous contents intact" \
   "no_temps '$out' && diff -r '$tmp/sig_before' '$out' > /dev/null"
 
+# --- a symlinked --out: the link stays a link, the run lands in its target
+mkdir -p "$tmp/real_target"
+ln -s "$tmp/real_target" "$tmp/link_out"
+"$bin" run --quiet --out "$tmp/link_out" --set simulation.duration_s=0.05 \
+  --set simulation.window_start_s=0 > /dev/null 2>&1
+check "symlinked --out: exit 0" "[ $? -eq 0 ]"
+check "symlinked --out: still a symlink" "[ -L '$tmp/link_out' ]"
+check "symlinked --out: files in the target" "[ -s '$tmp/real_target/summary.json' ]"
+
 exit $fail

@@ -274,3 +274,16 @@ TEST(Faults, NonFiniteReferenceDrivesEveryControllerToItsSafeState) {
     EXPECT_TRUE(std::isfinite(c.step(meas(), ReferenceSample{}).u_V));
   }
 }
+
+// The frozen-encoder check measures the reference's motion from the first
+// sample: an arm held at rest at theta_d = 0.3 rad with a quantised encoder
+// that never changes is not a frozen encoder (the anchor was 0 before, which
+// would have tripped it as soon as 200 identical readings accumulated).
+TEST(Faults, FrozenEncoderAnchorIsTheFirstSamplesReference) {
+  MeasurementGuard guard(GuardParams{}, kT);
+  guard.reset();
+  const ReferenceSample dwell{.theta_rad = 0.3};
+  std::uint32_t seen = 0;
+  for (int k = 0; k < 1000; ++k) seen |= guard.check(Measurement{k * kT, 0.3, 1e6 + k}, dwell).status;
+  EXPECT_FALSE(seen & kFaultFrozen);
+}

@@ -56,13 +56,9 @@ auto guarded(char* err, size_t n, Make make) -> decltype(make()) {
   return nullptr;
 }
 
-hydroarc::Scenario resolved(hydroarc::Scenario sc) {
-  return sc;
-}
-
 hydroarc::Scenario scenarioFromText(const char* text) {
   if (text == nullptr) throw std::invalid_argument("toml_text is NULL");
-  return resolved(hydroarc::loadScenarioString(text, "<toml_text>"));
+  return hydroarc::loadScenarioString(text, "<toml_text>");
 }
 
 // Any deployable controller.type; the upper bound needs the plant's true rate,
@@ -95,7 +91,7 @@ hydroarc_controller* hydroarc_controller_create(const char* toml_text, char* err
 hydroarc_controller* hydroarc_controller_create_from_file(const char* path, char* err, size_t n) {
   return guarded(err, n, [&]() -> hydroarc_controller* {
     if (path == nullptr) throw std::invalid_argument("path is NULL");
-    return makeHandle(resolved(hydroarc::loadScenarioFile(path)));
+    return makeHandle(hydroarc::loadScenarioFile(path));
   });
 }
 

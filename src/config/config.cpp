@@ -125,7 +125,13 @@ class Registry {
     std::stable_sort(specs_.begin(), specs_.end(), [&first](const Spec& a, const Spec& b) {
       return first.at(table(a.key)) < first.at(table(b.key));
     });
-    for (std::size_t i = 0; i < specs_.size(); ++i) index_[specs_[i].key] = i;
+    for (std::size_t i = 0; i < specs_.size(); ++i) {
+      // Two blocks share the controller. prefix: a name declared twice would
+      // shadow one entry and write the key twice into config.toml.
+      if (!index_.emplace(specs_[i].key, i).second) {
+        throw std::logic_error("schema: key '" + specs_[i].key + "' is declared twice");
+      }
+    }
   }
   const std::vector<Spec>& specs() const { return specs_; }
   const Spec* find(std::string_view key) const {
@@ -234,9 +240,7 @@ std::string currentValue(const Spec& s, const Scenario& sc_in) {
   Scenario& sc = const_cast<Scenario&>(sc_in);  // accessors are shared by get and set
   switch (s.type) {
     case ParamType::kReal: {
-      std::string v = formatDouble(s.real(sc));
-      if (v.find_first_of(".en") == std::string::npos) v += ".0";  // keep it a TOML float
-      return v;
+      return formatTomlFloat(s.real(sc));
     }
     case ParamType::kInteger:
       return std::to_string(s.integer(sc));

@@ -37,9 +37,7 @@ std::string tomlLiteral(const std::string& key, const py::handle& v) {
     const double d = v.cast<double>();
     if (std::isnan(d)) return "nan";
     if (std::isinf(d)) return d > 0 ? "inf" : "-inf";
-    std::string s = formatDouble(d);
-    if (s.find_first_of(".en") == std::string::npos) s += ".0";
-    return s;
+    return formatTomlFloat(d);
   }
   if (py::isinstance<py::str>(v)) {
     std::string s = v.cast<std::string>();

@@ -14,7 +14,7 @@ SummaryAccumulator::SummaryAccumulator(double window_start_s) {
 
 void SummaryAccumulator::add(const Row& row) {
   ++s_.samples;
-  for (int c : {kColTheta, kColOmega, kColPLoad, kColU}) {
+  for (int c : {kColThetaRef, kColTheta, kColOmega, kColPLoad, kColU}) {
     if (!std::isfinite(row[static_cast<std::size_t>(c)])) {
       if (s_.non_finite_values == 0) s_.first_non_finite_t_s = row[kColT];
       ++s_.non_finite_values;

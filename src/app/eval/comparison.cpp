@@ -50,8 +50,9 @@ void applyTuned(Scenario& sc, const std::string& path, ControllerType t) {
 std::string tunedDirFor(const CompareOptions& opt) {
   if (opt.tuned_dir != kTunedBesideSuite) return opt.tuned_dir;
   // Beside the suite, not in the working directory: configs/suite -> configs/tuned.
-  fs::path suite = fs::path(opt.suite_dir).lexically_normal();
-  if (suite.filename().empty()) suite = suite.parent_path();  // "configs/suite/"
+  // Absolute first, so that "--suite ." or "suite/" has a parent too.
+  fs::path suite = fs::absolute(fs::path(opt.suite_dir)).lexically_normal();
+  if (suite.filename().empty()) suite = suite.parent_path();  // ".../suite/"
   return (suite.parent_path() / "tuned").string();
 }
 
@@ -87,7 +88,7 @@ Comparison runComparison(const CompareOptions& opt) {
       e.type = t;
       e.scenario = out.scenarios.back();
       const fs::path tuned = fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml");
-      if (!tuned_dir.empty() && fs::exists(tuned)) {
+      if (!tuned_dir.empty() && fs::is_regular_file(tuned)) {
         applyTuned(s, tuned.string(), t);
         e.tuned = true;
       }

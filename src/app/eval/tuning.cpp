@@ -325,9 +325,7 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   };
   put("controller.type", "\"" + name + "\"");
   for (std::size_t i = 0; i < r.keys.size(); ++i) {
-    std::string v = formatDouble(r.best[i]);
-    if (v.find_first_of(".en") == std::string::npos) v += ".0";
-    put(r.keys[i], v);
+    put(r.keys[i], formatTomlFloat(r.best[i]));
   }
   for (const auto& [table, entries] : tables) {
     o += "\n[" + table + "]\n";

@@ -56,6 +56,10 @@ fs::path resolveOut(const std::string& out) {
   if (out.empty()) throw std::runtime_error("the output directory (--out) is empty");
   fs::path p = fs::absolute(fs::path(out)).lexically_normal();
   if (p.filename().empty()) p = p.parent_path();
+  // Through a symlink, the same directory must get the same lock and the same
+  // temporary (and the link must stay a link): resolve it.
+  std::error_code ec;
+  if (fs::is_symlink(fs::symlink_status(p, ec))) p = fs::weakly_canonical(p, ec);
   const std::string name = p.filename().string();
   if (name.empty() || name == "." || name == ".." || p == p.root_path()) {
     throw std::runtime_error("cannot use '" + out + "' as a run directory (give a named folder)");
@@ -283,6 +287,9 @@ class Hdf5Writer final : public TimeseriesWriter {
 
   void flush() {
     if (buffered_ == 0) return;
+    // flush() runs on the writer's thread: a thread-safe libhdf5 keeps the
+    // error-printing setting per thread.
+    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     const hsize_t size = written_ + buffered_;
     H5Id mem(H5Screate_simple(1, &buffered_, nullptr), H5Sclose);
     for (std::size_t i = 0; i < datasets_.size(); ++i) {
@@ -485,8 +492,16 @@ bool isRunDirectoryFile(const std::string& name) {
   for (const char* k : kKnown) {
     if (name == k) return true;
   }
-  // Temporaries left by an atomic writer that was killed (".x.tmp.<pid>", ".x.<pid>.<hex>.tmp").
-  return name.size() > 1 && name[0] == '.' && name.find(".tmp") != std::string::npos;
+  // Temporaries left by an atomic writer that was killed: "." + a known name
+  // + ".tmp." + digits.
+  for (const char* k : kKnown) {
+    const std::string prefix = std::string(".") + k + ".tmp.";
+    if (name.size() > prefix.size() && name.rfind(prefix, 0) == 0 &&
+        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
+      return true;
+    }
+  }
+  return false;
 }
 
 RunDirectory::RunDirectory(const std::string& out_dir) : final_(resolveOut(out_dir)) {
@@ -522,9 +537,15 @@ RunDirectory::RunDirectory(const std::string& out_dir) : final_(resolveOut(out_d
   }
   // Temporaries of earlier runs into this directory that were killed outright
   // (the lock says none of them is running).
+  // Exactly ".NAME.tmp.<pid>" (and its ".old"), not a sibling "NAME.tmp.x"'s.
   const std::string stale = "." + name + ".tmp.";
   for (const auto& e : fs::directory_iterator(parent, ec)) {
-    if (e.path().filename().string().rfind(stale, 0) == 0) fs::remove_all(e.path(), ec);
+    std::string f = e.path().filename().string();
+    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".old") == 0) f.resize(f.size() - 4);
+    if (f.size() > stale.size() && f.rfind(stale, 0) == 0 &&
+        f.find_first_not_of("0123456789", stale.size()) == std::string::npos) {
+      fs::remove_all(e.path(), ec);
+    }
   }
   temp_ = parent / (stale + std::to_string(static_cast<long>(::getpid())));
   if (::mkdir(temp_.c_str(), 0777) != 0) {

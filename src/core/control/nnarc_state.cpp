@@ -4,6 +4,11 @@
 
 namespace hydroarc {
 
+void NnarcStateController::doReset(const Measurement& m0) noexcept {
+  NnarcController::doReset(m0);
+  has_rate_ = false;  // a rate handed in before the reset is not this run's
+}
+
 void NnarcStateController::setTrueRate(double t_s, double omega_rad_s) noexcept {
   rate_t_s_ = t_s;
   rate_ = omega_rad_s;

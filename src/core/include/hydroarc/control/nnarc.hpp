@@ -55,9 +55,9 @@ class NnarcController : public Controller {
     (void)m;
     return observed.omega_hat;
   }
+  void doReset(const Measurement& m0) noexcept override;
 
  private:
-  void doReset(const Measurement& m0) noexcept final;
   void doReinit(const Measurement& m) noexcept final;
   void doSafeSample(const Measurement& m, double dt_s, bool recovering) noexcept final;
   double doStep(const Measurement& m, const ReferenceSample& r, double dt_s) noexcept final;

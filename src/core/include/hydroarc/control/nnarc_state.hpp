@@ -30,6 +30,7 @@ class NnarcStateController final : public NnarcController, public TrueRateInput 
   void setTrueRate(double t_s, double omega_rad_s) noexcept override;
 
  private:
+  void doReset(const Measurement& m0) noexcept override;
   double lawRate(const Measurement& m, const RateEstimate& observed) noexcept override;
 
   double rate_t_s_ = 0.0;

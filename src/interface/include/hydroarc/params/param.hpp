@@ -46,17 +46,20 @@ class ConfigError : public std::invalid_argument {
   /// A key or value longer than kMaxShown characters is cut in the message
   /// (and in key()/value()), with its length: a 10 MB typo is not echoed.
   static constexpr std::size_t kMaxShown = 200;
+  static constexpr std::size_t kMaxAllowedShown = 2000;  ///< lists of names are longer
 
   ConfigError(std::string key, std::string value, std::string allowed)
-      : std::invalid_argument(
-            "config key '" + shorten(key) + "' = " + shorten(value) + ": " +
-            (allowed.rfind("no such key", 0) == 0 ? allowed : "allowed " + allowed)),
+      : std::invalid_argument("config key '" + shorten(key) + "' = " + shorten(value) + ": " +
+                              (allowed.rfind("no such key", 0) == 0
+                                   ? shorten(allowed, kMaxAllowedShown)
+                                   : "allowed " + shorten(allowed, kMaxAllowedShown))),
         key_(shorten(std::move(key))),
         value_(shorten(std::move(value))),
-        allowed_(std::move(allowed)) {}
+        allowed_(shorten(std::move(allowed), kMaxAllowedShown)) {}
   /// A file that is not TOML: "path:line:column: not valid TOML: <the parser's
   /// message>", as a compiler reports it; key() is path:line:column.
   static ConfigError syntax(std::string where, const std::string& parser_message) {
+    where = shorten(std::move(where));
     return ConfigError(where + ": not valid TOML: " + parser_message, where, "(not valid TOML)",
                        "valid TOML: " + parser_message);
   }
@@ -70,10 +73,10 @@ class ConfigError : public std::invalid_argument {
         key_(std::move(key)),
         value_(std::move(value)),
         allowed_(std::move(allowed)) {}
-  static std::string shorten(std::string s) {
-    if (s.size() <= kMaxShown) return s;
+  static std::string shorten(std::string s, std::size_t most = kMaxShown) {
+    if (s.size() <= most) return s;
     const std::size_t n = s.size();
-    s.resize(kMaxShown);
+    s.resize(most);
     return s + "... (" + std::to_string(n) + " characters)";
   }
   std::string key_, value_, allowed_;
@@ -85,6 +88,14 @@ inline std::string formatDouble(double v) {
   char buf[64];
   const auto res = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, res.ptr);
+}
+
+/// A double as a TOML float literal: formatDouble, with ".0" where it would
+/// read back as an integer ("200" -> "200.0").
+inline std::string formatTomlFloat(double v) {
+  std::string s = formatDouble(v);
+  if (s.find_first_of(".en") == std::string::npos) s += ".0";
+  return s;
 }
 
 inline constexpr double kUnbounded = std::numeric_limits<double>::infinity();

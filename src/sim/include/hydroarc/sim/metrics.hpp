@@ -23,7 +23,7 @@ struct RunSummary {
   double u_total_variation_V_per_s = 0.0;
   double saturated_fraction = 0.0;  ///< samples with a clipped command, whole run
   long samples = 0;
-  long non_finite_values = 0;  ///< non-finite entries in the plant/command columns
+  long non_finite_values = 0;  ///< non-finite entries in the reference, plant and command columns
   /// Time of the first row with a non-finite entry [s]; NaN if none.
   double first_non_finite_t_s = std::numeric_limits<double>::quiet_NaN();
 };
