@@ -284,6 +284,7 @@ TEST(Faults, FrozenEncoderAnchorIsTheFirstSamplesReference) {
   guard.reset();
   const ReferenceSample dwell{.theta_rad = 0.3};
   std::uint32_t seen = 0;
-  for (int k = 0; k < 1000; ++k) seen |= guard.check(Measurement{k * kT, 0.3, 1e6 + k}, dwell).status;
+  for (int k = 0; k < 1000; ++k)
+    seen |= guard.check(Measurement{k * kT, 0.3, 1e6 + k}, dwell).status;
   EXPECT_FALSE(seen & kFaultFrozen);
 }
