@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <string>
+#include <vector>
 
 #include "hydroarc/io/config.hpp"
 
@@ -187,5 +188,44 @@ TEST(Config, LongKeysAndValuesAreCutInMessages) {
   } catch (const ConfigError& e) {
     EXPECT_LT(std::string(e.what()).size(), 600u);
     EXPECT_NE(std::string(e.what()).find("(10000000 characters)"), std::string::npos);
+  }
+}
+
+// Every key, set to a value other than its default, survives config.toml
+// exactly: the resolved file re-runs bit for bit whatever was changed.
+TEST(Config, EveryKeyRoundTripsThroughTheResolvedToml) {
+  for (const KeyInfo& k : schema()) {
+    std::vector<std::string> values;
+    if (k.type == "real") {
+      // An awkward double inside the allowed range (parsed from the default).
+      const double d = std::stod(k.default_value);
+      values = {formatTomlFloat(d == 0.0 ? 0.1234567890123 : d * 1.000000123456789)};
+    } else if (k.type == "integer") {
+      values = {std::to_string(std::stol(k.default_value) + 1)};
+    } else if (k.type == "bool") {
+      values = {k.default_value == "true" ? "false" : "true"};
+    } else if (k.type == "string") {
+      values = {"\"a \\\"quoted\\\" name, with \\\\ and \\u00e9\""};
+    } else {  // choice: every allowed value
+      std::string a = k.allowed;
+      for (auto q = a.find('"'); q != std::string::npos; q = a.find('"', q)) {
+        const auto e = a.find('"', q + 1);
+        values.push_back(a.substr(q, e - q + 1));
+        q = e + 1;
+      }
+    }
+    for (const std::string& v : values) {
+      Scenario sc;
+      try {
+        applyOverride(sc, k.key + "=" + v);
+      } catch (const ConfigError& e) {
+        continue;  // outside its range (e.g. an upper bound): not this test's business
+      }
+      const std::string once = toToml(sc);
+      Scenario back;
+      applyScenarioString(back, once, "resolved");
+      EXPECT_EQ(toToml(back), once) << k.key << " = " << v;
+      EXPECT_EQ(keyValue(back, k.key), keyValue(sc, k.key)) << k.key;
+    }
   }
 }

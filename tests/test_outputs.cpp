@@ -163,7 +163,8 @@ TEST(Outputs, UnitsNameEveryColumn) {
 }
 
 TEST(Outputs, StreamedCsvHasTheBytesOfTheRenderedOne) {
-  Scenario sc = shortRun("paper.toml", 0.3, 0.1);
+  // 25 000 rows: several of the writer's 4096-row blocks handed to its thread.
+  Scenario sc = shortRun("paper.toml", 2.5, 0.1);
   Recording rec = simulateScenario(sc);
   rec.rows[3][kColU] = -0.0;  // printed as 0
   rec.rows[4][kColU] = std::nan("");
