@@ -3,13 +3,7 @@
 # files they write, the tuned fragment feeding `run --with` and `compare`, the
 # same bits with 1 or N threads, and exit code 2 with nothing written on bad
 # input.
-set -u
-bin=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+source "$(dirname "$0")/cli_lib.sh"
 short=(--set simulation.duration_s=0.3 --set simulation.window_start_s=0.15)
 
 # A tiny suite of two scenario files.

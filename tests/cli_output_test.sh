@@ -4,13 +4,7 @@
 # runs, stale figures, files of others), SIGINT/SIGTERM (exit 130/143, nothing
 # left, the previous contents intact), write errors naming the file and the
 # operating system's reason, progress.
-set -u
-bin=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+source "$(dirname "$0")/cli_lib.sh"
 short=(--set simulation.duration_s=0.2 --set simulation.window_start_s=0.1)
 # No temporaries beside or inside DIR (the lock file .DIR.lock may stay).
 no_temps() { [ -z "$(ls -A "$(dirname "$1")" | grep "^\.$(basename "$1")\.tmp")" ] &&

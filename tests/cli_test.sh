@@ -1,13 +1,7 @@
 #!/usr/bin/env bash
 # End-to-end checks of `hydroarc run`: the files it writes and, on bad input,
 # exit code 2 with a message naming the key, and no output at all.
-set -u
-bin=$1
-src=$2
-tmp=$(mktemp -d)
-trap 'rm -rf "$tmp"' EXIT
-fail=0
-check() { if eval "$2"; then echo "ok   $1"; else echo "FAIL $1"; fail=1; fi; }
+source "$(dirname "$0")/cli_lib.sh"
 
 out="$tmp/run"
 "$bin" run "$src/configs/paper.toml" --out "$out" --set simulation.duration_s=1 \
