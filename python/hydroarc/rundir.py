@@ -32,7 +32,7 @@ SUMMARY = "summary.json"
 CONFIG = "config.toml"
 COMPARISON = "comparison.csv"
 
-#: Columns of timeseries.csv (kColumnNames in include/hydroarc/sim/closed_loop.hpp).
+#: Columns of timeseries.csv (kColumnNames in src/sim/include/hydroarc/sim/closed_loop.hpp).
 TIMESERIES_COLUMNS = (
     "t", "theta_ref", "theta", "omega", "omega_hat", "p_load", "u", "u_unsat",
     "f2", "d2", "f2_hat", "b2", "b2_hat", "f3", "f3_hat", "b3", "b3_hat", "status",

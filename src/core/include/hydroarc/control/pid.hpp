@@ -11,7 +11,7 @@
 //   u    = sat(u_ff + kp e_k + i_k + d_k)
 // It needs neither the rate observer nor the pressure model: it sees theta and
 // p_L (the latter only to invert the orifice law of the feed-forward). Inputs
-// pass NNARC's run-time guard first: on a fault the valve is centred (0 V);
+// pass the shared guarded step first (controller.hpp): on a fault the valve is centred (0 V);
 // on the first good sample the derivative restarts, the integrator keeps its
 // last good value. T in the laws is the guard's interval (jitter-aware).
 
