@@ -100,11 +100,8 @@ void writeAll(int fd, const char* data, std::size_t n, const fs::path& path) {
 /// is written in whole blocks.
 class CsvWriter final : public TimeseriesWriter {
  public:
-  CsvWriter(fs::path path, std::vector<int> columns, int decimation)
-      : path_(std::move(path)),
-        columns_(std::move(columns)),
-        decimation_(decimation),
-        buf_(new char[kBufferBytes]) {
+  CsvWriter(fs::path path, std::vector<int> columns)
+      : path_(std::move(path)), columns_(std::move(columns)), buf_(new char[kBufferBytes]) {
     fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
     if (fd_ < 0) throwOs("cannot create", path_, errno);
     for (std::size_t i = 0; i < columns_.size(); ++i) {
@@ -122,11 +119,6 @@ class CsvWriter final : public TimeseriesWriter {
   CsvWriter& operator=(const CsvWriter&) = delete;
 
   void write(const Row& row) override {
-    if (skip_ > 0) {
-      --skip_;
-      return;
-    }
-    skip_ = decimation_ - 1;
     if (pos_ + kMaxRowBytes > kBufferBytes) flush();
     char* p = buf_.get() + pos_;
     char* const end = buf_.get() + kBufferBytes;
@@ -161,8 +153,6 @@ class CsvWriter final : public TimeseriesWriter {
 
   fs::path path_;
   std::vector<int> columns_;
-  int decimation_;
-  int skip_ = 0;
   int fd_ = -1;
   std::unique_ptr<char[]> buf_;
   std::size_t pos_ = 0;
@@ -210,8 +200,8 @@ class H5Id {
 /// the CSV prints it, so both files hold the same bits.
 class Hdf5Writer final : public TimeseriesWriter {
  public:
-  Hdf5Writer(fs::path path, std::vector<int> columns, int decimation)
-      : path_(std::move(path)), columns_(std::move(columns)), decimation_(decimation) {
+  Hdf5Writer(fs::path path, std::vector<int> columns)
+      : path_(std::move(path)), columns_(std::move(columns)) {
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions below
     errno = 0;
     file_ = H5Id(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
@@ -239,11 +229,6 @@ class Hdf5Writer final : public TimeseriesWriter {
   }
 
   void write(const Row& row) override {
-    if (skip_ > 0) {
-      --skip_;
-      return;
-    }
-    skip_ = decimation_ - 1;
     for (std::size_t i = 0; i < columns_.size(); ++i) {
       double v = row[static_cast<std::size_t>(columns_[i])];
       if (v == 0.0) v = 0.0;
@@ -311,8 +296,6 @@ class Hdf5Writer final : public TimeseriesWriter {
 
   fs::path path_;
   std::vector<int> columns_;
-  int decimation_;
-  int skip_ = 0;
   H5Id file_;
   std::vector<H5Id> datasets_;
   std::vector<double> block_;  // column-major: block_[i * kBlock + k]
@@ -623,9 +606,9 @@ std::unique_ptr<TimeseriesWriter> makeTimeseriesWriter(OutputFormat format, cons
                                                        std::vector<int> columns, int decimation) {
   std::unique_ptr<TimeseriesWriter> inner;
   if (format == OutputFormat::kHdf5) {
-    inner = std::make_unique<Hdf5Writer>(path, std::move(columns), 1);
+    inner = std::make_unique<Hdf5Writer>(path, std::move(columns));
   } else {
-    inner = std::make_unique<CsvWriter>(path, std::move(columns), 1);
+    inner = std::make_unique<CsvWriter>(path, std::move(columns));
   }
   return std::make_unique<AsyncWriter>(std::move(inner), decimation);
 }
