@@ -28,6 +28,12 @@ namespace hydroarc {
     "declared lower bound of b2 = K_T A S_c / I (b2_hat >= b2_min)")                             \
   X(double, b3_min, 4e7, above(0.0), "1/m^3", "notes",                                           \
     "declared lower bound of b3 = 4 beta_e / (V_t S_c) (b3_hat >= b3_min)")                      \
+  X(double, b2_nominal, 8527.0, above(0.0), "rad/s^2", "paper",                                  \
+    "declared nominal b2 = K_T A S_c / I (paper: 0.0078 * 0.00481 * 5e6 / 0.022); nnarc_dc's "   \
+    "b2 prior and the tuner's starting gains")                                                   \
+  X(double, b3_nominal, 7.883e7, above(0.0), "1/m^3", "paper",                                   \
+    "declared nominal b3 = 4 beta_e / (V_t S_c) (paper: 4 * 7e8 / (7.104e-6 * 5e6)); "            \
+    "nnarc_dc's b3 prior and the tuner's starting gains")                                        \
   X(double, displacement_m3_per_rad, 5.01202e-5, above(0.0), "m^3/rad", "paper",                 \
     "nominal A K_theta (flow per unit joint rate; paper: 0.00481 * 0.01042) of pid's "           \
     "feed-forward, arc and nnarc's kinematic_feedforward")
@@ -39,6 +45,18 @@ struct NominalModel {
   double period_s = 1e-4;
   HighGainObserverParams observer{};  ///< observer.* (pid does not use it)
   GuardParams guard{};                ///< controller.guard.*
+
+  /// The nominal values cannot lie below the declared lower bounds.
+  static void checkRelations(const NominalModel& n, const KeyPath& path) {
+    if (!(n.b2_nominal >= n.b2_min)) {
+      relationError(path.key("b2_nominal"), n.b2_nominal,
+                    ">= " + path.key("b2_min") + " = " + formatDouble(n.b2_min));
+    }
+    if (!(n.b3_nominal >= n.b3_min)) {
+      relationError(path.key("b3_nominal"), n.b3_nominal,
+                    ">= " + path.key("b3_min") + " = " + formatDouble(n.b3_min));
+    }
+  }
 
   template <class V>
   static void visitMore(V& v) {
