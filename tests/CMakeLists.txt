@@ -29,6 +29,7 @@ add_executable(hydroarc_baseline_tests
   test_pid.cpp
   test_arc.cpp
   test_nnarc_state.cpp
+  test_nnarc_dc.cpp
   test_comparison.cpp
   test_skeleton.cpp
 )

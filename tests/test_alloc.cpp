@@ -18,6 +18,7 @@
 
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/control/nnarc_dc.hpp"
 #include "hydroarc/control/nnarc_state.hpp"
 #include "hydroarc/control/pid.hpp"
 
@@ -87,13 +88,14 @@ TEST(RealTime, ControllerStepAndResetAllocateNothing) {
   }
 }
 
-// The baselines under the same discipline: pid, arc and the upper bound
-// nnarc_state (drc is NnarcController, covered above).
+// The other controllers under the same discipline: pid, arc, nnarc_dc and the
+// upper bound nnarc_state (drc is NnarcController, covered above).
 TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
   PidController pid{NominalModel{}};
   ArcController arc{NominalModel{}};
   NnarcStateController state{NominalModel{}};
-  Controller* all[] = {&pid, &arc, &state};
+  NnarcDcController dc{NominalModel{}};
+  Controller* all[] = {&pid, &arc, &state, &dc};
   const long before = g_allocations.load();
   double sum = 0.0;
   for (Controller* c : all) {
@@ -117,6 +119,7 @@ TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
 // inside would terminate, never unwind into the loop).
 static_assert(noexcept(std::declval<Controller&>().step(Measurement{}, ReferenceSample{})));
 static_assert(noexcept(std::declval<NnarcController&>().step(Measurement{}, ReferenceSample{})));
+static_assert(noexcept(std::declval<NnarcDcController&>().step(Measurement{}, ReferenceSample{})));
 
 TEST(RealTime, LockCounterSeesLocks) {
   std::mutex m;
@@ -130,7 +133,8 @@ TEST(RealTime, ControllerStepsTakeNoLock) {
   NnarcController nn{NominalModel{}};
   PidController pid{NominalModel{}};
   ArcController arc{NominalModel{}};
-  Controller* all[] = {&nn, &pid, &arc};
+  NnarcDcController dc{NominalModel{}};
+  Controller* all[] = {&nn, &pid, &arc, &dc};
   for (Controller* c : all) c->reset(Measurement{0.0, 0.0, 0.0});
   const long before = g_locks.load();
   double sum = 0.0;

@@ -12,4 +12,5 @@ hydroarc_layer(core STATIC VERIFY
     control/nnarc_state.cpp
     control/pid.cpp
     control/arc.cpp
+    control/nnarc_dc.cpp
   LINK hydroarc::interface Eigen3::Eigen)

@@ -2,6 +2,7 @@
 
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/control/nnarc_dc.hpp"
 #include "hydroarc/control/nnarc_state.hpp"
 #include "hydroarc/control/pid.hpp"
 
@@ -31,6 +32,9 @@ BuiltController makeController(const Scenario& sc) {
       break;
     case ControllerType::kArc:
       b.controller = std::make_unique<ArcController>(c.nominal, c.arc);
+      break;
+    case ControllerType::kNnarcDc:
+      b.controller = std::make_unique<NnarcDcController>(c.nominal, c.nnarc_dc);
       break;
   }
   return b;

@@ -13,11 +13,12 @@ enum class ControllerType {
   kNnarcState,  ///< UPPER BOUND: NNARC with the true rate (a sensor the paper lacks)
   kPid,         ///< PID + nominal velocity feed-forward (industrial default)
   kArc,         ///< model-based adaptive robust control (Yao et al.)
+  kNnarcDc,     ///< desired-compensation NNARC with integral action (ours)
 };
 
-inline constexpr std::array<ControllerType, 5> kAllControllerTypes = {
-    ControllerType::kNnarc, ControllerType::kDrc, ControllerType::kNnarcState, ControllerType::kPid,
-    ControllerType::kArc};
+inline constexpr std::array<ControllerType, 6> kAllControllerTypes = {
+    ControllerType::kNnarc, ControllerType::kDrc, ControllerType::kNnarcState,
+    ControllerType::kPid,   ControllerType::kArc, ControllerType::kNnarcDc};
 
 constexpr std::string_view controllerName(ControllerType t) {
   switch (t) {
@@ -31,6 +32,8 @@ constexpr std::string_view controllerName(ControllerType t) {
       return "pid";
     case ControllerType::kArc:
       return "arc";
+    case ControllerType::kNnarcDc:
+      return "nnarc_dc";
   }
   return "nnarc";
 }

@@ -13,6 +13,7 @@
 
 #include "hydroarc/control/arc_params.hpp"
 #include "hydroarc/control/controller_type.hpp"
+#include "hydroarc/control/nnarc_dc_params.hpp"
 #include "hydroarc/control/nnarc_params.hpp"
 #include "hydroarc/control/nominal_model.hpp"
 #include "hydroarc/control/pid_params.hpp"
@@ -67,10 +68,11 @@ struct OutputParams {
 /// controller is told about the plant, and each controller's own gains.
 struct ControllerConfig {
   ControllerType type = ControllerType::kNnarc;  ///< controller.type
-  NominalModel nominal{};  ///< controller.*, observer.*, guard, simulation.control_period_s
-  NnarcGains nnarc{};      ///< controller.* (nnarc, drc, nnarc_state)
-  PidGains pid{};          ///< pid.*
-  ArcGains arc{};          ///< arc.*
+  NominalModel nominal{};   ///< controller.*, observer.*, guard, simulation.control_period_s
+  NnarcGains nnarc{};       ///< controller.* (nnarc, drc, nnarc_state)
+  PidGains pid{};           ///< pid.*
+  ArcGains arc{};           ///< arc.*
+  NnarcDcGains nnarc_dc{};  ///< nnarc_dc.*
 };
 
 struct Scenario {

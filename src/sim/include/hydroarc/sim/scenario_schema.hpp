@@ -16,15 +16,16 @@
 
 namespace hydroarc {
 
+// The choices of controller.type: every kAllControllerTypes entry, by its name.
 template <>
 struct ChoiceNames<ControllerType> {
-  static constexpr std::array<std::pair<ControllerType, std::string_view>, 5> values = {{
-      {ControllerType::kNnarc, controllerName(ControllerType::kNnarc)},
-      {ControllerType::kDrc, controllerName(ControllerType::kDrc)},
-      {ControllerType::kNnarcState, controllerName(ControllerType::kNnarcState)},
-      {ControllerType::kPid, controllerName(ControllerType::kPid)},
-      {ControllerType::kArc, controllerName(ControllerType::kArc)},
-  }};
+  static constexpr auto values = [] {
+    std::array<std::pair<ControllerType, std::string_view>, kAllControllerTypes.size()> v{};
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      v[i] = {kAllControllerTypes[i], controllerName(kAllControllerTypes[i])};
+    }
+    return v;
+  }();
 };
 
 template <>
@@ -198,7 +199,8 @@ void Scenario::visitParams(V& v) {
   v.field(
       P{"controller.type", anyValue(), "", "ours",
         "controller to run: nnarc; drc (nnarc, adaptation off); nnarc_state (UPPER BOUND: "
-        "nnarc fed the true rate, a sensor the paper lacks); pid; arc (parametric ARC)"},
+        "nnarc fed the true rate, a sensor the paper lacks); pid; arc (parametric ARC); "
+        "nnarc_dc (desired-compensation NNARC with integral action)"},
       [](auto& s) -> auto& { return s.controller.type; });
   v.block(
       "controller.", [](auto& s) -> auto& { return s.controller.nominal; });
@@ -208,6 +210,8 @@ void Scenario::visitParams(V& v) {
       "pid.", [](auto& s) -> auto& { return s.controller.pid; });
   v.block(
       "arc.", [](auto& s) -> auto& { return s.controller.arc; });
+  v.rootBlock(
+      "nnarc_dc.", [](auto& s) -> auto& { return s.controller.nnarc_dc; });
   // output: what `hydroarc run` writes
   v.block(
       "output.", [](auto& s) -> auto& { return s.output; });

@@ -1,0 +1,183 @@
+// nnarc_dc: the analytic derivative of alpha2 (incl. the weights' rate), the
+// priors from the declared nominal model, one anti-windup rule for the
+// integral and the networks, the error observer, and the closed loop.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "hydroarc/control/nnarc_dc.hpp"
+#include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
+#include "hydroarc/sim/metrics.hpp"
+#include "support.hpp"
+
+using namespace hydroarc;
+using hydroarc::test::sineRef;
+
+namespace {
+
+// Non-trivial weights so that every term of alpha2 matters.
+void perturbWeights(NnarcDcController& c) {
+  auto& f2 = const_cast<RbfNetwork<2>&>(c.f2Net());
+  for (int j = 0; j < f2.neurons(); ++j) f2.setWeight(j, 0.3 * std::sin(0.37 * j));
+  auto& b2 = const_cast<RbfNetwork<1>&>(c.b2Net());
+  for (int j = 0; j < b2.neurons(); ++j) b2.setWeight(j, 0.8 + 0.5 * std::cos(0.9 * j));
+}
+
+}  // namespace
+
+TEST(NnarcDc, Alpha2DerivativesMatchCentralDifferences) {
+  NnarcDcController c{NominalModel{}};
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  perturbWeights(c);
+  const double z1 = 2e-4, z2 = -3e-3, in = 1e-5, t = 0.7;
+  const auto a = c.alpha2(z1, z2, in, sineRef(t));
+  ASSERT_GT(a.b2_hat, NominalModel{}.b2_min);  // not clamped: db2/dt matters
+  const auto val = [&](double e1, double e2, double i, double tt) {
+    return c.alpha2(e1, e2, i, sineRef(tt)).value;
+  };
+  const double h1 = 1e-7, h2 = 1e-6, hi = 1e-8, ht = 1e-6;
+  const double d_z1 = (val(z1 + h1, z2, in, t) - val(z1 - h1, z2, in, t)) / (2 * h1);
+  const double d_z2 = (val(z1, z2 + h2, in, t) - val(z1, z2 - h2, in, t)) / (2 * h2);
+  const double d_in = (val(z1, z2, in + hi, t) - val(z1, z2, in - hi, t)) / (2 * hi);
+  const double d_t = (val(z1, z2, in, t + ht) - val(z1, z2, in, t - ht)) / (2 * ht);
+  EXPECT_NEAR(a.d_z1, d_z1, 1e-5 * std::fabs(d_z1));
+  EXPECT_NEAR(a.d_z2hat, d_z2, 1e-5 * std::fabs(d_z2));
+  EXPECT_NEAR(a.d_int, d_in, 1e-5 * std::fabs(d_in));
+  EXPECT_NEAR(a.d_t, d_t, 1e-5 * std::fabs(d_t) + 1e-9);
+  EXPECT_NE(a.d_t, 0.0);
+}
+
+// d(alpha2)/dW dW/dt, the term the paper leaves out: the change of alpha2 over
+// one adaptation step, at the step's own error states, divided by the period.
+TEST(NnarcDc, WeightRateTermIsTheChangeOfAlpha2OverOneAdaptationStep) {
+  NnarcDcParams p;
+  p.f2.gamma = 0.5;
+  p.b2.gamma = 0.5;
+  p.nominal.u_max_V = 100.0;  // no saturation: every step adapts
+  NnarcDcController c(p);
+  perturbWeights(c);
+  const double dt = p.nominal.period_s;
+  int checked = 0;
+  for (int k = 0; k < 400; ++k) {
+    const double t = k * dt;
+    const ReferenceSample r = sineRef(t);
+    // Before the step: the weights that this step's alpha2 uses.
+    NnarcDcController before = c;
+    const ValveCommand u = c.step(
+        Measurement{t, r.theta_rad + 1e-3 * std::sin(7 * t), 2e6 + 1e5 * std::sin(5 * t)}, r);
+    if (k < 10 || (u.status & kStatusAdaptationFrozen) != 0u) continue;
+    const NnarcDcSignals& s = c.signals();
+    const double a0 = before.alpha2(s.z1, s.z2_hat, s.integral, r).value;
+    const double a1 = c.alpha2(s.z1, s.z2_hat, s.integral, r).value;
+    const double fd = (a1 - a0) / dt;
+    EXPECT_NEAR(s.dalpha2_weights, fd, 1e-3 * std::fabs(fd) + 1e-9) << "k = " << k;
+    checked += std::fabs(fd) > 0.0 ? 1 : 0;
+  }
+  EXPECT_EQ(checked, 390);
+}
+
+TEST(NnarcDc, PriorsFollowTheDeclaredNominalModel) {
+  NominalModel n;
+  n.b2_nominal = 2.5e4;
+  n.b3_nominal = 3.1e8;
+  NnarcDcController c(n);
+  c.step(Measurement{0.0, 0.0, 0.0}, sineRef(0.0));
+  EXPECT_DOUBLE_EQ(c.estimates().b2_hat, 2.5e4);
+  EXPECT_DOUBLE_EQ(c.estimates().b3_hat, 3.1e8);
+  EXPECT_DOUBLE_EQ(c.signals().f2_hat, 0.0);
+}
+
+TEST(NnarcDc, EstimatesStayAboveDeclaredLowerBounds) {
+  NnarcDcParams p;
+  p.b2.initial_output = -0.9;  // the network says b2 = 0.1 nominal
+  p.b3.initial_output = -0.9;
+  p.b2.w_min = -100.0;
+  p.b3.w_min = -100.0;
+  NnarcDcController c(p);
+  const ValveCommand cmd = c.step(Measurement{0.0, 0.01, 1e5}, sineRef(0.0));
+  EXPECT_TRUE(std::isfinite(cmd.u_V));
+  EXPECT_DOUBLE_EQ(c.estimates().b2_hat, p.nominal.b2_min);
+  EXPECT_DOUBLE_EQ(c.estimates().b3_hat, p.nominal.b3_min);
+}
+
+TEST(NnarcDc, KinematicFlowIsFedForwardOnTheReferenceRate) {
+  NnarcDcController c{NominalModel{}};
+  const ReferenceSample r = sineRef(0.3);
+  c.step(Measurement{0.0, r.theta_rad, 0.0}, r);
+  EXPECT_DOUBLE_EQ(c.signals().q_kinematic,
+                   NominalModel{}.displacement_m3_per_rad * r.dtheta_rad_s);
+}
+
+// The integral and the weights share the skeleton's anti-windup: both hold
+// while the valve is saturated; with adapt = false only the weights hold.
+TEST(NnarcDc, IntegralAndWeightsHoldWhileSaturated) {
+  NnarcDcParams p;
+  p.nominal.u_max_V = 1e-6;  // every command saturates
+  NnarcDcController c(p);
+  const double w = c.f2Net().weight(40);
+  for (int k = 0; k < 50; ++k) {
+    const double t = k * p.nominal.period_s;
+    const ValveCommand u = c.step(Measurement{t, 0.2, 0.0}, sineRef(t));
+    EXPECT_TRUE(u.status & kStatusSaturated);
+    EXPECT_TRUE(u.status & kStatusAdaptationFrozen);
+  }
+  EXPECT_EQ(c.signals().integral, 0.0);
+  EXPECT_EQ(c.f2Net().weight(40), w);
+
+  p.nominal.u_max_V = 1e3;  // never saturates
+  NnarcDcParams off = p;
+  off.adapt = false;
+  NnarcDcController on_c(p), off_c(off);
+  for (int k = 0; k < 50; ++k) {
+    const double t = k * p.nominal.period_s;
+    const Measurement m{t, sineRef(t).theta_rad + 1e-3, 1e5};
+    on_c.step(m, sineRef(t));
+    off_c.step(m, sineRef(t));
+  }
+  EXPECT_GT(off_c.signals().integral, 0.0);  // the integral runs with adapt off
+  EXPECT_EQ(off_c.f2Net().weight(40), w);
+  EXPECT_NE(on_c.f2Net().weight(40), w);
+}
+
+// The observer runs on the tracking error: for an arm that follows the
+// reference with a known error e(t) = a sin(w t), z2_hat converges to de/dt.
+TEST(NnarcDc, ErrorObserverEstimatesTheRateError) {
+  NominalModel n;
+  n.observer.epsilon_s = 1e-3;
+  NnarcDcController c(n);
+  const double a = 1e-3, w = 3.0;
+  double worst = 0.0;
+  for (int k = 0; k < 20000; ++k) {
+    const double t = k * n.period_s;
+    const ReferenceSample r = sineRef(t);
+    // (a varying pressure: a constant one would trip the guard's frozen-sensor check)
+    c.step(Measurement{t, r.theta_rad + a * std::sin(w * t), 1e6 * std::sin(2 * t)}, r);
+    if (t > 0.05) worst = std::max(worst, std::fabs(c.signals().z2_hat - a * w * std::cos(w * t)));
+  }
+  // Linear observer, poles at -1/eps: the lag error is ~ 2 eps |e''| = 2 eps a w^2.
+  EXPECT_LT(worst, 3.0 * n.observer.epsilon_s * a * w * w);
+  EXPECT_GT(worst, 0.0);
+}
+
+TEST(NnarcDc, RejectsBadGains) {
+  NnarcDcParams p;
+  p.lambda = 0.0;
+  EXPECT_THROW(NnarcDcController{p}, std::invalid_argument);
+  p = NnarcDcParams{};
+  p.lambda_i = -1.0;
+  EXPECT_THROW(NnarcDcController{p}, std::invalid_argument);
+}
+
+// Closed loop, the paper's scenario with nnarc_dc's compiled-in defaults: it
+// tracks an order of magnitude better than the paper's controller (1.05e-5).
+TEST(NnarcDc, PaperScenarioTracksBelowTwoMicroradians) {
+  Scenario sc = loadScenarioFile(std::string(HYDROARC_SOURCE_DIR) + "/configs/paper.toml");
+  sc.controller.type = ControllerType::kNnarcDc;
+  const Recording rec = simulateScenario(sc);
+  const RunSummary s = summarize(rec, sc.simulation.window_start_s);
+  EXPECT_FALSE(diverged(s));
+  EXPECT_LT(s.rms_error_rad, 2e-6);
+  EXPECT_LT(s.u_total_variation_V_per_s, 1.0);
+  EXPECT_EQ(s.saturated_fraction, 0.0);
+}
