@@ -131,13 +131,40 @@ TEST(NnarcDc, IntegralAndWeightsHoldWhileSaturated) {
   NnarcDcController on_c(p), off_c(off);
   for (int k = 0; k < 50; ++k) {
     const double t = k * p.nominal.period_s;
-    const Measurement m{t, sineRef(t).theta_rad + 1e-3, 1e5};
+    const Measurement m{t, sineRef(t).theta_rad + 1e-4, 1e5};
     on_c.step(m, sineRef(t));
     off_c.step(m, sineRef(t));
   }
   EXPECT_GT(off_c.signals().integral, 0.0);  // the integral runs with adapt off
   EXPECT_EQ(off_c.f2Net().weight(40), w);
   EXPECT_NE(on_c.f2Net().weight(40), w);
+}
+
+// Outside the learning zone (|z1| or |s|/lambda above learn_error_rad: a
+// start-up step, a fault's recovery) neither the integral nor a weight moves.
+TEST(NnarcDc, NothingIsLearntOutsideTheLearningZone) {
+  NnarcDcParams p;
+  p.nominal.u_max_V = 1e3;  // never saturates: only the zone can freeze learning
+  p.learn_error_rad = 1e-3;
+  for (const double error : {2e-3, 5e-4}) {
+    NnarcDcController c(p);
+    const double w = c.f2Net().weight(40);
+    bool frozen = true;
+    for (int k = 0; k < 3; ++k) {
+      const double t = k * p.nominal.period_s;
+      const ValveCommand u = c.step(Measurement{t, sineRef(t).theta_rad + error, 1e5}, sineRef(t));
+      frozen = frozen && (u.status & kStatusAdaptationFrozen) != 0u;
+    }
+    if (error > p.learn_error_rad) {
+      EXPECT_TRUE(frozen);
+      EXPECT_EQ(c.signals().integral, 0.0);
+      EXPECT_EQ(c.f2Net().weight(40), w);
+    } else {
+      EXPECT_FALSE(frozen);
+      EXPECT_GT(c.signals().integral, 0.0);
+      EXPECT_NE(c.f2Net().weight(40), w);
+    }
+  }
 }
 
 // The observer runs on the tracking error: for an arm that follows the

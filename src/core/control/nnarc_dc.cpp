@@ -39,6 +39,7 @@ void NnarcDcController::doReset(const Measurement& /*m0*/) noexcept {
   // is not known here), with z2_hat = 0.
   observer_primed_ = false;
   integral_ = 0.0;
+  in_zone_ = false;
   f2_ = f2_init_;
   b2_ = b2_init_;
   f3_ = f3_init_;
@@ -127,8 +128,13 @@ double NnarcDcController::doStep(const Measurement& m, const ReferenceSample& r,
   // the observer's equations, d(int z1)/dt = z1, and the weights' own rate
   // (the term the paper leaves out). The remainder d_z1 (z2 - z2_hat) is left
   // to the feedback gains, as in the paper.
+  // The learning zone: |s| / lambda is the position error s stands for, so a
+  // small z1 with a large rate error (the end of a start-up transient) is not
+  // yet near the reference.
+  in_zone_ =
+      std::fabs(z1) <= p_.learn_error_rad && std::fabs(a2.s) <= p_.lambda * p_.learn_error_rad;
   double dalpha2_w = 0.0;
-  if (p_.adapt) {
+  if (p_.adapt && in_zone_) {
     dalpha2_w = a2.d_f2hat * nom.b2_nominal * outputRate(f2_, sig_f2_) +
                 a2.d_b2hat * nom.b2_nominal * outputRate(b2_, sig_b2_);
   }
@@ -171,8 +177,10 @@ double NnarcDcController::doStep(const Measurement& m, const ReferenceSample& r,
 }
 
 // The skeleton calls this only while the loop is closed (valve not saturated,
-// guard allowing): the integral and the weights share one anti-windup rule.
+// guard allowing); both also wait while the error is outside the learning
+// zone. The integral and the weights share this one anti-windup rule.
 bool NnarcDcController::doAdapt(double dt_s) noexcept {
+  if (!in_zone_) return false;
   integral_ += sig_.z1 * dt_s;
   if (!p_.adapt) return false;
   f2_.adapt(sig_f2_, dt_s);

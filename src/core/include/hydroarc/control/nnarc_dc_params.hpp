@@ -82,17 +82,20 @@ inline RbfNetworkParams<1> defaultDcB3Network() {
 // Keys nnarc_dc.* (X: type, name, default, range, unit, source, description).
 // s = z2_hat + lambda z1 + lambda_i int z1;  alpha2s = -(k2/b2_nominal) s;
 // q_s = -(k3/b3_nominal) z3 (README, "nnarc_dc").
-#define HYDROARC_NNARC_DC_GAINS(X)                                                           \
-  X(bool, adapt, true, anyValue(), "", "ours",                                               \
-    "false switches every network's adaptation off and changes nothing else (the integral "  \
-    "still runs)")                                                                           \
-  X(double, lambda, 200.0, above(0.0), "1/s", "ours",                                        \
-    "sliding-surface slope on the tracking error: s = z2_hat + lambda z1 + lambda_i int z1") \
-  X(double, lambda_i, 2000.0, atLeast(0.0), "1/s^2", "ours",                                 \
-    "integral weight in s (0 = no integral action); the integral holds while the valve is "  \
-    "saturated or the guard freezes learning, as the adaptation does")                       \
-  X(double, k2, 300.0, atLeast(0.0), "1/s", "ours",                                          \
-    "step-1 feedback: alpha2s = -(k2/b2_nominal) s")                                         \
+#define HYDROARC_NNARC_DC_GAINS(X)                                                            \
+  X(bool, adapt, true, anyValue(), "", "ours",                                                \
+    "false switches every network's adaptation off and changes nothing else (the integral "   \
+    "still runs)")                                                                            \
+  X(double, lambda, 200.0, above(0.0), "1/s", "ours",                                         \
+    "sliding-surface slope on the tracking error: s = z2_hat + lambda z1 + lambda_i int z1")  \
+  X(double, lambda_i, 2000.0, atLeast(0.0), "1/s^2", "ours",                                  \
+    "integral weight in s (0 = no integral action); the integral holds while the valve is "   \
+    "saturated or the guard freezes learning, as the adaptation does")                        \
+  X(double, learn_error_rad, 0.005, above(0.0), "rad", "ours",                                \
+    "the networks learn and the integral runs only while |z1| and |s| / lambda are <= this: " \
+    "the reference's regressors stand for the arm's only near the reference")                 \
+  X(double, k2, 300.0, atLeast(0.0), "1/s", "ours",                                           \
+    "step-1 feedback: alpha2s = -(k2/b2_nominal) s")                                          \
   X(double, k3, 1000.0, atLeast(0.0), "1/s", "ours", "step-2 feedback: q_s = -(k3/b3_nominal) z3")
 
 struct NnarcDcGains {
