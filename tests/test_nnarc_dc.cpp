@@ -140,31 +140,32 @@ TEST(NnarcDc, IntegralAndWeightsHoldWhileSaturated) {
   EXPECT_NE(on_c.f2Net().weight(40), w);
 }
 
-// Outside the learning zone (|z1| or |s|/lambda above learn_error_rad: a
-// start-up step, a fault's recovery) neither the integral nor a weight moves.
-TEST(NnarcDc, NothingIsLearntOutsideTheLearningZone) {
+// Beyond the learning zone's edge e_L (a start-up step, a fault's recovery)
+// the learning signals saturate: two errors beyond it teach the networks and
+// the integral exactly the same, one inside it teaches them its own amount.
+TEST(NnarcDc, LearningSignalsSaturateAtTheZoneEdge) {
   NnarcDcParams p;
-  p.nominal.u_max_V = 1e3;  // never saturates: only the zone can freeze learning
+  p.nominal.u_max_V = 1e3;  // never saturates
   p.learn_error_rad = 1e-3;
-  for (const double error : {2e-3, 5e-4}) {
+  const auto run = [&](double error) {
     NnarcDcController c(p);
-    const double w = c.f2Net().weight(40);
-    bool frozen = true;
     for (int k = 0; k < 3; ++k) {
       const double t = k * p.nominal.period_s;
       const ValveCommand u = c.step(Measurement{t, sineRef(t).theta_rad + error, 1e5}, sineRef(t));
-      frozen = frozen && (u.status & kStatusAdaptationFrozen) != 0u;
+      EXPECT_FALSE(u.status & kStatusAdaptationFrozen);
     }
-    if (error > p.learn_error_rad) {
-      EXPECT_TRUE(frozen);
-      EXPECT_EQ(c.signals().integral, 0.0);
-      EXPECT_EQ(c.f2Net().weight(40), w);
-    } else {
-      EXPECT_FALSE(frozen);
-      EXPECT_GT(c.signals().integral, 0.0);
-      EXPECT_NE(c.f2Net().weight(40), w);
-    }
-  }
+    return c;
+  };
+  const NnarcDcController far1 = run(2e-3), far2 = run(5e-3), near = run(5e-4);
+  const double dt = p.nominal.period_s;
+  // The integral after the second and third samples (the first only primes it).
+  EXPECT_DOUBLE_EQ(far1.signals().integral, 2 * dt * p.learn_error_rad);
+  EXPECT_DOUBLE_EQ(far2.signals().integral, far1.signals().integral);
+  EXPECT_DOUBLE_EQ(near.signals().integral, 2 * dt * 5e-4);
+  EXPECT_EQ(far1.f2Net().weight(40), far2.f2Net().weight(40));
+  EXPECT_EQ(far1.b2Net().weight(4), far2.b2Net().weight(4));
+  EXPECT_NE(near.f2Net().weight(40), far1.f2Net().weight(40));
+  EXPECT_NE(far1.f2Net().weight(40), NnarcDcController(p).f2Net().weight(40));
 }
 
 // The observer runs on the tracking error: for an arm that follows the
@@ -207,4 +208,24 @@ TEST(NnarcDc, PaperScenarioTracksBelowTwoMicroradians) {
   EXPECT_LT(s.rms_error_rad, 2e-6);
   EXPECT_LT(s.u_total_variation_V_per_s, 1.0);
   EXPECT_EQ(s.saturated_fraction, 0.0);
+}
+
+// The step-2 cross term is -c b2_hat s / b3_hat in q: halving c adds back half
+// of it, and nothing else changes (adaptation off, so the states stay equal).
+TEST(NnarcDc, CouplingScalesOnlyTheCrossTerm) {
+  NnarcDcParams p;
+  p.adapt = false;
+  NnarcDcParams half = p;
+  half.coupling = 0.5;
+  NnarcDcController a(p), b(half);
+  for (int k = 0; k < 20; ++k) {
+    const double t = k * p.nominal.period_s;
+    const Measurement m{t, sineRef(t).theta_rad + 2e-4 * std::sin(40 * t), 2e6};
+    a.step(m, sineRef(t));
+    b.step(m, sineRef(t));
+    const NnarcDcSignals& sa = a.signals();
+    EXPECT_DOUBLE_EQ(b.signals().s, sa.s);
+    EXPECT_NEAR(b.signals().q - sa.q, 0.5 * sa.b2_hat * sa.s / sa.b3_hat,
+                1e-12 * std::fabs(sa.q) + 1e-18);
+  }
 }

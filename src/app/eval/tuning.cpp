@@ -39,9 +39,9 @@ std::vector<std::string> tunedKeys(ControllerType t) {
     case ControllerType::kDrc:  // no adaptation
       return {"controller.lambda", "controller.k2s1", "controller.k3s1", "observer.epsilon_s"};
     case ControllerType::kNnarcDc:
-      return {"nnarc_dc.lambda",   "nnarc_dc.lambda_i", "nnarc_dc.k2",
-              "nnarc_dc.k3",       "nnarc_dc.f2.gamma", "nnarc_dc.b2.gamma",
-              "nnarc_dc.f3.gamma", "nnarc_dc.b3.gamma", "observer.epsilon_s"};
+      return {"nnarc_dc.lambda",   "nnarc_dc.lambda_i", "nnarc_dc.k2",       "nnarc_dc.k3",
+              "nnarc_dc.f2.gamma", "nnarc_dc.b2.gamma", "nnarc_dc.f3.gamma", "nnarc_dc.b3.gamma",
+              "nnarc_dc.coupling", "observer.epsilon_s"};
     case ControllerType::kPid:
       return {"pid.kp", "pid.ki", "pid.kd", "pid.derivative_filter_s"};
     case ControllerType::kArc:

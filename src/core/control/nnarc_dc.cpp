@@ -1,5 +1,6 @@
 #include "hydroarc/control/nnarc_dc.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace hydroarc {
@@ -39,7 +40,7 @@ void NnarcDcController::doReset(const Measurement& /*m0*/) noexcept {
   // is not known here), with z2_hat = 0.
   observer_primed_ = false;
   integral_ = 0.0;
-  in_zone_ = false;
+  z1_learn_ = 0.0;
   f2_ = f2_init_;
   b2_ = b2_init_;
   f3_ = f3_init_;
@@ -118,28 +119,31 @@ double NnarcDcController::doStep(const Measurement& m, const ReferenceSample& r,
   const Alpha2 a2 = alpha2(z1, z2h, integral_, r);
   const double z3 = x3 - a2.value;
 
+  // The learning signals saturate at the edge of the learning zone: s at
+  // +-lambda e_L, z1 at +-e_L (e_L = learn_error_rad). Near the reference they
+  // are the Lyapunov signals; after a start-up step or a fault, where s is a
+  // thousand times larger, the weights and the integral still move the right
+  // way, but at a bounded rate (docs/nnarc_dc.md, item 7).
+  const double e_l = p_.learn_error_rad;
+  const double s_learn = std::clamp(a2.s, -p_.lambda * e_l, p_.lambda * e_l);
+  z1_learn_ = std::clamp(z1, -e_l, e_l);
   // Adaptation signals (sensitivity of each estimate to its weights times the
-  // Lyapunov signal): f2: s, b2: s x3, f3: z3, b3: alpha3a z3.
+  // Lyapunov signal): f2: s, b2: s x3, f3: z3 / c, b3: alpha3a z3 / c.
   const double c_f3 = nom.b3_nominal * nom.displacement_m3_per_rad;
-  sig_f2_ = nom.b2_nominal * p_.f2.output_scale * a2.s;
-  sig_b2_ = nom.b2_nominal * p_.b2.output_scale * a2.s * x3;
+  sig_f2_ = nom.b2_nominal * p_.f2.output_scale * s_learn;
+  sig_b2_ = nom.b2_nominal * p_.b2.output_scale * s_learn * x3;
 
   // d(alpha2)/dt, computable part: z1' = z2 replaced by z2_hat, dz2_hat from
-  // the observer's equations, d(int z1)/dt = z1, and the weights' own rate
-  // (the term the paper leaves out). The remainder d_z1 (z2 - z2_hat) is left
-  // to the feedback gains, as in the paper.
-  // The learning zone: |s| / lambda is the position error s stands for, so a
-  // small z1 with a large rate error (the end of a start-up transient) is not
-  // yet near the reference.
-  in_zone_ =
-      std::fabs(z1) <= p_.learn_error_rad && std::fabs(a2.s) <= p_.lambda * p_.learn_error_rad;
+  // the observer's equations, d(int z1)/dt = z1 (clipped), and the weights' own
+  // rate (the term the paper leaves out). The remainder d_z1 (z2 - z2_hat) is
+  // left to the feedback gains, as in the paper.
   double dalpha2_w = 0.0;
-  if (p_.adapt && in_zone_) {
+  if (p_.adapt) {
     dalpha2_w = a2.d_f2hat * nom.b2_nominal * outputRate(f2_, sig_f2_) +
                 a2.d_b2hat * nom.b2_nominal * outputRate(b2_, sig_b2_);
   }
   const double da2 =
-      a2.d_t + a2.d_z1 * z2h + a2.d_z2hat * est.domega_hat + a2.d_int * z1 + dalpha2_w;
+      a2.d_t + a2.d_z1 * z2h + a2.d_z2hat * est.domega_hat + a2.d_int * z1_learn_ + dalpha2_w;
 
   // Step 2 (eq. 31 with the kinematic flow fed forward on the reference rate):
   //   dz3/dt = f3r + b3 q' - d(alpha2)/dt,  f3r = f3 + b3 A K_theta dtheta_d.
@@ -148,11 +152,12 @@ double NnarcDcController::doStep(const Measurement& m, const ReferenceSample& r,
   const double f3h = c_f3 * f3o.value;
   const double b3_raw = nom.b3_nominal * (1.0 + b3o.value);
   const double b3h = (b3_raw > nom.b3_min) ? b3_raw : nom.b3_min;
-  const double a3a = (da2 - f3h - a2.b2_hat * a2.s) / b3h;
+  const double a3a = (da2 - f3h - p_.coupling * a2.b2_hat * a2.s) / b3h;
   const double q_kin = nom.displacement_m3_per_rad * r.dtheta_rad_s;
   const double q = q_kin + a3a - (p_.k3 / nom.b3_nominal) * z3;
-  sig_f3_ = c_f3 * p_.f3.output_scale * z3;
-  sig_b3_ = nom.b3_nominal * p_.b3.output_scale * a3a * z3;
+  // z3 enters V with the weight 1/c.
+  sig_f3_ = c_f3 * p_.f3.output_scale * z3 / p_.coupling;
+  sig_b3_ = nom.b3_nominal * p_.b3.output_scale * a3a * z3 / p_.coupling;
 
   sig_.z1 = z1;
   sig_.z2_hat = z2h;
@@ -177,11 +182,10 @@ double NnarcDcController::doStep(const Measurement& m, const ReferenceSample& r,
 }
 
 // The skeleton calls this only while the loop is closed (valve not saturated,
-// guard allowing); both also wait while the error is outside the learning
-// zone. The integral and the weights share this one anti-windup rule.
+// guard allowing): the integral and the weights share this one anti-windup
+// rule, and the same saturated learning signals.
 bool NnarcDcController::doAdapt(double dt_s) noexcept {
-  if (!in_zone_) return false;
-  integral_ += sig_.z1 * dt_s;
+  integral_ += z1_learn_ * dt_s;
   if (!p_.adapt) return false;
   f2_.adapt(sig_f2_, dt_s);
   b2_.adapt(sig_b2_, dt_s);

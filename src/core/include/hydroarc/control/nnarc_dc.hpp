@@ -74,7 +74,7 @@ class NnarcDcController : public Controller {
   HighGainObserver observer_;  ///< on the tracking error z1
   bool observer_primed_ = false;
   double integral_ = 0.0;  ///< int z1 dt [rad s]
-  bool in_zone_ = false;   ///< the last step's error was in the learning zone
+  double z1_learn_ = 0.0;  ///< the last step's z1, saturated at +-learn_error_rad [rad]
   RbfNetwork<2> f2_;
   RbfNetwork<1> b2_;
   RbfNetwork<2> f3_;

@@ -92,8 +92,11 @@ inline RbfNetworkParams<1> defaultDcB3Network() {
     "integral weight in s (0 = no integral action); the integral holds while the valve is "   \
     "saturated or the guard freezes learning, as the adaptation does")                        \
   X(double, learn_error_rad, 0.005, above(0.0), "rad", "ours",                                \
-    "the networks learn and the integral runs only while |z1| and |s| / lambda are <= this: " \
-    "the reference's regressors stand for the arm's only near the reference")                 \
+    "edge e_L of the learning zone: the networks learn from s saturated at +-lambda e_L and " \
+    "the integral integrates z1 saturated at +-e_L (bounded learning after a start-up step)") \
+  X(double, coupling, 1.0, above(0.0), "", "ours",                                            \
+    "weight c of the step-2 cross term -c b2_hat s (V = s^2/2 + z3^2/(2c), stable for any "   \
+    "c > 0); 1 = the paper's; smaller = less rate feedback through the valve")                \
   X(double, k2, 300.0, atLeast(0.0), "1/s", "ours",                                           \
     "step-1 feedback: alpha2s = -(k2/b2_nominal) s")                                          \
   X(double, k3, 1000.0, atLeast(0.0), "1/s", "ours", "step-2 feedback: q_s = -(k3/b3_nominal) z3")
