@@ -1,6 +1,7 @@
 // hydroarc command line: config -> scenario -> closed loop -> recorder -> files.
 //   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
-//   hydroarc tune [--controller NAME|all] --out DIR     (configs/tuned/<name>.toml)
+//   hydroarc tune [--controller NAME|all] [--config F ...] --out DIR
+//                                  (DIR/<profile>/<name>.toml, profile = the stem of F)
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
 //   hydroarc plot DIR                  (figures and report.html: python3 -m hydroarc.plot)
 //   hydroarc keys                      (every scenario key, its range, unit and source)
@@ -21,6 +22,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -28,6 +30,7 @@
 
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
@@ -51,6 +54,8 @@ extern char** environ;
 namespace {
 
 constexpr int kExitBadInput = 2;
+// Where `hydroarc tune` finds its tuning scenarios when no --config is given.
+constexpr const char* kTuningDir = "configs/tuning";
 
 // "hydroarc 0.1.0 (commit abc1234)"; without the parenthesis outside a git checkout.
 std::string versionLine() {
@@ -198,31 +203,87 @@ std::vector<hydroarc::ControllerType> controllerList(const std::vector<std::stri
   return out;
 }
 
-int tuneCommand(const std::vector<std::string>& names, const std::string& config,
-                const std::string& out_dir, int budget, unsigned threads,
+// The tuning files: those given, or every *.toml of configs/tuning/.
+std::vector<std::string> tuningFiles(const std::vector<std::string>& configs) {
+  if (!configs.empty()) return configs;
+  namespace fs = std::filesystem;
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (fs::is_directory(kTuningDir, ec)) {
+    for (const auto& e : fs::directory_iterator(kTuningDir, ec)) {
+      if (e.is_regular_file() && e.path().extension() == ".toml")
+        files.push_back(e.path().string());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  if (files.empty()) {
+    throw hydroarc::ConfigError("--config", "(none given)",
+                                std::string("a tuning scenario file, or *.toml files in ") +
+                                    kTuningDir + " (run from the source tree)");
+  }
+  return files;
+}
+
+int tuneCommand(const std::vector<std::string>& names, const std::vector<std::string>& configs,
+                const std::string& out_root, int budget, unsigned threads,
                 const std::vector<std::string>& sets, bool quiet) {
+  namespace fs = std::filesystem;
   const auto types = controllerList(names);
-  const hydroarc::Scenario tuning = resolveScenario(config, {}, sets);
   if (budget < 1)
     throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  // Every tuning scenario is loaded and checked before any simulation. One
+  // profile per file, named by its stem.
+  struct Profile {
+    std::string name, source;
+    hydroarc::Scenario tuning;
+  };
+  std::vector<Profile> profiles;
+  for (const std::string& file : tuningFiles(configs)) {
+    Profile p{fs::path(file).stem().string(), file, resolveScenario(file, {}, sets)};
+    for (const auto& s : sets) p.source += " --set " + s;
+    for (const auto& q : profiles) {
+      if (q.name == p.name) {
+        throw hydroarc::ConfigError("--config", "\"" + file + "\"",
+                                    "tuning files with distinct names (the profile is the "
+                                    "file's stem; \"" +
+                                        q.source + "\" has it too)");
+      }
+    }
+    // A profile folder tuned for another declared model would mix gains.
+    const fs::path existing = fs::path(out_root) / p.name / hydroarc::kProfileFile;
+    std::error_code ec;
+    if (fs::is_regular_file(existing, ec)) {
+      hydroarc::Scenario old;
+      hydroarc::applyScenarioFile(old, existing.string());
+      if (hydroarc::profileKeys(old.controller.nominal) !=
+          hydroarc::profileKeys(p.tuning.controller.nominal)) {
+        throw hydroarc::ConfigError(
+            "--out", "\"" + out_root + "\"",
+            "a folder whose profile '" + p.name + "' was tuned for the same control period and " +
+                "declared nominal model as " + file + " (" + existing.string() +
+                " differs): another --out, or remove that folder");
+      }
+    }
+    profiles.push_back(std::move(p));
+  }
   hydroarc::TuningOptions opt;
   opt.budget = budget;
-  std::string source = config;
-  for (const auto& s : sets) source += " --set " + s;
 
-  // One step per simulation of the budget, of every controller. The callback
-  // only counts; it never feeds back into the search.
+  // One step per simulation of the budget, of every controller and profile.
+  // The callback only counts; it never feeds back into the search.
+  const std::size_t jobs = profiles.size() * types.size();
   std::unique_ptr<hydroarc::Progress> progress;
   if (!quiet) {
     progress = std::make_unique<hydroarc::Progress>(
-        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(types.size()));
+        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(jobs));
     opt.on_simulation = [p = progress.get()] { p->advance(); };
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<hydroarc::TuningResult> results(types.size());
-  hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
-    results[i] = hydroarc::tuneController(tuning, types[i], opt);
+  std::vector<hydroarc::TuningResult> results(jobs);
+  hydroarc::parallelFor(jobs, threads, [&](std::size_t i) {
+    const Profile& p = profiles[i / types.size()];
+    results[i] = hydroarc::tuneController(p.tuning, types[i % types.size()], opt);
     // A search that stops short of its budget still completes its share.
     if (progress && results[i].simulations < budget)
       progress->advance(budget - results[i].simulations);
@@ -230,25 +291,39 @@ int tuneCommand(const std::vector<std::string>& names, const std::string& config
   const auto t1 = std::chrono::steady_clock::now();
   if (progress) progress->finish();
 
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const auto& r : results) {
-    files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
-                       hydroarc::renderTunedToml(r, opt, source));
+  // Each profile's folder is written whole (its files renamed into place together).
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const Profile& p = profiles[k];
+    std::vector<std::pair<std::string, std::string>> files;
+    files.emplace_back(hydroarc::kProfileFile,
+                       hydroarc::renderProfileToml(p.tuning, p.source, p.name));
+    for (std::size_t j = 0; j < types.size(); ++j) {
+      const auto& r = results[k * types.size() + j];
+      files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
+                         hydroarc::renderTunedToml(r, opt, p.source, p.name));
+    }
+    hydroarc::writeFilesAtomically((fs::path(out_root) / p.name).string(), files);
   }
-  hydroarc::writeFilesAtomically(out_dir, files);
   std::printf(
-      "hydroarc tune: scenario '%s', budget %d simulations per controller, %u threads, "
-      "%.1f s; files in %s\n",
-      tuning.name.c_str(), budget, hydroarc::resolveThreads(threads),
-      std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
-  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J default", "J tuned", "rms tuned",
-              "sims");
-  for (const auto& r : results) {
-    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
-                (std::string(hydroarc::controllerName(r.type)) +
-                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
-                    .c_str(),
-                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
+      "hydroarc tune: %zu profile(s), budget %d simulations per controller, %u threads, "
+      "%.1f s; files in %s/<profile>\n",
+      profiles.size(), budget, hydroarc::resolveThreads(threads),
+      std::chrono::duration<double>(t1 - t0).count(), out_root.c_str());
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const auto& sc = results[k * types.size()].scales;
+    std::printf("  profile %s (%s, scenario '%s'): w_h %.4g rad/s, w_c %.4g rad/s\n",
+                profiles[k].name.c_str(), profiles[k].source.c_str(),
+                profiles[k].tuning.name.c_str(), sc.w_h, sc.w_c);
+    std::printf("    %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
+                "sims");
+    for (std::size_t j = 0; j < types.size(); ++j) {
+      const auto& r = results[k * types.size() + j];
+      std::printf("    %-22s %12.3e %12.3e %12.3e %6d\n",
+                  (std::string(hydroarc::controllerName(r.type)) +
+                   (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
+                      .c_str(),
+                  r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
+    }
   }
   return 0;
 }
@@ -376,22 +451,29 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run one scenario and write its results");
   run->add_option("config", config, "scenario TOML file (default: built-in paper scenario)");
   run->add_option("--out,-o", out_dir, "output directory")->required();
-  run->add_option("--with", withs,
-                  "apply a TOML fragment after CONFIG, e.g. configs/tuned/pid.toml (repeatable)");
+  run->add_option(
+      "--with", withs,
+      "apply a TOML fragment after CONFIG, e.g. configs/tuned/1khz/pid.toml (repeatable)");
   run->add_option("--set", sets, "override a key: --set key=value (repeatable)");
   bool quiet = false;
   run->add_flag("--quiet,-q", quiet, "no progress on stderr (shown for runs over ~2 s)");
 
   std::vector<std::string> names;
-  std::string tune_config = "configs/tuning.toml";
+  std::vector<std::string> tune_configs;
   int budget = 200;
   unsigned threads = 0;
   CLI::App* tune = app.add_subcommand(
-      "tune", "tune controllers' gains on the tuning scenario with one procedure and budget");
+      "tune",
+      "tune controllers' gains on each tuning scenario (one profile each) with one procedure "
+      "and budget");
   tune->add_option("--controller", names, "a controller name or all (repeatable; default all)");
-  tune->add_option("--config", tune_config, "tuning scenario (default configs/tuning.toml)");
+  tune->add_option("--config", tune_configs,
+                   "tuning scenario; its stem names the profile (repeatable; default every "
+                   "*.toml of configs/tuning)");
   tune->add_option("--budget", budget, "closed-loop simulations per controller (default 200)");
-  tune->add_option("--out,-o", out_dir, "output directory, e.g. configs/tuned")->required();
+  tune->add_option("--out,-o", out_dir,
+                   "root of the profiles: writes OUT/<profile>/, e.g. configs/tuned")
+      ->required();
   tune->add_option("--threads", threads, "worker threads (default: all cores)");
   tune->add_option("--set", sets, "override a key of the tuning scenario (repeatable)");
   tune->add_flag("--quiet,-q", quiet, "no progress on stderr");
@@ -402,8 +484,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("compare", "run every controller on every scenario of a suite");
   compare->add_option("--suite", suite, "directory of scenario files (default configs/suite)");
   compare->add_option("--tuned", tuned_dir,
-                      "directory of tuned gains <controller>.toml (default: the folder 'tuned' "
-                      "beside the suite's folder, e.g. configs/tuned; \"\" = defaults)");
+                      "root of the tuned profiles <profile>/<controller>.toml; each scenario "
+                      "uses the profile of its control period and declared nominal model "
+                      "(default: the folder 'tuned' beside the suite's folder, e.g. "
+                      "configs/tuned; \"\" = defaults)");
   compare->add_option("--controller", names, "a controller name or all (repeatable; default all)");
   compare->add_option("--out,-o", out_dir, "output directory")->required();
   compare->add_option("--threads", threads, "worker threads (default: all cores)");
@@ -432,7 +516,7 @@ int main(int argc, char** argv) {
       return runCommand(config, out_dir, withs, sets, quiet);
     }
     if (tune->parsed())
-      return tuneCommand(names, tune_config, out_dir, budget, threads, sets, quiet);
+      return tuneCommand(names, tune_configs, out_dir, budget, threads, sets, quiet);
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
     if (plot->parsed()) return plotCommand(plot_dir);

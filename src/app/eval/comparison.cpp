@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
@@ -62,35 +63,47 @@ Comparison runComparison(const CompareOptions& opt) {
   out.overrides = opt.overrides;
   const std::vector<std::string> files = suiteFiles(opt.suite_dir);
   const std::string tuned_dir = tunedDirFor(opt);
-  if (!tuned_dir.empty()) {
-    // A directory that is not there, or that holds no gains for any of the
-    // controllers compared, would silently compare the defaults.
-    std::error_code ec;
-    bool any = false;
-    for (ControllerType t : opt.controllers) {
-      any = any || fs::is_regular_file(
-                       fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml"), ec);
-    }
-    if (!any) {
-      throw ConfigError("--tuned", "\"" + tuned_dir + "\"",
-                        "a directory with <controller>.toml gains (hydroarc tune writes them) for "
-                        "at least one compared controller, or --tuned \"\" for the defaults");
-    }
-  }
+  std::vector<TunedProfile> profiles;
+  if (!tuned_dir.empty()) profiles = tunedProfiles(tuned_dir);
   std::vector<Scenario> runs;
   for (const std::string& file : files) {
     const Scenario sc = loadScenarioFile(file);
     out.scenarios.push_back(fs::path(file).stem().string());
     out.scenario_titles.push_back(sc.name);
+    // The profile of the scenario as it runs: after the overrides (the tuned
+    // fragments set gains, never the nominal model).
+    const TunedProfile* profile = nullptr;
+    if (!profiles.empty()) {
+      Scenario probe = sc;
+      for (const auto& o : opt.overrides) applyOverride(probe, o);
+      profile = &pickProfile(probe, profiles, file);
+      // A profile holding none of the compared controllers' gains would
+      // silently compare the defaults.
+      std::error_code ec;
+      bool any = false;
+      for (ControllerType t : opt.controllers) {
+        any = any || fs::is_regular_file(
+                         fs::path(profile->dir) / (std::string(controllerName(t)) + ".toml"), ec);
+      }
+      if (!any) {
+        throw ConfigError("--tuned", "\"" + profile->dir + "\"",
+                          "a profile with <controller>.toml gains (hydroarc tune writes them) for "
+                          "at least one compared controller (it is " +
+                              file + "'s profile), or --tuned \"\" for the defaults");
+      }
+    }
     for (ControllerType t : opt.controllers) {
       Scenario s = sc;
       CompareEntry e;
       e.type = t;
       e.scenario = out.scenarios.back();
-      const fs::path tuned = fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml");
-      if (!tuned_dir.empty() && fs::is_regular_file(tuned)) {
-        applyTuned(s, tuned.string(), t);
-        e.tuned = true;
+      if (profile) {
+        e.profile = profile->name;
+        const fs::path tuned = fs::path(profile->dir) / (std::string(controllerName(t)) + ".toml");
+        if (fs::is_regular_file(tuned)) {
+          applyTuned(s, tuned.string(), t);
+          e.tuned = true;
+        }
       }
       s.controller.type = t;
       for (const auto& o : opt.overrides) applyOverride(s, o);
@@ -139,15 +152,15 @@ Comparison runComparison(const CompareOptions& opt) {
 
 std::string renderComparisonCsv(const Comparison& c) {
   std::string o =
-      "controller,scenario,upper_bound,gains,rms_error_rad,max_error_rad,max_abs_u_V,"
+      "controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,max_abs_u_V,"
       "u_total_variation_V_per_s,saturated_fraction,non_finite_values,unstable,chattering,"
       "rms_ratio_to_best,max_ratio_to_best,best\n";
   for (const CompareEntry& e : c.entries) {
     const RunSummary& s = e.summary;
     o += std::string(controllerName(e.type)) + "," + e.scenario + "," +
          (isUpperBound(e.type) ? "1" : "0") + "," + (e.tuned ? "tuned" : "default") + "," +
-         formatDouble(s.rms_error_rad) + "," + formatDouble(s.max_error_rad) + "," +
-         formatDouble(s.max_abs_u_V) + "," + formatDouble(s.u_total_variation_V_per_s) + "," +
+         e.profile + "," + formatDouble(s.rms_error_rad) + "," + formatDouble(s.max_error_rad) +
+         "," + formatDouble(s.max_abs_u_V) + "," + formatDouble(s.u_total_variation_V_per_s) + "," +
          formatDouble(s.saturated_fraction) + "," + std::to_string(s.non_finite_values) + "," +
          (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
          formatDouble(e.rms_ratio) + "," + formatDouble(e.max_ratio) + "," + (e.best ? "1" : "0") +
@@ -194,7 +207,9 @@ std::string renderComparisonMarkdown(const Comparison& c) {
   for (std::size_t s = 0; s < c.scenarios.size(); ++s) o += "---|";
   o += "\n";
   for (std::size_t k = 0; k < nc; ++k) {
-    o += "| " + label(c.controllers[k]) + (c.at(0, k).tuned ? "" : " (defaults)") + " |";
+    bool any_tuned = false;
+    for (std::size_t s = 0; s < c.scenarios.size(); ++s) any_tuned = any_tuned || c.at(s, k).tuned;
+    o += "| " + label(c.controllers[k]) + (any_tuned ? "" : " (defaults)") + " |";
     for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
       const CompareEntry& e = c.at(s, k);
       // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
@@ -208,18 +223,22 @@ std::string renderComparisonMarkdown(const Comparison& c) {
   }
   for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
     o += "\n## " + c.scenarios[s] + " (`" + c.scenario_titles[s] + "`)\n\n";
+    if (!c.at(s, 0).profile.empty()) {
+      o += "Tuned gains of the profile `" + c.at(s, 0).profile +
+           "` (the same control period and declared nominal model).\n\n";
+    }
     o += "| controller | gains | RMS error [rad] | max error [rad] | RMS ratio | max ratio | "
          "max abs u [V] | u TV [V/s] | saturated | non-finite | unstable | chattering |\n";
     o += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < nc; ++k) {
       const CompareEntry& e = c.at(s, k);
       const RunSummary& r = e.summary;
-      o += "| " + label(e.type) + " | " + (e.tuned ? "tuned" : "defaults") + " | " +
-           fmt("%.3e", r.rms_error_rad) + " | " + fmt("%.3e", r.max_error_rad) + " | " + ratio(e) +
-           " | " + (std::isfinite(e.max_ratio) ? fmt("%.3gx", e.max_ratio) : "-") + " | " +
-           fmt("%.3f", r.max_abs_u_V) + " | " + fmt("%.3g", r.u_total_variation_V_per_s) + " | " +
-           fmt("%.4f", r.saturated_fraction) + " | " + std::to_string(r.non_finite_values) + " | " +
-           (e.unstable ? "yes" : "no") + " | " + (isChattering(r) ? "yes" : "no") + " |\n";
+      o += "| " + label(e.type) + " | " + (e.tuned ? "tuned (" + e.profile + ")" : "defaults") +
+           " | " + fmt("%.3e", r.rms_error_rad) + " | " + fmt("%.3e", r.max_error_rad) + " | " +
+           ratio(e) + " | " + (std::isfinite(e.max_ratio) ? fmt("%.3gx", e.max_ratio) : "-") +
+           " | " + fmt("%.3f", r.max_abs_u_V) + " | " + fmt("%.3g", r.u_total_variation_V_per_s) +
+           " | " + fmt("%.4f", r.saturated_fraction) + " | " + std::to_string(r.non_finite_values) +
+           " | " + (e.unstable ? "yes" : "no") + " | " + (isChattering(r) ? "yes" : "no") + " |\n";
     }
   }
   return o;

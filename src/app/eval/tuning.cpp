@@ -93,11 +93,22 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
   const std::size_t n = res.keys.size();
   Scenario base = tuning;
   base.controller.type = t;
+  const NominalModel& nominal = tuning.controller.nominal;
+  res.scales = plantScales(nominal);
+  res.priors = plantPriors(nominal, t);
+  for (const auto& [key, value] : res.priors) applyOverride(base, key + "=" + formatDouble(value));
+  const auto start = plantStartingGains(nominal, t);
+  if (start.size() != n) throw std::logic_error("plantStartingGains does not cover tunedKeys");
   std::vector<double> lo(n), hi(n), x0(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const double v = std::strtod(keyValue(base, res.keys[i]).c_str(), nullptr);
+    const double v = start[i].second;
+    if (start[i].first != res.keys[i]) {
+      throw std::logic_error("plantStartingGains: " + start[i].first + " for " + res.keys[i]);
+    }
     if (!(v > 0.0) || !std::isfinite(v)) {
-      throw ConfigError(res.keys[i], formatDouble(v), "a default > 0 to tune in log space");
+      throw ConfigError(res.keys[i], formatDouble(v),
+                        "a start > 0 to tune in log space (from the declared nominal model: " +
+                            describePlantStart(res.scales) + ")");
     }
     res.start.push_back(v);
     x0[i] = std::log(v);
@@ -154,7 +165,7 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
     }
   };
   // Stage 1: one common scale s of every gain (time constants by 1/s), on a
-  // coarse log grid; the defaults come first (s = 1).
+  // coarse log grid; the start comes first (s = 1).
   res.start_cost = cost(x0);
   res.start_summary = seen.at(gains(x0)).second;
   std::vector<double> centre = x0;
@@ -274,17 +285,22 @@ std::string sci(double v) {
 }  // namespace
 
 std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
-                            const std::string& tuning_source) {
+                            const std::string& tuning_source, const std::string& profile) {
   const std::string name(controllerName(r.type));
   std::string o;
-  o += "# Tuned gains of controller '" + name + "', written by `hydroarc tune`.\n";
+  o += "# Tuned gains of controller '" + name + "' for the profile '" + profile +
+       "', written by `hydroarc tune`.\n";
   if (isUpperBound(r.type)) {
     o += "# UPPER BOUND: nnarc_state is fed the plant's true rate, a sensor the paper lacks.\n";
   }
+  o += "# Profile: " + profile + " (hydroarc compare uses it for the scenarios whose control\n";
+  o += "# period and declared nominal model are this tuning scenario's: profile.toml).\n";
   o += "# Tuning scenario: " + tuning_source + " (not one of the evaluation scenarios).\n";
-  o += "# Procedure (the same for every controller), in log-gain space, box [default/" +
-       formatDouble(opt.range_factor) + ", default*" + formatDouble(opt.range_factor) + "]:\n";
-  o += "# stage 1, the defaults and all gains scaled together by s (time constants by 1/s),\n# s =";
+  o += "# Start: " + describePlantStart(r.scales) + ",\n";
+  o += "# from the declared nominal model and control period (docs/tuning.md).\n";
+  o += "# Procedure (the same for every controller), in log-gain space, box [start/" +
+       formatDouble(opt.range_factor) + ", start*" + formatDouble(opt.range_factor) + "]:\n";
+  o += "# stage 1, the start and all gains scaled together by s (time constants by 1/s),\n# s =";
   for (double s : opt.scales) {
     o += ' ';  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + std::string
     o += formatDouble(s);
@@ -298,17 +314,26 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   o += "# Cost: J = rms_error_rad * (1 + 10 saturated_fraction) * (1 + max(0, TV / 20 V/s - 1)),\n";
   o += "# TV = u_total_variation_V_per_s; J = 1000 rad if unstable (non-finite, or max error >= "
        "0.1 rad).\n";
-  o += "# Defaults: J = " + sci(r.start_cost) + " (rms " + sci(r.start_summary.rms_error_rad) +
+  o += "# At the start: J = " + sci(r.start_cost) + " (rms " + sci(r.start_summary.rms_error_rad) +
        " rad, max " + sci(r.start_summary.max_error_rad) + " rad, TV " +
        sci(r.start_summary.u_total_variation_V_per_s) + " V/s)\n";
-  o += "# Tuned:    J = " + sci(r.best_cost) + " (rms " + sci(r.best_summary.rms_error_rad) +
+  o += "# Tuned:        J = " + sci(r.best_cost) + " (rms " + sci(r.best_summary.rms_error_rad) +
        " rad, max " + sci(r.best_summary.max_error_rad) + " rad, TV " +
        sci(r.best_summary.u_total_variation_V_per_s) + " V/s)\n";
-  o += "# Defaults of the tuned keys:";
+  o += "# Start values of the tuned keys:";
   for (std::size_t i = 0; i < r.keys.size(); ++i) {
-    o += (i % 3 == 0 ? "\n#   " : ", ") + r.keys[i] + " = " + formatDouble(r.start[i]);
+    o += (i % 3 == 0 ? "\n#   " : ", ") + r.keys[i] + " = " +
+         formatDouble(roundSignificant(r.start[i], opt.significant_digits));
   }
   o += "\n";
+  if (!r.priors.empty()) {
+    o += "# Fixed from the declared nominal model (not searched):";
+    for (std::size_t i = 0; i < r.priors.size(); ++i) {
+      o += (i % 2 == 0 ? "\n#   " : ", ") + r.priors[i].first + " = " +
+           formatDouble(r.priors[i].second);
+    }
+    o += "\n";
+  }
 
   // Group the keys by table, each table written once.
   std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> tables;
@@ -327,6 +352,7 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   for (std::size_t i = 0; i < r.keys.size(); ++i) {
     put(r.keys[i], formatTomlFloat(r.best[i]));
   }
+  for (const auto& [key, value] : r.priors) put(key, formatTomlFloat(value));
   for (const auto& [table, entries] : tables) {
     o += "\n[" + table + "]\n";
     for (const auto& [k, v] : entries) o += k + " = " + v + "\n";

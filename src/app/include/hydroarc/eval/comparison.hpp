@@ -1,8 +1,10 @@
 #pragma once
 // Every controller on every scenario of a suite, in parallel and
 // deterministically (each run is independent and lands in its own slot).
-// Per controller, configs/tuned/<name>.toml (if present) is applied on top of
-// each scenario file, then controller.type, then the --set overrides.
+// Each scenario (after the --set overrides) picks its tuned profile
+// (eval/profiles.hpp: the same control period and declared nominal model);
+// per controller, configs/tuned/<profile>/<name>.toml (if present) is applied
+// on top of the scenario file, then controller.type, then the overrides.
 
 #include <cstddef>
 #include <functional>
@@ -20,9 +22,11 @@ inline constexpr const char* kTunedBesideSuite = "<beside the suite>";
 
 struct CompareOptions {
   std::string suite_dir = "configs/suite";
-  /// Gains <controller>.toml; kTunedBesideSuite, a path (relative to the
-  /// working directory) or "" = defaults for everyone. A directory holding no
-  /// gains for any compared controller is refused (ConfigError).
+  /// Root of the tuned profiles <profile>/profile.toml, <profile>/<controller>.toml;
+  /// kTunedBesideSuite, a path (relative to the working directory) or "" =
+  /// defaults for everyone. A root without profiles, a scenario that matches no
+  /// profile or more than one, and a picked profile holding no gains for any
+  /// compared controller are refused (ConfigError).
   std::string tuned_dir = kTunedBesideSuite;
   unsigned threads = 0;                ///< 0 = all cores
   std::vector<std::string> overrides;  ///< key=value, applied to every run
@@ -39,6 +43,7 @@ struct CompareEntry {
   ControllerType type = ControllerType::kNnarc;
   std::string scenario;  ///< file stem, e.g. "s1_paper"
   bool tuned = false;    ///< gains from tuned_dir (false: the defaults)
+  std::string profile;   ///< the scenario's tuned profile ("" with --tuned "")
   bool unstable = false;
   RunSummary summary{};
   double rms_ratio = 0.0;  ///< rms / best rms of the scenario (NaN if there is no best)
@@ -59,6 +64,9 @@ struct Comparison {
 
 /// Scenario files (*.toml) of a suite directory, sorted; throws ConfigError if none.
 std::vector<std::string> suiteFiles(const std::string& dir);
+
+/// The tuned root CompareOptions::tuned_dir stands for (kTunedBesideSuite resolved).
+std::string tunedDirFor(const CompareOptions& opt);
 
 /// Loads and checks everything first (ConfigError / invalid_argument before
 /// any simulation), then runs the simulations on the pool.

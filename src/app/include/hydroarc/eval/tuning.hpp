@@ -2,10 +2,14 @@
 // One automated tuning procedure, the same for every controller:
 //  - the searched gains are each controller's feedback and adaptation gains
 //    and its filter time constant (tunedKeys), in log space, boxed to
-//    [default / 100, default * 100];
-//  - stage 1: the defaults, then all gains scaled together by s (time
+//    [start / 100, start * 100];
+//  - the start is derived from the tuning scenario's declared nominal model
+//    and control period (plantStartingGains, eval/starting_gains.hpp), not
+//    from the compiled-in defaults; the estimates' start values the declared
+//    model fixes (plantPriors) are applied and not searched;
+//  - stage 1: the start, then all gains scaled together by s (time
 //    constants by 1/s) for s in TuningOptions::scales - a coarse global look
-//    that finds a stable region when the defaults are not stable there;
+//    that finds a stable region when the start is not stable there;
 //  - stage 2: Nelder-Mead (reflection 1, expansion 2, contraction 1/2, shrink
 //    1/2) from the best of stage 1, initial simplex steps of a factor 3; when the
 //    simplex has collapsed (< 1e-3 in log units) it restarts around the best
@@ -22,6 +26,7 @@
 #include <vector>
 
 #include "hydroarc/control/controller_type.hpp"
+#include "hydroarc/eval/starting_gains.hpp"
 #include "hydroarc/sim/metrics.hpp"
 #include "hydroarc/sim/scenario.hpp"
 
@@ -53,7 +58,7 @@ bool isTimeConstant(const std::string& key);
 
 struct TuningOptions {
   int budget = 200;             ///< closed-loop simulations per controller
-  double range_factor = 100.0;  ///< box: [default / f, default * f]
+  double range_factor = 100.0;  ///< box: [start / f, start * f]
   double initial_step = 3.0;    ///< initial simplex: each gain times this factor
   int significant_digits = 4;   ///< candidates rounded to this many digits
   /// Stage 1: common gain scales tried after the defaults.
@@ -67,8 +72,11 @@ struct TuningOptions {
 struct TuningResult {
   ControllerType type = ControllerType::kNnarc;
   std::vector<std::string> keys;
-  std::vector<double> start;  ///< defaults
+  std::vector<double> start;  ///< plantStartingGains, in the order of keys
   std::vector<double> best;
+  /// Fixed from the declared model (plantPriors), written to the tuned file.
+  std::vector<std::pair<std::string, double>> priors;
+  PlantScales scales{};  ///< what the start was derived from
   double start_cost = 0.0;
   double best_cost = 0.0;
   RunSummary start_summary{};
@@ -81,13 +89,14 @@ struct TuningResult {
 RunSummary evaluateGains(const Scenario& base, ControllerType t,
                          const std::vector<std::string>& keys, const std::vector<double>& values);
 
-/// Tunes controller t on the tuning scenario. Throws ConfigError if a tuned key
-/// has a non-positive default.
+/// Tunes controller t on the tuning scenario, from the start its declared
+/// nominal model gives. Throws ConfigError if that start is not finite and > 0.
 TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt);
 
-/// The TOML fragment configs/tuned/<name>.toml: controller.type and the tuned
-/// gains, with a header that states the procedure, budget, cost and result.
+/// The TOML fragment configs/tuned/<profile>/<name>.toml: controller.type, the
+/// priors and the tuned gains, with a header that states the profile, the
+/// tuning scenario, the start, the procedure, budget, cost and result.
 std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
-                            const std::string& tuning_source);
+                            const std::string& tuning_source, const std::string& profile);
 
 }  // namespace hydroarc
