@@ -30,6 +30,7 @@ add_executable(hydroarc_baseline_tests
   test_arc.cpp
   test_nnarc_state.cpp
   test_comparison.cpp
+  test_tuning_profiles.cpp
   test_skeleton.cpp
 )
 target_link_libraries(hydroarc_baseline_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)

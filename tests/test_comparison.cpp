@@ -13,6 +13,8 @@
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/profiles.hpp"
+#include "hydroarc/eval/starting_gains.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
@@ -149,8 +151,13 @@ TEST(Tuning, SpendsTheBudgetDeterministicallyAndNeverEndsWorse) {
   EXPECT_EQ(a.keys, tunedKeys(ControllerType::kPid));
 
   // The fragment sets exactly the evaluated gains, and names its controller.
-  const std::string toml = renderTunedToml(a, opt, "test");
+  const std::string toml = renderTunedToml(a, opt, "test", "p");
   EXPECT_NE(toml.find("budget 12"), std::string::npos);
+  EXPECT_NE(toml.find("for the profile 'p'"), std::string::npos);
+  EXPECT_NE(toml.find("# Start: plant-derived (w_h = 5804 rad/s"), std::string::npos) << toml;
+  // The start is the plant's, not the compiled-in defaults.
+  const auto start = plantStartingGains(sc.controller.nominal, ControllerType::kPid);
+  for (std::size_t i = 0; i < start.size(); ++i) EXPECT_EQ(a.start[i], start[i].second);
   Scenario back;
   applyScenarioString(back, toml, "tuned");
   EXPECT_EQ(back.controller.type, ControllerType::kPid);
@@ -208,7 +215,7 @@ TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {
     EXPECT_EQ(best, 1);
   }
   const std::string csv = renderComparisonCsv(c);
-  EXPECT_EQ(csv.rfind("controller,scenario,upper_bound,gains,rms_error_rad,max_error_rad,"
+  EXPECT_EQ(csv.rfind("controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,"
                       "max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,"
                       "non_finite_values,unstable,chattering,",
                       0),
@@ -234,22 +241,35 @@ TEST(Comparison, TunedFragmentsAreAppliedAndMustNameTheirController) {
   TempSuite t;
   CompareOptions o = shortRuns(t.dir / "suite");
   o.controllers = {ControllerType::kPid};
-  fs::create_directories(t.dir / "tuned");
+  // One profile for the suite's (the paper's) control period and nominal model.
+  const fs::path profile = t.dir / "tuned" / "paper";
+  fs::create_directories(profile);
+  std::ofstream(profile / kProfileFile) << renderProfileToml(Scenario{}, "test", "paper");
   o.tuned_dir = (t.dir / "tuned").string();
-  std::ofstream(t.dir / "tuned" / "pid.toml") << "[controller]\ntype = \"pid\"\n[pid]\nkp = 0.0\n";
+  std::ofstream(profile / "pid.toml") << "[controller]\ntype = \"pid\"\n[pid]\nkp = 0.0\n";
   const Comparison tuned = runComparison(o);
   EXPECT_TRUE(tuned.entries[0].tuned);
+  EXPECT_EQ(tuned.entries[0].profile, "paper");
   o.tuned_dir = "";
   const Comparison plain = runComparison(o);
   EXPECT_NE(tuned.entries[0].summary.rms_error_rad, plain.entries[0].summary.rms_error_rad);
+  EXPECT_EQ(plain.entries[0].profile, "");
 
   o.tuned_dir = (t.dir / "tuned").string();
-  std::ofstream(t.dir / "tuned" / "pid.toml") << "[controller]\ntype = \"arc\"\n";
+  std::ofstream(profile / "pid.toml") << "[controller]\ntype = \"arc\"\n";
   try {
     runComparison(o);
     FAIL();
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "controller.type");
+  }
+  // A profile with no gains for any compared controller is refused.
+  fs::remove(profile / "pid.toml");
+  try {
+    runComparison(o);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "--tuned");
   }
 }
 

@@ -116,6 +116,19 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
     hi[i] = std::log(v * opt.range_factor);
   }
 
+  // A start outside a key's range (an implausible declared arm) is bad input,
+  // not a run that failed.
+  try {
+    std::vector<double> g(n);
+    for (std::size_t i = 0; i < n; ++i)
+      g[i] = roundSignificant(res.start[i], opt.significant_digits);
+    (void)withGains(base, t, res.keys, g);
+  } catch (const ConfigError& e) {
+    throw ConfigError(e.key(), e.value(),
+                      e.allowed() + " (the tuner's start from the declared nominal model: " +
+                          describePlantStart(res.scales) + ")");
+  }
+
   // Cost of a point in log space; candidates are rounded, looked up, or run.
   std::map<std::vector<double>, std::pair<double, RunSummary>> seen;
   const auto gains = [&](const std::vector<double>& x) {
