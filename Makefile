@@ -2,7 +2,7 @@
 #   make run   - install missing Debian packages, build (Release), run the paper scenario
 #   make test  - the same set-up, then the whole test suite (CTest)
 #   make compare - every controller on the suite -> results/compare, with its figures
-#   make tune    - re-tune every controller's gains on configs/tuning.toml -> configs/tuned
+#   make tune    - re-tune every controller on every configs/tuning/<profile>.toml -> configs/tuned/<profile>/
 BUILD_DIR ?= build
 BUILD_TYPE ?= Release
 JOBS ?= $(shell nproc)

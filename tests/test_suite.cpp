@@ -42,8 +42,9 @@ Scenario load(const std::string& stem) {
 TEST(Suite, HoldsEveryNamedScenario) {
   std::set<std::string> stems;
   for (const auto& p : suiteFiles()) stems.insert(p.stem().string());
-  for (const char* s : {"s1_paper", "s2_sensors", "s3_underwater_arm", "s4_mismatch",
-                        "s5_disturbances", "s6_references", "s6b_point_to_point", "s6c_chirp"}) {
+  for (const char* s :
+       {"s1_paper", "s2_sensors", "s3_underwater_arm", "s4_mismatch", "s5_disturbances",
+        "s6_references", "s6b_point_to_point", "s6c_chirp", "s7_soft_arm"}) {
     EXPECT_EQ(stems.count(s), 1u) << s;
   }
 }
@@ -105,6 +106,60 @@ TEST(Suite, S3ValuesFollowFromTheStatedGeometry) {
       rho * 1.2 * D * std::pow(L, 4) / 8.0 + 0.5 * rho * 0.5 * pi * dp * dp / 4.0 * lp * lp * lp,
       1e-4);
   EXPECT_NEAR(s.plant.total_volume_m3, 7.104e-6 + 2.0 * 0.5 * pi / 4.0 * 6.35e-3 * 6.35e-3, 1e-8);
+  // And the s2 sensors and timing.
+  const Scenario s2 = load("s2_sensors");
+  EXPECT_EQ(s.sensors.encoder_bits, s2.sensors.encoder_bits);
+  EXPECT_EQ(s.sensors.pressure_noise_std_Pa, s2.sensors.pressure_noise_std_Pa);
+  EXPECT_EQ(s.plant.valve_time_constant_s, s2.plant.valve_time_constant_s);
+  EXPECT_EQ(s.controller.nominal.period_s, s2.controller.nominal.period_s);
+  EXPECT_EQ(s.simulation.computation_delay_samples, s2.simulation.computation_delay_samples);
+}
+
+TEST(Suite, S7IsASoftArmDerivedAsItsCommentSays) {
+  const Scenario s = load("s7_soft_arm");
+  const double rho = 1025.0, pi = 3.141592653589793;
+  const double L = 0.60, D = 0.06, mf = 1.6, Vf = pi * D * D / 4.0 * L;
+  const double mp = 3.0, Vp = mp / 2650.0, lp = 0.45;
+  EXPECT_NEAR(s.plant.inertia_kgm2, mf * L * L / 3.0, 1e-6);
+  const double ia_forearm = rho * pi * D * D / 4.0 * L * L * L / 3.0;
+  EXPECT_NEAR(s.plant.added_inertia_kgm2, ia_forearm + mp * lp * lp + 0.5 * rho * Vp * lp * lp,
+              1e-5);
+  EXPECT_EQ(s.plant.added_inertia_variation_kgm2, 0.0);
+  EXPECT_NEAR(s.plant.link_mass_kg, mf + mp, 1e-9);
+  EXPECT_NEAR(s.plant.mass_centre_m, (mf * L / 2 + mp * lp) / (mf + mp), 1e-4);
+  EXPECT_NEAR(s.plant.displaced_volume_m3, Vf + Vp, 1e-7);
+  EXPECT_NEAR(s.plant.buoyancy_centre_m, (Vf * L / 2 + Vp * lp) / (Vf + Vp), 1e-4);
+  const double dp = std::cbrt(6.0 * Vp / pi);
+  EXPECT_NEAR(
+      s.plant.quadratic_drag_Nms2,
+      rho * 1.2 * D * std::pow(L, 4) / 8.0 + 0.5 * rho * 0.5 * pi * dp * dp / 4.0 * lp * lp * lp,
+      1e-3);
+  EXPECT_NEAR(s.plant.total_volume_m3, 7.104e-6 + 2.0 * 1.5 * pi / 4.0 * 6.35e-3 * 6.35e-3, 1e-8);
+  // The hydraulic mode, from the plant's equations (x3 = p_L / S_c), is 30-60 Hz.
+  const double sc = s.controller.nominal.pressure_scale_Pa;
+  const double inertia = s.plant.inertia_kgm2 + s.plant.added_inertia_kgm2;
+  const double b2 = s.plant.torque_arm_m * s.plant.ram_area_m2 * sc / inertia;
+  const double b3 = 4.0 * s.plant.bulk_modulus_Pa / (s.plant.total_volume_m3 * sc);
+  const double wh =
+      std::sqrt(b2 * b3 * s.plant.ram_area_m2 * s.plant.displacement_per_rad_m) / (2.0 * pi);
+  EXPECT_NEAR(wh, 34.06, 0.05);
+  // Declared: not the truth, but the truth within the declared bounds.
+  const NominalModel& n = s.controller.nominal;
+  EXPECT_EQ(n.b2_nominal, 180.0);
+  EXPECT_EQ(n.b3_nominal, 5.6e6);
+  EXPECT_GE(b2, n.b2_min);
+  EXPECT_GE(b3, n.b3_min);
+  EXPECT_NE(b2, n.b2_nominal);
+  EXPECT_NE(b3, n.b3_nominal);
+  // The soft tuning scenario declares the same model (compare picks its gains),
+  // on another payload and oil.
+  const Scenario t = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/tuning/soft_1khz.toml");
+  EXPECT_EQ(t.controller.nominal.period_s, n.period_s);
+  EXPECT_EQ(t.controller.nominal.b2_nominal, n.b2_nominal);
+  EXPECT_EQ(t.controller.nominal.b3_nominal, n.b3_nominal);
+  EXPECT_EQ(t.controller.nominal.b2_min, n.b2_min);
+  EXPECT_EQ(t.controller.nominal.b3_min, n.b3_min);
+  EXPECT_NE(t.plant.added_inertia_kgm2, s.plant.added_inertia_kgm2);
   // And the s2 sensors and timing.
   const Scenario s2 = load("s2_sensors");
   EXPECT_EQ(s.sensors.encoder_bits, s2.sensors.encoder_bits);
