@@ -22,7 +22,7 @@ produce() {
   "$bin" run configs/paper.toml --out "$out/paper" >/dev/null
   "$bin" run configs/suite/s2_sensors.toml --set controller.type=pid --out "$out/s2_pid" >/dev/null
   "$bin" run configs/suite/s3_underwater_arm.toml --set controller.type=arc --out "$out/s3_arc" >/dev/null
-  "$bin" run configs/suite/s4_mismatch.toml --with configs/tuned/1khz/nnarc.toml \
+  "$bin" run configs/suite/s4_mismatch.toml --with configs/tuned/10khz/nnarc.toml \
     --set controller.kinematic_feedforward=true --out "$out/s4_nnarc_kff" >/dev/null
   "$bin" run configs/suite/s5_disturbances.toml --set controller.type=nnarc_state --out "$out/s5_state" >/dev/null
   "$bin" compare --quiet --out "$out/compare" >/dev/null
