@@ -107,8 +107,8 @@ TEST(StartingGains, FinitePositiveAndInRangeForARangeOfDeclaredArms) {
             }
             // Every value within its key's range, the priors within their relations.
             EXPECT_NO_THROW(withPlantStart(sc, t))
-                << controllerName(t) << " b2 " << b2 << " b3 " << b3 << " d " << d << " T " << period
-                << " w_h " << s.w_h << " G " << s.cross_gain;
+                << controllerName(t) << " b2 " << b2 << " b3 " << b3 << " d " << d << " T "
+                << period << " w_h " << s.w_h << " G " << s.cross_gain;
           }
           ++cases;
         }
