@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "hydroarc/control/arc.hpp"  // kArcScales
+#include "hydroarc/control/nnarc_dc_params.hpp"
 #include "hydroarc/control/nnarc_params.hpp"
 
 namespace hydroarc {
@@ -114,6 +115,31 @@ std::vector<std::pair<std::string, double>> plantStartingGains(const NominalMode
               {"controller.b3.gamma", gamma(b.w_gain, s_b3, s.q_typ)},   // alpha3a z3
               {"observer.epsilon_s", b.eps}};
     }
+    case ControllerType::kNnarcDc: {
+      // Its k2, k3 are divided by the nominal b2, b3 (not the minima), its
+      // networks learn relative corrections (nnarc_dc_params.hpp): the weights'
+      // sensitivities are b2_nom c and b3_nom A K_theta c, c the output scale.
+      // The cross term -c b2_hat s / b3_hat is G c times the kinematic flow:
+      // c = min(1, 1/G) keeps it at most 1 and the observer at its own rule.
+      const double coupling = std::min(1.0, 1.0 / s.cross_gain);
+      const double eps = std::max(1.0 / (kObserverSpeed * s.w_c), kObserverPeriods * n.period_s);
+      const double sf2 = n.b2_nominal * defaultDcF2Network().output_scale;
+      const double sb2 = n.b2_nominal * defaultDcB2Network().output_scale;
+      const double sf3 =
+          n.b3_nominal * n.displacement_m3_per_rad * defaultDcF3Network().output_scale;
+      const double sb3 = n.b3_nominal * defaultDcB3Network().output_scale;
+      return {
+          {"nnarc_dc.lambda", b.lambda},
+          {"nnarc_dc.lambda_i", sq(b.lambda) / 5.0},  // z1 poles well damped
+          {"nnarc_dc.k2", kStep1Pole * s.w_c},
+          {"nnarc_dc.k3", kStep2Pole * s.w_c},
+          {"nnarc_dc.f2.gamma", gamma(b.w_add, sq(sf2), 1.0)},                  // sigma = s
+          {"nnarc_dc.b2.gamma", gamma(b.w_gain, sq(sb2), s.x3_typ)},            // s x3
+          {"nnarc_dc.f3.gamma", coupling * gamma(b.w_add, sq(sf3), 1.0)},       // z3 / c
+          {"nnarc_dc.b3.gamma", coupling * gamma(b.w_gain, sq(sb3), s.q_typ)},  // alpha3a z3 / c
+          {"nnarc_dc.coupling", coupling},
+          {"observer.epsilon_s", eps}};
+    }
     case ControllerType::kArc:
       return {{"arc.lambda", b.lambda},
               {"arc.k2", b.k2},
@@ -147,6 +173,7 @@ std::vector<std::pair<std::string, double>> plantPriors(const NominalModel& n, C
               {"arc.b3.initial", n.b3_nominal},
               {"arc.damping.initial", 0.0}};
     case ControllerType::kPid:
+    case ControllerType::kNnarcDc:  // its priors are the declared model by construction
       return {};
   }
   return {};
