@@ -206,16 +206,7 @@ std::vector<hydroarc::ControllerType> controllerList(const std::vector<std::stri
 // The tuning files: those given, or every *.toml of configs/tuning/.
 std::vector<std::string> tuningFiles(const std::vector<std::string>& configs) {
   if (!configs.empty()) return configs;
-  namespace fs = std::filesystem;
-  std::vector<std::string> files;
-  std::error_code ec;
-  if (fs::is_directory(kTuningDir, ec)) {
-    for (const auto& e : fs::directory_iterator(kTuningDir, ec)) {
-      if (e.is_regular_file() && e.path().extension() == ".toml")
-        files.push_back(e.path().string());
-    }
-  }
-  std::sort(files.begin(), files.end());
+  std::vector<std::string> files = hydroarc::tomlFilesIn(kTuningDir);
   if (files.empty()) {
     throw hydroarc::ConfigError("--config", "(none given)",
                                 std::string("a tuning scenario file, or *.toml files in ") +

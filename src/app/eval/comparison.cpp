@@ -15,7 +15,7 @@
 namespace hydroarc {
 namespace fs = std::filesystem;
 
-std::vector<std::string> suiteFiles(const std::string& dir) {
+std::vector<std::string> tomlFilesIn(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;
   if (fs::is_directory(dir, ec)) {
@@ -25,6 +25,11 @@ std::vector<std::string> suiteFiles(const std::string& dir) {
     }
   }
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<std::string> suiteFiles(const std::string& dir) {
+  std::vector<std::string> files = tomlFilesIn(dir);
   if (files.empty())
     throw ConfigError("--suite", "\"" + dir + "\"", "a directory with *.toml files");
   return files;

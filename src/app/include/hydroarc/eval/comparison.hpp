@@ -62,6 +62,8 @@ struct Comparison {
   }
 };
 
+/// The *.toml files directly in dir, sorted (none if dir is not a directory).
+std::vector<std::string> tomlFilesIn(const std::string& dir);
 /// Scenario files (*.toml) of a suite directory, sorted; throws ConfigError if none.
 std::vector<std::string> suiteFiles(const std::string& dir);
 
