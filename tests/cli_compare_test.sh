@@ -43,6 +43,9 @@ check "run --with a tuned fragment exits 0" "[ $? -eq 0 ]"
 check "run used the pid" "grep -q \"controller 'pid'\" '$tmp/run_stdout'"
 check "resolved config records the type" "grep -q '^type = \"pid\"' '$tmp/run_pid/config.toml'"
 
+# Every controller the binary has (controller.type's choices), on the suite's 2 files.
+ncontrollers=$("$bin" keys | grep '^controller.type' | sed -e 's/ - .*//' -e 's/.*allowed//' | grep -o '"[a-z_]*"' | wc -l)
+nruns=$((2 * ncontrollers))
 for n in 1 2; do
   "$bin" compare --suite "$tmp/suite" --tuned "$tmp/tuned" --threads $n --out "$tmp/cmp$n" \
     "${short[@]}" > "$tmp/cmp_stdout$n" 2> "$tmp/cmp_stderr$n"
@@ -51,7 +54,7 @@ done
 # Progress: plain lines on stderr when it is not a terminal, none on stdout, none
 # with --quiet; the results do not depend on it.
 check "compare progress ends with 'done in'" \
-  "tail -1 '$tmp/cmp_stderr2' | grep -Eq '^hydroarc compare: 10/10 done in [0-9hms]+\$'"
+  "tail -1 '$tmp/cmp_stderr2' | grep -Eq \"^hydroarc compare: $nruns/$nruns done in [0-9hms]+\\\$\""
 check "compare progress only on stderr" "! grep -q 'done in' '$tmp/cmp_stdout2'"
 check "no terminal control characters in the log" "! grep -q \$'\\r' '$tmp/cmp_stderr2'"
 "$bin" compare --suite "$tmp/suite" --tuned "$tmp/tuned" --threads 2 --quiet --out "$tmp/cmpq" \
@@ -67,7 +70,7 @@ check "tune --quiet exits 0" "[ $? -eq 0 ]"
 check "tune --quiet prints no progress" "[ ! -s '$tmp/tune_stderrq' ]"
 check "comparison.csv written" "[ -s '$tmp/cmp1/comparison.csv' ]"
 check "comparison.md written" "[ -s '$tmp/cmp1/comparison.md' ]"
-check "one row per controller and scenario" "[ \$(wc -l < '$tmp/cmp1/comparison.csv') -eq 11 ]"
+check "one row per controller and scenario" "[ \$(wc -l < '$tmp/cmp1/comparison.csv') -eq $((nruns + 1)) ]"
 check "csv header" "head -1 '$tmp/cmp1/comparison.csv' | grep -q '^controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,non_finite_values,unstable,'"
 check "tuned gains used for pid" "grep -q '^pid,a_paper,0,tuned,10khz,' '$tmp/cmp1/comparison.csv'"
 check "defaults used for nnarc" "grep -q '^nnarc,a_paper,0,default,10khz,' '$tmp/cmp1/comparison.csv'"

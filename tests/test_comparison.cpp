@@ -220,7 +220,9 @@ TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {
                       "non_finite_values,unstable,chattering,",
                       0),
             0u);
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 11);
+  // A header and one row per scenario (2) and controller.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
+            static_cast<long>(1 + 2 * kAllControllerTypes.size()));
   const std::string md = renderComparisonMarkdown(c);
   EXPECT_NE(md.find("nnarc_state (upper bound)"), std::string::npos);
   EXPECT_NE(md.find("**best**"), std::string::npos);
