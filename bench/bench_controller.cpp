@@ -2,7 +2,10 @@
 //   make bench
 // NnarcStepLatency times each of 10^6 steps on its own (steady_clock, its own
 // overhead ~20 ns included) and reports the median, 99th and 99.9th
-// percentiles as counters [ns]. PaperScenario reports the real-time factor.
+// percentiles as counters [ns]. PaperScenario (the full time series, stored)
+// and PaperSummary (simulateSummary: the summary alone, what the tuner, the
+// comparison and campaigns run) report the real-time factor and the paper
+// runs per second of CPU time, i.e. per core (runs_per_s_core).
 
 #include <benchmark/benchmark.h>
 
@@ -14,6 +17,8 @@
 
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
+#include "hydroarc/sim/metrics.hpp"
 
 using namespace hydroarc;
 
@@ -89,17 +94,32 @@ void NnarcStepLatency(benchmark::State& state) {
 }
 BENCHMARK(NnarcStepLatency)->Arg(1000000)->Iterations(1)->Unit(benchmark::kMillisecond);
 
+// Counters of a benchmark that runs one paper scenario per iteration. Rates
+// are per second of the process's CPU time: on a loaded machine they are the
+// runs per second one core gives.
+void paperCounters(benchmark::State& state, const Scenario& sc) {
+  const auto runs = static_cast<double>(state.iterations());
+  state.counters["real_time_factor"] =
+      benchmark::Counter(sc.simulation.duration_s * runs, benchmark::Counter::kIsRate);
+  state.counters["runs_per_s_core"] = benchmark::Counter(runs, benchmark::Counter::kIsRate);
+}
+
 void PaperScenario(benchmark::State& state) {
   Scenario sc;  // the built-in defaults are the paper scenario
   for (auto _ : state) {
     NnarcController c(sc.controller.nominal, sc.controller.nnarc);
     benchmark::DoNotOptimize(simulate(sc, c));
   }
-  state.counters["real_time_factor"] =
-      benchmark::Counter(sc.simulation.duration_s * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  paperCounters(state, sc);
 }
 BENCHMARK(PaperScenario)->Unit(benchmark::kMillisecond);
+
+void PaperSummary(benchmark::State& state) {
+  Scenario sc;
+  for (auto _ : state) benchmark::DoNotOptimize(simulateSummary(sc));
+  paperCounters(state, sc);
+}
+BENCHMARK(PaperSummary)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

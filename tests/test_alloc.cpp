@@ -21,6 +21,7 @@
 #include "hydroarc/control/nnarc_dc.hpp"
 #include "hydroarc/control/nnarc_state.hpp"
 #include "hydroarc/control/pid.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -113,6 +114,34 @@ TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
   }
   EXPECT_EQ(g_allocations.load(), before);
   EXPECT_TRUE(std::isfinite(sum));
+}
+
+// A summary-only run (simulateSummary: what the tuner, the comparison and
+// campaigns run) allocates in its set-up only: as many allocations for 3 s as
+// for 1 s, for every controller, with the noise, delay and spool-lag paths on.
+TEST(RealTime, SummaryRunAllocatesNothingPerSample) {
+  const auto allocationsOf = [](Scenario sc, double duration_s) {
+    sc.simulation.duration_s = duration_s;
+    sc.simulation.window_start_s = 0.5;
+    const long before = g_allocations.load();
+    const RunSummary s = simulateSummary(sc);
+    const long n = g_allocations.load() - before;
+    EXPECT_EQ(s.samples, sampleCount(sc));
+    EXPECT_FALSE(diverged(s)) << divergence(s);
+    return n;
+  };
+  for (ControllerType t : kAllControllerTypes) {
+    SCOPED_TRACE(std::string(controllerName(t)));
+    Scenario sc;
+    sc.controller.type = t;
+    sc.disturbance.noise_std_Nm = 2.0;
+    sc.sensors.pressure_noise_std_Pa = 1e4;
+    sc.simulation.computation_delay_samples = 2;
+    sc.plant.valve_time_constant_s = 1e-3;
+    const long one = allocationsOf(sc, 1.0);
+    EXPECT_GT(one, 0);  // the set-up allocates (the counter sees it)
+    EXPECT_EQ(allocationsOf(sc, 3.0), one);
+  }
 }
 
 // No exception can leave a step: every controller's step is noexcept (a throw

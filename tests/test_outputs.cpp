@@ -113,6 +113,45 @@ TEST(Outputs, StreamingSummaryHasTheBitsOfTheStoredOne) {
   }
 }
 
+// simulateSummary (no row built or stored) against the summary of the stored
+// run, for every suite scenario and every controller, and for runs that
+// saturate, adapt under a computation delay and go non-finite.
+TEST(Outputs, SummaryRunHasTheBitsOfTheStoredRun) {
+  std::vector<Scenario> runs;
+  for (const char* file :
+       {"paper.toml", "suite/s2_sensors.toml", "suite/s3_underwater_arm.toml",
+        "suite/s4_mismatch.toml", "suite/s5_disturbances.toml", "suite/s6_references.toml",
+        "suite/s6b_point_to_point.toml", "suite/s6c_chirp.toml"}) {
+    for (ControllerType t : kAllControllerTypes) {
+      Scenario sc = shortRun(file, 0.8, 0.3);
+      sc.controller.type = t;
+      sc.name = std::string(file) + " " + std::string(controllerName(t));
+      runs.push_back(sc);
+    }
+  }
+  Scenario sat = shortRun("paper.toml", 0.8, 0.3);  // a PID that saturates the valve
+  sat.controller.type = ControllerType::kPid;
+  applyOverride(sat, "pid.kp=1e4");
+  applyOverride(sat, "simulation.computation_delay_samples=3");
+  runs.push_back(sat);
+  Scenario bad = shortRun("paper.toml", 0.8, 0.3);  // a plant state that goes non-finite
+  bad.controller.type = ControllerType::kPid;
+  bad.initial.p_load_Pa = std::numeric_limits<double>::infinity();
+  runs.push_back(bad);
+  for (const Scenario& sc : runs) {
+    SCOPED_TRACE(sc.name);
+    const RunSummary stored = summarize(simulateScenario(sc), sc.simulation.window_start_s);
+    const RunSummary streamed = simulateSummary(sc);
+    expectSameBits(streamed, stored);
+    EXPECT_TRUE(sameBits(streamed.first_non_finite_t_s, stored.first_non_finite_t_s));
+  }
+  const RunSummary s_sat = simulateSummary(sat);
+  EXPECT_GT(s_sat.saturated_fraction, 0.0);  // the status path was exercised
+  const RunSummary s_bad = simulateSummary(bad);
+  EXPECT_GT(s_bad.non_finite_values, 0);  // and the non-finite one
+  EXPECT_EQ(s_bad.first_non_finite_t_s, 0.0);
+}
+
 TEST(Outputs, EmptyAccumulatorIsTheEmptySummary) {
   expectSameBits(SummaryAccumulator(2.0).finish(), legacySummarize(Recording{}, 2.0));
 }

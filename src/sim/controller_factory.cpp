@@ -45,4 +45,9 @@ Recording simulateScenario(const Scenario& sc) {
   return simulate(sc, *b.controller, b.true_rate);
 }
 
+RunSummary simulateSummary(const Scenario& sc) {
+  BuiltController b = makeController(sc);
+  return simulateSummary(sc, *b.controller, b.true_rate);
+}
+
 }  // namespace hydroarc

@@ -13,25 +13,35 @@ SummaryAccumulator::SummaryAccumulator(double window_start_s) {
 }
 
 void SummaryAccumulator::add(const Row& row) {
+  add(SummarySample{.t = row[kColT],
+                    .theta_ref = row[kColThetaRef],
+                    .theta = row[kColTheta],
+                    .omega = row[kColOmega],
+                    .p_load = row[kColPLoad],
+                    .u = row[kColU],
+                    .status = static_cast<std::uint32_t>(row[kColStatus])});
+}
+
+void SummaryAccumulator::add(const SummarySample& x) {
   ++s_.samples;
-  for (int c : {kColThetaRef, kColTheta, kColOmega, kColPLoad, kColU}) {
-    if (!std::isfinite(row[static_cast<std::size_t>(c)])) {
-      if (s_.non_finite_values == 0) s_.first_non_finite_t_s = row[kColT];
+  for (double v : {x.theta_ref, x.theta, x.omega, x.p_load, x.u}) {
+    if (!std::isfinite(v)) {
+      if (s_.non_finite_values == 0) s_.first_non_finite_t_s = x.t;
       ++s_.non_finite_values;
     }
   }
-  s_.max_abs_u_V = std::max(s_.max_abs_u_V, std::fabs(row[kColU]));
-  if (static_cast<unsigned>(row[kColStatus]) & kStatusSaturated) ++saturated_;
-  if (row[kColT] >= s_.window_start_s) {
-    const double e = row[kColTheta] - row[kColThetaRef];
+  s_.max_abs_u_V = std::max(s_.max_abs_u_V, std::fabs(x.u));
+  if (x.status & kStatusSaturated) ++saturated_;
+  if (x.t >= s_.window_start_s) {
+    const double e = x.theta - x.theta_ref;
     sq_ += e * e;
     s_.max_error_rad = std::max(s_.max_error_rad, std::fabs(e));
     ++in_window_;
-    if (has_prev_ && prev_t_ >= s_.window_start_s) tv_ += std::fabs(row[kColU] - prev_u_);
+    if (has_prev_ && prev_t_ >= s_.window_start_s) tv_ += std::fabs(x.u - prev_u_);
   }
   has_prev_ = true;
-  prev_t_ = row[kColT];
-  prev_u_ = row[kColU];
+  prev_t_ = x.t;
+  prev_u_ = x.u;
 }
 
 RunSummary SummaryAccumulator::finish() const {

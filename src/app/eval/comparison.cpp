@@ -103,8 +103,7 @@ Comparison runComparison(const CompareOptions& opt) {
 
   if (opt.on_start) opt.on_start(runs.size());
   parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
-    const Recording rec = simulateScenario(runs[i]);
-    out.entries[i].summary = summarize(rec, runs[i].simulation.window_start_s);
+    out.entries[i].summary = simulateSummary(runs[i]);
     out.entries[i].unstable = isUnstable(out.entries[i].summary);
     if (opt.on_run_done) opt.on_run_done();
   });

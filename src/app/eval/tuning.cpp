@@ -86,8 +86,7 @@ Scenario withGains(const Scenario& base, ControllerType t, const std::vector<std
 RunSummary evaluateGains(const Scenario& base, ControllerType t,
                          const std::vector<std::string>& keys, const std::vector<double>& values) {
   const Scenario sc = withGains(base, t, keys, values);
-  const Recording rec = simulateScenario(sc);
-  return summarize(rec, sc.simulation.window_start_s);
+  return simulateSummary(sc);
 }
 
 TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt) {

@@ -9,6 +9,7 @@
 #include "hydroarc/control/controller.hpp"
 #include "hydroarc/interface/true_rate.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/metrics.hpp"
 #include "hydroarc/sim/scenario.hpp"
 
 namespace hydroarc {
@@ -25,5 +26,12 @@ BuiltController makeController(const Scenario& sc);
 
 /// Builds the controller of sc and runs the closed loop with it.
 Recording simulateScenario(const Scenario& sc);
+
+/// Builds the controller of sc and runs the closed loop into its summary only:
+/// no time series is built or stored, nothing is allocated per sample (only
+/// the set-up allocates) and nothing is written. The bits of
+/// summarize(simulateScenario(sc), sc.simulation.window_start_s). For the
+/// tuner, the comparison and campaigns, which need only the figures of merit.
+RunSummary simulateSummary(const Scenario& sc);
 
 }  // namespace hydroarc

@@ -1,6 +1,7 @@
 #pragma once
 // Figures of merit of one run (design notes s. 6).
 
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -35,6 +36,18 @@ struct RunSummary {
 bool diverged(const RunSummary& s);
 std::string divergence(const RunSummary& s);
 
+/// The columns of one sample that the summary reads (kColT, kColThetaRef,
+/// kColTheta, kColOmega, kColPLoad, kColU and kColStatus of its row).
+struct SummarySample {
+  double t = 0.0;
+  double theta_ref = 0.0;
+  double theta = 0.0;
+  double omega = 0.0;
+  double p_load = 0.0;
+  double u = 0.0;
+  std::uint32_t status = 0;
+};
+
 /// The summary of a run computed one row at a time, in O(1) memory, for
 /// streaming runs of any length: add() every row in order, then finish().
 /// summarize(Recording) is this accumulator over the stored rows, so both give
@@ -43,6 +56,8 @@ class SummaryAccumulator {
  public:
   explicit SummaryAccumulator(double window_start_s);
   void add(const Row& row);
+  /// The same for a sample given by the columns it reads (no row built).
+  void add(const SummarySample& x);
   RunSummary finish() const;
 
  private:
@@ -57,5 +72,12 @@ class SummaryAccumulator {
 };
 
 RunSummary summarize(const Recording& rec, double window_start_s);
+
+/// The closed loop of simulate() streamed into a SummaryAccumulator: no row is
+/// built or stored and nothing is allocated per sample (the plant simulator
+/// is set up once). Gives the bits of summarize(simulate(sc, controller,
+/// true_rate), sc.simulation.window_start_s).
+RunSummary simulateSummary(const Scenario& sc, Controller& controller,
+                           TrueRateInput* true_rate = nullptr);
 
 }  // namespace hydroarc
