@@ -163,7 +163,7 @@ DisturbanceGenerator::DisturbanceGenerator(const SeaDisturbance& d)
       noise_(d.noise_std_Nm, d.noise_cutoff_rad_s, d.noise_step_s,
              static_cast<std::uint64_t>(d.noise_seed)) {}
 
-double DisturbanceGenerator::torque(double t) {
+double DisturbanceGenerator::compute(double t) {
   const double tau = d_.torque(t);
   return noisy_ ? tau + noise_.at(t) : tau;
 }

@@ -5,12 +5,6 @@
 
 namespace hydroarc {
 
-double saturate(double u, double limit) {
-  // std::clamp lets NaN through; a valve driver must not.
-  if (std::isnan(u)) return 0.0;
-  return std::clamp(u, -limit, limit);
-}
-
 SwingCylinder::SwingCylinder(const SwingCylinderParams& params)
     : p_(params),
       gravity_moment_Nm_(
@@ -18,7 +12,12 @@ SwingCylinder::SwingCylinder(const SwingCylinderParams& params)
           (params.link_mass_kg * params.mass_centre_m -
            params.water_density_kg_m3 * params.displaced_volume_m3 * params.buoyancy_centre_m)),
       arm_effects_(params.added_inertia_kgm2 != 0.0 || params.added_inertia_variation_kgm2 != 0.0 ||
-                   gravity_moment_Nm_ != 0.0 || params.quadratic_drag_Nms2 != 0.0) {}
+                   gravity_moment_Nm_ != 0.0 || params.quadratic_drag_Nms2 != 0.0),
+      // The products derivative() would otherwise form at every call, formed
+      // here with the same operations in the same order (the same bits).
+      torque_per_Pa_(params.torque_arm_m * params.ram_area_m2),
+      stiffness_Pa_per_m3_(4.0 * params.bulk_modulus_Pa / params.total_volume_m3),
+      neg_kinematic_flow_m3_(-params.ram_area_m2 * params.displacement_per_rad_m) {}
 
 double SwingCylinder::inertiaAt(double theta_rad) const {
   const double c = std::cos(theta_rad + p_.added_inertia_phase_rad);
@@ -37,41 +36,6 @@ double SwingCylinder::gravityTorque(double theta_rad) const {
 
 double SwingCylinder::dragTorque(double omega_rad_s) const {
   return -p_.quadratic_drag_Nms2 * std::fabs(omega_rad_s) * omega_rad_s;
-}
-
-double SwingCylinder::loadFlow(double spool_V, double p_load_Pa) const {
-  // Eq. 6: Q_L = K_q x_v sqrt(P_s - sgn(x_v) p_L), x_v = K_v u (eq. 7). The
-  // pressure drop across the metering edge cannot go negative: max(., 0).
-  const double sgn = (spool_V > 0.0) ? 1.0 : ((spool_V < 0.0) ? -1.0 : 0.0);
-  const double drop = std::max(p_.supply_pressure_Pa - sgn * p_load_Pa, 0.0);
-  return p_.valve_gain * spool_V * std::sqrt(drop);
-}
-
-PlantState SwingCylinder::derivative(const PlantState& x, double u_V, double tau_d_Nm) const {
-  const double u = saturate(u_V, p_.u_max_V);
-  const bool has_lag = p_.valve_time_constant_s > 0.0;
-  const double spool = has_lag ? x.spool_V : u;
-  PlantState dx;
-  dx.theta_rad = x.omega_rad_s;
-  // Eq. 3-4: I dw/dt = K_T A p_L - b w + tau_d.
-  const double torque = p_.torque_arm_m * p_.ram_area_m2 * x.p_load_Pa -
-                        p_.viscous_Nms_per_rad * x.omega_rad_s + tau_d_Nm;
-  if (!arm_effects_) {
-    dx.omega_rad_s = torque / p_.inertia_kgm2;
-  } else {
-    // d/dt (I w) - (1/2) I' w^2 = torques  =>  I w' = torques - (1/2) I' w^2.
-    const double w = x.omega_rad_s;
-    dx.omega_rad_s = (torque + gravityTorque(x.theta_rad) + dragTorque(w) -
-                      0.5 * inertiaSlope(x.theta_rad) * w * w) /
-                     inertiaAt(x.theta_rad);
-  }
-  // Eq. 5: V_t/(4 beta_e) dp_L/dt = -A K_theta w - C_m p_L + Q_L.
-  const double q = loadFlow(spool, x.p_load_Pa);
-  dx.p_load_Pa = 4.0 * p_.bulk_modulus_Pa / p_.total_volume_m3 *
-                 (-p_.ram_area_m2 * p_.displacement_per_rad_m * x.omega_rad_s -
-                  p_.leakage_m3_per_sPa * x.p_load_Pa + q);
-  dx.spool_V = has_lag ? (u - x.spool_V) / p_.valve_time_constant_s : 0.0;
-  return dx;
 }
 
 SemiStrictTerms SwingCylinder::semiStrictTerms(const PlantState& x, double tau_d_Nm,

@@ -1,9 +1,22 @@
 #include "hydroarc/sim/plant_simulator.hpp"
 
 #include "hydroarc/sim/closed_loop.hpp"
-#include "hydroarc/sim/rk4.hpp"
 
 namespace hydroarc {
+namespace {
+
+// x + a k, element by element.
+PlantState axpy(const PlantState& x, double a, const PlantState& k) {
+  return PlantState{x.theta_rad + a * k.theta_rad, x.omega_rad_s + a * k.omega_rad_s,
+                    x.p_load_Pa + a * k.p_load_Pa, x.spool_V + a * k.spool_V};
+}
+
+// x + (h/6) (k1 + 2 k2 + 2 k3 + k4), element by element, summed in this order.
+double rk4Sum(double x, double w, double k1, double k2, double k3, double k4) {
+  return x + w * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+}  // namespace
 
 PlantSimulator::PlantSimulator(const Scenario& sc)
     : sc_(sc),
@@ -17,8 +30,8 @@ PlantSimulator::PlantSimulator(const Scenario& sc)
 
 void PlantSimulator::reset() {
   k_ = 0;
-  x_ = toVector(sc_.initial);
-  if (sc_.plant.valve_time_constant_s <= 0.0) x_(3) = 0.0;  // no spool state without a lag
+  x_ = sc_.initial;
+  if (sc_.plant.valve_time_constant_s <= 0.0) x_.spool_V = 0.0;  // no spool state without a lag
   sensors_ = SensorModel(sc_.sensors);
   disturbance_ = DisturbanceGenerator(sc_.disturbance);
   delay_ = CommandDelay(sc_.simulation.computation_delay_samples);
@@ -26,23 +39,40 @@ void PlantSimulator::reset() {
 }
 
 void PlantSimulator::sample() {
-  meas_ = sensors_.measure(time(), state());
+  meas_ = sensors_.measure(time(), x_);
   tau_ = disturbance_.torque(time());
 }
 
 SemiStrictTerms PlantSimulator::truth() const {
-  return plant_.semiStrictTerms(state(), tau_, sc_.controller.nominal.pressure_scale_Pa);
+  return plant_.semiStrictTerms(x_, tau_, sc_.controller.nominal.pressure_scale_Pa);
 }
 
 double PlantSimulator::advance(double u_V) {
   const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
   const double t0 = time();
   const double h = sc_.controlPeriod() / static_cast<double>(substeps_);
-  const auto f = [&](double t, const PlantVector& v) {
-    return toVector(plant_.derivative(fromVector(v), u, disturbance_.torque(t)));
+  const auto f = [&](double t, const PlantState& x) {
+    return plant_.derivative(x, u, disturbance_.torque(t));
   };
-  // Zero-order hold of the applied command, RK4 at the plant step.
-  for (long i = 0; i < substeps_; ++i) x_ = rk4Step(f, t0 + static_cast<double>(i) * h, x_, h);
+  // Zero-order hold of the applied command, RK4 at the plant step: rk4Step
+  // (sim/rk4.hpp) written out on the state's four scalars, the same operations
+  // in the same order (the same bits, tested), without packing a 4-vector
+  // between the scalar stages. Stages 2 and 3 share their time, and stage 4
+  // often has the bits of the next step's stage 1: the disturbance generator
+  // computes a repeated time once.
+  for (long i = 0; i < substeps_; ++i) {
+    const double t = t0 + static_cast<double>(i) * h;
+    const PlantState k1 = f(t, x_);
+    const PlantState k2 = f(t + 0.5 * h, axpy(x_, 0.5 * h, k1));
+    const PlantState k3 = f(t + 0.5 * h, axpy(x_, 0.5 * h, k2));
+    const PlantState k4 = f(t + h, axpy(x_, h, k3));
+    const double w = h / 6.0;
+    x_ = PlantState{
+        rk4Sum(x_.theta_rad, w, k1.theta_rad, k2.theta_rad, k3.theta_rad, k4.theta_rad),
+        rk4Sum(x_.omega_rad_s, w, k1.omega_rad_s, k2.omega_rad_s, k3.omega_rad_s, k4.omega_rad_s),
+        rk4Sum(x_.p_load_Pa, w, k1.p_load_Pa, k2.p_load_Pa, k3.p_load_Pa, k4.p_load_Pa),
+        rk4Sum(x_.spool_V, w, k1.spool_V, k2.spool_V, k3.spool_V, k4.spool_V)};
+  }
   ++k_;
   sample();
   return u;

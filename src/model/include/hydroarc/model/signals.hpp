@@ -9,6 +9,7 @@
 // seeded band-limited noise. Only the plant sees the disturbance.
 
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -188,16 +189,30 @@ class BandLimitedNoise {
 };
 
 /// The disturbance torque as the plant sees it: SeaDisturbance::torque plus the
-/// band-limited noise when noise_std_Nm > 0.
+/// band-limited noise when noise_std_Nm > 0. The torque is a function of t
+/// alone; the last one is kept, so that a time asked again (RK4's stages 2 and
+/// 3 share theirs) costs no sine.
 class DisturbanceGenerator {
  public:
   explicit DisturbanceGenerator(const SeaDisturbance& d);
-  double torque(double t);
+  double torque(double t) {
+    const auto bits = std::bit_cast<std::uint64_t>(t);
+    if (has_last_ && bits == last_t_bits_) return last_tau_;
+    last_tau_ = compute(t);
+    last_t_bits_ = bits;
+    has_last_ = true;
+    return last_tau_;
+  }
 
  private:
+  double compute(double t);
+
   SeaDisturbance d_;
   bool noisy_;
   BandLimitedNoise noise_;
+  bool has_last_ = false;
+  std::uint64_t last_t_bits_ = 0;  ///< the bits of the last time asked
+  double last_tau_ = 0.0;
 };
 
 }  // namespace hydroarc

@@ -3,7 +3,9 @@
 // (paper eqs. 3-7). SI units throughout.
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <complex>
 
 #include "hydroarc/params/param.hpp"
@@ -150,8 +152,55 @@ class SwingCylinder {
   SwingCylinderParams p_;
   double gravity_moment_Nm_ = 0.0;  ///< g (m l_m - rho V l_b)
   bool arm_effects_ = false;
+  double torque_per_Pa_ = 0.0;          ///< K_T A [N m/Pa]
+  double stiffness_Pa_per_m3_ = 0.0;    ///< 4 beta_e / V_t [Pa/m^3]
+  double neg_kinematic_flow_m3_ = 0.0;  ///< -A K_theta [m^3/rad]
 };
 
-double saturate(double u, double limit);
+/// u clipped to [-limit, limit]; NaN gives 0 (std::clamp lets NaN through; a
+/// valve driver must not).
+inline double saturate(double u, double limit) {
+  if (std::isnan(u)) return 0.0;
+  return std::clamp(u, -limit, limit);
+}
+
+// derivative() and loadFlow() run at every RK4 stage (4 x 10 per control
+// sample in the paper scenario): inline, so that the integrator keeps the state
+// in registers.
+
+inline double SwingCylinder::loadFlow(double spool_V, double p_load_Pa) const {
+  // Eq. 6: Q_L = K_q x_v sqrt(P_s - sgn(x_v) p_L), x_v = K_v u (eq. 7). The
+  // pressure drop across the metering edge cannot go negative: max(., 0).
+  const double sgn = (spool_V > 0.0) ? 1.0 : ((spool_V < 0.0) ? -1.0 : 0.0);
+  const double drop = std::max(p_.supply_pressure_Pa - sgn * p_load_Pa, 0.0);
+  return p_.valve_gain * spool_V * std::sqrt(drop);
+}
+
+inline PlantState SwingCylinder::derivative(const PlantState& x, double u_V,
+                                            double tau_d_Nm) const {
+  const double u = saturate(u_V, p_.u_max_V);
+  const bool has_lag = p_.valve_time_constant_s > 0.0;
+  const double spool = has_lag ? x.spool_V : u;
+  PlantState dx;
+  dx.theta_rad = x.omega_rad_s;
+  // Eq. 3-4: I dw/dt = K_T A p_L - b w + tau_d.
+  const double torque =
+      torque_per_Pa_ * x.p_load_Pa - p_.viscous_Nms_per_rad * x.omega_rad_s + tau_d_Nm;
+  if (!arm_effects_) {
+    dx.omega_rad_s = torque / p_.inertia_kgm2;
+  } else {
+    // d/dt (I w) - (1/2) I' w^2 = torques  =>  I w' = torques - (1/2) I' w^2.
+    const double w = x.omega_rad_s;
+    dx.omega_rad_s = (torque + gravityTorque(x.theta_rad) + dragTorque(w) -
+                      0.5 * inertiaSlope(x.theta_rad) * w * w) /
+                     inertiaAt(x.theta_rad);
+  }
+  // Eq. 5: V_t/(4 beta_e) dp_L/dt = -A K_theta w - C_m p_L + Q_L.
+  const double q = loadFlow(spool, x.p_load_Pa);
+  dx.p_load_Pa = stiffness_Pa_per_m3_ *
+                 (neg_kinematic_flow_m3_ * x.omega_rad_s - p_.leakage_m3_per_sPa * x.p_load_Pa + q);
+  dx.spool_V = has_lag ? (u - x.spool_V) / p_.valve_time_constant_s : 0.0;
+  return dx;
+}
 
 }  // namespace hydroarc

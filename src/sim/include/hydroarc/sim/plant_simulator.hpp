@@ -22,7 +22,7 @@ class PlantSimulator {
   /// What the sensors report at the current sample (taken once per sample).
   const Measurement& measure() const { return meas_; }
   ReferenceSample reference() const { return sc_.reference.sample(time()); }
-  PlantState state() const { return fromVector(x_); }
+  PlantState state() const { return x_; }
   /// Disturbance torque at the current sample [N m] (logging only).
   double disturbanceTorque() const { return tau_; }
   /// True terms of eq. 10 at the current sample (logging only).
@@ -41,7 +41,7 @@ class PlantSimulator {
   SensorModel sensors_;
   DisturbanceGenerator disturbance_;
   CommandDelay delay_;
-  PlantVector x_;
+  PlantState x_;
   long k_ = 0;
   long substeps_ = 1;
   Measurement meas_{};
