@@ -19,6 +19,7 @@
 #include "hydroarc/sim/closed_loop.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
+#include "hydroarc/sim/plant_simulator.hpp"
 
 using namespace hydroarc;
 
@@ -120,6 +121,24 @@ void PaperSummary(benchmark::State& state) {
   paperCounters(state, sc);
 }
 BENCHMARK(PaperSummary)->Unit(benchmark::kMillisecond);
+
+// The plant side of one paper control period alone (sensors, disturbance, 10
+// RK4 steps), with the command of a plausible run: the part of PaperSummary
+// that is not the controller. Per period [ns].
+void PaperPlantPeriod(benchmark::State& state) {
+  const Scenario sc;
+  PlantSimulator plant(sc);
+  long k = 0;
+  for (auto _ : state) {
+    if (++k == sampleCount(sc)) {  // stay within the paper run's time span
+      plant.reset();
+      k = 0;
+    }
+    const double t = plant.time();
+    benchmark::DoNotOptimize(plant.advance(0.4 * std::sin(1.5707963267948966 * t) + 0.05));
+  }
+}
+BENCHMARK(PaperPlantPeriod);
 
 }  // namespace
 

@@ -1,7 +1,12 @@
 // RBF network (eqs. 1-2) and projection (eq. 40) against hand calculations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
 
 #include "hydroarc/nn/rbf_network.hpp"
 
@@ -115,4 +120,140 @@ TEST(Rbf, RejectsBadGrid) {
   EXPECT_THROW(RbfNetwork<1>{p}, std::invalid_argument);
   p.axes[0] = RbfAxis{1.0, 1.0, 3};
   EXPECT_THROW(RbfNetwork<1>{p}, std::invalid_argument);
+}
+
+namespace {
+
+bool sameBits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+// evaluate() and adapt() as they were written before they were vectorised
+// (commit 5360ebc), on a copy of a network's weights: the reference of the
+// test below.
+template <int D>
+struct LegacyRbf {
+  const RbfNetwork<D>& net;
+  std::vector<double> w, phi;
+  explicit LegacyRbf(const RbfNetwork<D>& n)
+      : net(n), w(static_cast<std::size_t>(n.neurons())), phi(w.size()) {
+    for (int j = 0; j < n.neurons(); ++j) w[static_cast<std::size_t>(j)] = n.weight(j);
+  }
+  RbfOutput<D> evaluate(const std::array<double, D>& x) {
+    std::array<std::array<double, kMaxCentresPerAxis>, D> g{}, dg{};
+    for (int d = 0; d < D; ++d) {
+      const auto kd = static_cast<std::size_t>(d);
+      const double inv_s2 = 1.0 / (net.sigma(d) * net.sigma(d));
+      for (int i = 0; i < net.centres(d); ++i) {
+        const auto ki = static_cast<std::size_t>(i);
+        const double e = x[kd] - net.centre(d, i);
+        g[kd][ki] = std::exp(-0.5 * e * e * inv_s2);
+        dg[kd][ki] = -e * inv_s2 * g[kd][ki];
+      }
+    }
+    const double scale = net.params().output_scale;
+    RbfOutput<D> out;
+    if constexpr (D == 1) {
+      double y = 0.0, dy = 0.0;
+      for (int i = 0; i < net.centres(0); ++i) {
+        const auto ki = static_cast<std::size_t>(i);
+        phi[ki] = g[0][ki];
+        y += w[ki] * g[0][ki];
+        dy += w[ki] * dg[0][ki];
+      }
+      out.value = scale * y;
+      out.grad[0] = scale * dy;
+    } else {
+      double y = 0.0, dy0 = 0.0, dy1 = 0.0;
+      const int n0 = net.centres(0);
+      for (int i1 = 0; i1 < net.centres(1); ++i1) {
+        const auto k1 = static_cast<std::size_t>(i1);
+        double row = 0.0, drow = 0.0;
+        for (int i0 = 0; i0 < n0; ++i0) {
+          const auto k0 = static_cast<std::size_t>(i0);
+          const auto j = static_cast<std::size_t>(i0 + n0 * i1);
+          phi[j] = g[0][k0] * g[1][k1];
+          row += w[j] * g[0][k0];
+          drow += w[j] * dg[0][k0];
+        }
+        y += row * g[1][k1];
+        dy0 += drow * g[1][k1];
+        dy1 += row * dg[1][k1];
+      }
+      out.value = scale * y;
+      out.grad[0] = scale * dy0;
+      out.grad[1] = scale * dy1;
+    }
+    return out;
+  }
+  void adapt(double signal, double dt) {
+    const RbfNetworkParams<D>& p = net.params();
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      const double rate = projectRate(w[k], p.gamma * phi[k] * signal, p.w_min, p.w_max);
+      const double next = w[k] + dt * rate;
+      if (std::isfinite(next)) w[k] = std::clamp(next, p.w_min, p.w_max);
+    }
+  }
+};
+
+// Runs a network and its legacy twin side by side on inputs inside and
+// outside the grid and signals that push weights onto and past their bounds
+// (and a NaN and an infinite one); counts samples where any bit differs.
+template <int D>
+long differingSteps(const RbfNetworkParams<D>& p) {
+  RbfNetwork<D> net(p);
+  for (int j = 0; j < net.neurons(); ++j) net.setWeight(j, 0.37 * std::sin(1.7 * j) * p.w_max);
+  LegacyRbf<D> ref(net);
+  long differing = 0;
+  for (int k = 0; k < 3000; ++k) {
+    std::array<double, D> x{};
+    for (int d = 0; d < D; ++d)
+      x[static_cast<std::size_t>(d)] = 1.6 * std::sin(0.013 * k * (d + 1) + d) * p.axes[0].max;
+    const RbfOutput<D> a = net.evaluate(x);
+    const RbfOutput<D> b = ref.evaluate(x);
+    bool same = sameBits(a.value, b.value);
+    for (int d = 0; d < D; ++d)
+      same = same &&
+             sameBits(a.grad[static_cast<std::size_t>(d)], b.grad[static_cast<std::size_t>(d)]);
+    double signal = 40.0 * std::sin(0.004 * k) * (1.0 + (k % 7));
+    if (k == 1000) signal = std::nan("");
+    if (k == 1500) signal = std::numeric_limits<double>::infinity();
+    net.adapt(signal, 1e-2);
+    ref.adapt(signal, 1e-2);
+    for (int j = 0; j < net.neurons(); ++j) {
+      const auto kj = static_cast<std::size_t>(j);
+      same = same && sameBits(net.phi(j), ref.phi[kj]) && sameBits(net.weight(j), ref.w[kj]);
+    }
+    if (!same) ++differing;
+  }
+  // The signals did reach the bounds (the projection and the clamp were used).
+  int at_bound = 0;
+  for (int j = 0; j < net.neurons(); ++j)
+    at_bound += (net.weight(j) == p.w_min || net.weight(j) == p.w_max) ? 1 : 0;
+  EXPECT_GT(at_bound, 0);
+  return differing;
+}
+
+}  // namespace
+
+TEST(Rbf, EvaluateAndAdaptHaveTheBitsOfTheLoopsTheyReplaced) {
+  RbfNetworkParams<1> p1;
+  p1.axes = {RbfAxis{-1.0, 1.0, 9}};
+  p1.w_min = 0.0;
+  p1.w_max = 5.0;
+  p1.gamma = 30.0;
+  EXPECT_EQ(differingSteps(p1), 0);
+  p1.axes = {RbfAxis{-2.0, 3.0, 16}};
+  p1.width_factor = 0.7;
+  EXPECT_EQ(differingSteps(p1), 0);
+  RbfNetworkParams<2> p2;  // the paper's f2 and f3 grids, and uneven ones
+  for (const auto& axes : {std::array<RbfAxis, 2>{RbfAxis{-1.0, 1.0, 9}, RbfAxis{-3.1, 3.1, 9}},
+                           std::array<RbfAxis, 2>{RbfAxis{-3.1, 3.1, 9}, RbfAxis{-2.0, 2.0, 5}},
+                           std::array<RbfAxis, 2>{RbfAxis{-1.0, 1.0, 2}, RbfAxis{-1.0, 1.0, 16}},
+                           std::array<RbfAxis, 2>{RbfAxis{-1.0, 1.0, 16}, RbfAxis{-1.0, 1.0, 3}}}) {
+    p2.axes = axes;
+    p2.output_scale = 50.0;
+    p2.gamma = 20.0;
+    EXPECT_EQ(differingSteps(p2), 0);
+  }
 }

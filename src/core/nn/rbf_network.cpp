@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace hydroarc {
@@ -34,6 +35,8 @@ RbfNetwork<D>::RbfNetwork(const RbfNetworkParams<D>& params) : p_(params) {
     lo_[k] = a.min;
     step_[k] = (a.max - a.min) / static_cast<double>(a.centres - 1);
     sigma_[k] = p_.width_factor * step_[k];
+    inv_sigma2_[k] = 1.0 / (sigma_[k] * sigma_[k]);
+    for (int i = 0; i < a.centres; ++i) centres_[k][static_cast<std::size_t>(i)] = centre(d, i);
     neurons_ *= a.centres;
   }
   fitConstant(p_.initial_output);
@@ -47,14 +50,15 @@ double RbfNetwork<D>::centre(int axis, int i) const {
 
 template <int D>
 RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<double, D>& x) {
-  // Per-axis factors g_d(i) and their x_d-derivatives dg_d(i).
-  std::array<std::array<double, kMaxCentresPerAxis>, D> g{};
-  std::array<std::array<double, kMaxCentresPerAxis>, D> dg{};
+  // Per-axis factors g_d(i) and their x_d-derivatives dg_d(i); only the first
+  // n_d of each are written and read (not zeroed: this runs at every sample).
+  std::array<std::array<double, kMaxCentresPerAxis>, D> g;
+  std::array<std::array<double, kMaxCentresPerAxis>, D> dg;
   for (std::size_t d = 0; d < static_cast<std::size_t>(D); ++d) {
-    const double inv_s2 = 1.0 / (sigma_[d] * sigma_[d]);
+    const double inv_s2 = inv_sigma2_[d];
     for (int i = 0; i < n_[d]; ++i) {
       const auto ki = static_cast<std::size_t>(i);
-      const double e = x[d] - (lo_[d] + static_cast<double>(i) * step_[d]);
+      const double e = x[d] - centres_[d][ki];
       g[d][ki] = std::exp(-0.5 * e * e * inv_s2);
       dg[d][ki] = -e * inv_s2 * g[d][ki];
     }
@@ -71,22 +75,55 @@ RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<double, D>& x) {
     out.value = p_.output_scale * y;
     out.grad[0] = p_.output_scale * dy;
   } else {
-    // j = i0 + n0 * i1. Sum over i0 first: row sums give value and both gradients.
-    double y = 0.0, dy0 = 0.0, dy1 = 0.0;
+    // j = i0 + n0 * i1. Sum over i0 first: row sums give value and both
+    // gradients. Each row is summed over i0 in order, as a loop over i0 per
+    // row would, but all rows advance together (independent sums the compiler
+    // vectorises across rows): the same operations, the same bits.
     const int n0 = n_[0];
-    for (int i1 = 0; i1 < n_[1]; ++i1) {
+    const int n1 = n_[1];
+    for (int i1 = 0; i1 < n1; ++i1) {
       const auto k1 = static_cast<std::size_t>(i1);
-      double row = 0.0, drow = 0.0;
       for (int i0 = 0; i0 < n0; ++i0) {
         const auto k0 = static_cast<std::size_t>(i0);
-        const auto j = static_cast<std::size_t>(i0 + n0 * i1);
-        phi_[j] = g[0][k0] * g[1][k1];
-        row += w_[j] * g[0][k0];
-        drow += w_[j] * dg[0][k0];
+        phi_[static_cast<std::size_t>(i0 + n0 * i1)] = g[0][k0] * g[1][k1];
       }
-      y += row * g[1][k1];
-      dy0 += drow * g[1][k1];
-      dy1 += row * dg[1][k1];
+    }
+    std::array<double, kMaxCentresPerAxis> row;
+    std::array<double, kMaxCentresPerAxis> drow;
+    const double* g0 = g[0].data();
+    const double* dg0 = dg[0].data();
+    int i1 = 0;
+    for (; i1 + 1 < n1; i1 += 2) {  // two rows at a time: independent sums
+      const double* wa = w_.data() + static_cast<std::ptrdiff_t>(n0) * i1;
+      const double* wb = wa + n0;
+      double ra = 0.0, rb = 0.0, dra = 0.0, drb = 0.0;
+      for (int i0 = 0; i0 < n0; ++i0) {
+        ra += wa[i0] * g0[i0];
+        rb += wb[i0] * g0[i0];
+        dra += wa[i0] * dg0[i0];
+        drb += wb[i0] * dg0[i0];
+      }
+      row[static_cast<std::size_t>(i1)] = ra;
+      row[static_cast<std::size_t>(i1 + 1)] = rb;
+      drow[static_cast<std::size_t>(i1)] = dra;
+      drow[static_cast<std::size_t>(i1 + 1)] = drb;
+    }
+    if (i1 < n1) {  // the last row of an odd count
+      const double* wa = w_.data() + static_cast<std::ptrdiff_t>(n0) * i1;
+      double ra = 0.0, dra = 0.0;
+      for (int i0 = 0; i0 < n0; ++i0) {
+        ra += wa[i0] * g0[i0];
+        dra += wa[i0] * dg0[i0];
+      }
+      row[static_cast<std::size_t>(i1)] = ra;
+      drow[static_cast<std::size_t>(i1)] = dra;
+    }
+    double y = 0.0, dy0 = 0.0, dy1 = 0.0;
+    for (int r = 0; r < n1; ++r) {
+      const auto k1 = static_cast<std::size_t>(r);
+      y += row[k1] * g[1][k1];
+      dy0 += drow[k1] * g[1][k1];
+      dy1 += row[k1] * dg[1][k1];
     }
     out.value = p_.output_scale * y;
     out.grad[0] = p_.output_scale * dy0;
@@ -97,12 +134,21 @@ RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<double, D>& x) {
 
 template <int D>
 void RbfNetwork<D>::adapt(double signal, double dt) {
+  // projectRate, the finite check and std::clamp (= min(max(next, lo), hi))
+  // written as selects, so that the loop has no branch and is vectorised: the
+  // same operations on every weight, the same bits.
+  const double gamma = p_.gamma, lo = p_.w_min, hi = p_.w_max;
   for (int j = 0; j < neurons_; ++j) {
     const auto k = static_cast<std::size_t>(j);
-    const double rate = projectRate(w_[k], p_.gamma * phi_[k] * signal, p_.w_min, p_.w_max);
-    const double next = w_[k] + dt * rate;
-    // PX4-style: commit only a finite value, then keep it inside the bounds.
-    if (std::isfinite(next)) w_[k] = std::clamp(next, p_.w_min, p_.w_max);
+    const double w = w_[k];
+    const double raw = gamma * phi_[k] * signal;
+    const bool blocked = (w >= hi && raw > 0.0) || (w <= lo && raw < 0.0);
+    const double rate = blocked ? 0.0 : raw;
+    const double next = w + dt * rate;
+    const double above_lo = (next < lo) ? lo : next;
+    const double clamped = (hi < above_lo) ? hi : above_lo;
+    // PX4-style: commit only a finite value (|next| <= max is false for NaN and inf).
+    w_[k] = (std::fabs(next) <= std::numeric_limits<double>::max()) ? clamped : w;
   }
 }
 

@@ -161,6 +161,10 @@ class RbfNetwork {
   std::array<double, D> lo_{};
   std::array<double, D> step_{};
   std::array<double, D> sigma_{};
+  /// Formed once from the above (centre(d, i) and 1/sigma_d^2): the same bits
+  /// evaluate() used to form at every call.
+  std::array<std::array<double, kMaxCentresPerAxis>, D> centres_{};
+  std::array<double, D> inv_sigma2_{};
   int neurons_ = 0;
   std::array<double, kMaxNeurons> w_{};
   std::array<double, kMaxNeurons> phi_{};

@@ -171,8 +171,15 @@ inline double saturate(double u, double limit) {
 inline double SwingCylinder::loadFlow(double spool_V, double p_load_Pa) const {
   // Eq. 6: Q_L = K_q x_v sqrt(P_s - sgn(x_v) p_L), x_v = K_v u (eq. 7). The
   // pressure drop across the metering edge cannot go negative: max(., 0).
-  const double sgn = (spool_V > 0.0) ? 1.0 : ((spool_V < 0.0) ? -1.0 : 0.0);
-  const double drop = std::max(p_.supply_pressure_Pa - sgn * p_load_Pa, 0.0);
+  // P_s - sgn(x_v) p_L, with the sign taken by a branch rather than a product
+  // (it is the same all period long, and the product sits on the integrator's
+  // critical path): P_s - 1 p_L = P_s - p_L and P_s - (-1) p_L = P_s + p_L
+  // exactly, a NaN p_L included.
+  const double ps = p_.supply_pressure_Pa;
+  const double signed_drop = (spool_V > 0.0)   ? ps - p_load_Pa
+                             : (spool_V < 0.0) ? ps + p_load_Pa
+                                               : ps - 0.0 * p_load_Pa;
+  const double drop = std::max(signed_drop, 0.0);
   return p_.valve_gain * spool_V * std::sqrt(drop);
 }
 
