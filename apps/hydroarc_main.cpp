@@ -2,6 +2,8 @@
 //   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
 //   hydroarc tune [--controller NAME|all] --out DIR     (configs/tuned/<name>.toml)
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
+//   hydroarc campaign SPEC --out DIR [--threads N] [--resume] (runs.csv, aggregate.csv, .md)
+//   hydroarc campaign SPEC --sample I --print-scenario [--controller NAME] [--scenario STEM]
 //   hydroarc plot DIR                  (figures and report.html: python3 -m hydroarc.plot)
 //   hydroarc keys                      (every scenario key, its range, unit and source)
 // run (after ~2 s), tune and compare report progress on stderr (--quiet: none).
@@ -26,6 +28,9 @@
 #include <string>
 #include <vector>
 
+#include "hydroarc/campaign/draw.hpp"
+#include "hydroarc/campaign/engine.hpp"
+#include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
@@ -296,6 +301,82 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
   return 0;
 }
 
+struct CampaignArgs {
+  std::string spec;
+  std::string out_dir;
+  unsigned threads = 0;
+  bool resume = false;
+  bool quiet = false;
+  std::vector<std::string> sets;
+  long sample = -1;
+  bool print_scenario = false;
+  std::string controller;
+  std::string scenario;
+};
+
+// --sample I --print-scenario: sample I's scenario for one controller (and
+// scenario of a suite) as TOML on stdout; `hydroarc run` of it gives the row's
+// metrics bit for bit.
+int printCampaignScenario(const hydroarc::CampaignPlan& plan, const CampaignArgs& a) {
+  if (a.sample < 0 || a.sample >= plan.spec.samples) {
+    throw hydroarc::ConfigError("--sample", std::to_string(a.sample),
+                                "an integer in [0, " + std::to_string(plan.spec.samples) + ")");
+  }
+  std::size_t c = 0;
+  if (!a.controller.empty()) {
+    const auto t = hydroarc::parseControllerName(a.controller);
+    const auto it = t ? std::find(plan.controllers.begin(), plan.controllers.end(), *t)
+                      : plan.controllers.end();
+    if (it == plan.controllers.end()) {
+      std::string allowed = "one of the campaign's controllers:";
+      for (auto x : plan.controllers)
+        allowed += " \"" + std::string(hydroarc::controllerName(x)) + "\"";
+      throw hydroarc::ConfigError("--controller", "\"" + a.controller + "\"", allowed);
+    }
+    c = static_cast<std::size_t>(it - plan.controllers.begin());
+  }
+  std::size_t s = 0;
+  if (!a.scenario.empty()) {
+    const auto it = std::find(plan.scenarios.begin(), plan.scenarios.end(), a.scenario);
+    if (it == plan.scenarios.end()) {
+      std::string allowed = "one of the campaign's scenarios:";
+      for (const auto& x : plan.scenarios) allowed += " \"" + x + "\"";
+      throw hydroarc::ConfigError("--scenario", "\"" + a.scenario + "\"", allowed);
+    }
+    s = static_cast<std::size_t>(it - plan.scenarios.begin());
+  }
+  const hydroarc::Scenario sc = hydroarc::sampleScenario(plan, a.sample, s, c);
+  std::printf("%s# campaign '%s', sample %ld, scenario '%s', controller '%s'\n%s",
+              provenanceComment().c_str(), plan.spec.name.c_str(), a.sample,
+              plan.scenarios[s].c_str(),
+              std::string(hydroarc::controllerName(plan.controllers[c])).c_str(),
+              hydroarc::toToml(sc).c_str());
+  return 0;
+}
+
+int campaignCommand(const CampaignArgs& a) {
+  const hydroarc::CampaignPlan plan =
+      hydroarc::planCampaign(hydroarc::loadCampaignSpec(a.spec, a.sets));
+  if (a.print_scenario || a.sample >= 0) {
+    if (!a.print_scenario || !a.out_dir.empty()) {
+      throw hydroarc::ConfigError("--sample", std::to_string(a.sample),
+                                  "with --print-scenario and without --out");
+    }
+    return printCampaignScenario(plan, a);
+  }
+  if (a.out_dir.empty()) {
+    throw hydroarc::ConfigError("--out", "(missing)", "the campaign's output directory");
+  }
+  hydroarc::CampaignOptions opt;
+  opt.out_dir = a.out_dir;
+  opt.threads = a.threads;
+  opt.resume = a.resume;
+  opt.quiet = a.quiet;
+  opt.program = versionLine();
+  hydroarc::installStopHandlers();
+  return hydroarc::runCampaignLocal(plan, opt);
+}
+
 // PYTHONPATH=<source python/>[:$PYTHONPATH] python3 -m hydroarc.plot DIR, with
 // no shell in between; returns the child's exit code.
 int plotCommand(const std::string& dir) {
@@ -410,6 +491,25 @@ int main(int argc, char** argv) {
   compare->add_option("--set", sets, "override a key in every run (repeatable)");
   compare->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
+  CampaignArgs ca;
+  CLI::App* campaign = app.add_subcommand(
+      "campaign", "Monte Carlo campaign: every controller on plants drawn from a spec");
+  campaign->add_option("spec", ca.spec, "campaign spec TOML (docs/campaigns.md)")->required();
+  campaign->add_option("--out,-o", ca.out_dir, "output directory");
+  campaign->add_option("--threads", ca.threads, "worker threads (default: all cores)");
+  campaign->add_flag("--resume", ca.resume, "finish a stopped campaign from its journal");
+  campaign->add_flag("--quiet,-q", ca.quiet, "no progress on stderr");
+  campaign->add_option("--set", ca.sets,
+                       "override a spec key (campaign.KEY, draw.N.KEY) or a scenario key of "
+                       "every base (repeatable)");
+  campaign->add_option("--sample", ca.sample, "with --print-scenario: the sample (from 0)");
+  campaign->add_flag("--print-scenario", ca.print_scenario,
+                     "write the sample's scenario as TOML to stdout (hydroarc run reproduces it)");
+  campaign->add_option("--controller", ca.controller,
+                       "with --print-scenario: the controller (default: the first)");
+  campaign->add_option("--scenario", ca.scenario,
+                       "with --print-scenario: the scenario of a suite (default: the first)");
+
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
       "plot",
@@ -435,6 +535,7 @@ int main(int argc, char** argv) {
       return tuneCommand(names, tune_config, out_dir, budget, threads, sets, quiet);
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
+    if (campaign->parsed()) return campaignCommand(ca);
     if (plot->parsed()) return plotCommand(plot_dir);
     return keysCommand(markdown);
   } catch (const hydroarc::Interrupted& e) {

@@ -275,6 +275,15 @@ std::vector<KeyInfo> schema() {
   return out;
 }
 
+KeyDomain keyDomain(std::string_view key) {
+  const Spec* spec = registry().find(key);
+  if (spec == nullptr) {
+    throw ConfigError(std::string(key), "(a drawn key)",
+                      "no such key (run 'hydroarc keys' for the list)");
+  }
+  return KeyDomain{spec->type, spec->info.range, spec->allowed};
+}
+
 Scenario loadScenarioString(std::string_view toml_text, std::string_view source_name) {
   Scenario sc;
   applyScenarioString(sc, toml_text, source_name);

@@ -41,4 +41,12 @@ Recording simulateScenario(const Scenario& sc) {
   return simulate(sc, *b.controller, b.true_rate);
 }
 
+RunSummary simulateSummary(const Scenario& sc) {
+  BuiltController b = makeController(sc);
+  SummaryAccumulator acc(sc.simulation.window_start_s);
+  simulate(
+      sc, *b.controller, [&acc](const Row& row) { acc.add(row); }, b.true_rate);
+  return acc.finish();
+}
+
 }  // namespace hydroarc

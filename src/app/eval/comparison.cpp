@@ -47,13 +47,41 @@ void applyTuned(Scenario& sc, const std::string& path, ControllerType t) {
 
 }  // namespace
 
-std::string tunedDirFor(const CompareOptions& opt) {
-  if (opt.tuned_dir != kTunedBesideSuite) return opt.tuned_dir;
+std::string tunedDirFor(const std::string& suite_dir, const std::string& tuned_dir) {
+  if (tuned_dir != kTunedBesideSuite) return tuned_dir;
   // Beside the suite, not in the working directory: configs/suite -> configs/tuned.
   // Absolute first, so that "--suite ." or "suite/" has a parent too.
-  fs::path suite = fs::absolute(fs::path(opt.suite_dir)).lexically_normal();
+  fs::path suite = fs::absolute(fs::path(suite_dir)).lexically_normal();
   if (suite.filename().empty()) suite = suite.parent_path();  // ".../suite/"
   return (suite.parent_path() / "tuned").string();
+}
+
+void checkTunedDir(const std::string& tuned_dir, const std::vector<ControllerType>& controllers,
+                   const std::string& option) {
+  if (tuned_dir.empty()) return;
+  // A directory that is not there, or that holds no gains for any of the
+  // controllers compared, would silently compare the defaults.
+  std::error_code ec;
+  bool any = false;
+  for (ControllerType t : controllers) {
+    any = any ||
+          fs::is_regular_file(fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml"), ec);
+  }
+  if (!any) {
+    throw ConfigError(option, "\"" + tuned_dir + "\"",
+                      "a directory with <controller>.toml gains (hydroarc tune writes them) for "
+                      "at least one compared controller, or " +
+                          option + " \"\" for the defaults");
+  }
+}
+
+std::string applyTunedGains(Scenario& sc, const std::string& tuned_dir, ControllerType t) {
+  if (tuned_dir.empty()) return "";
+  const fs::path tuned = fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml");
+  std::error_code ec;
+  if (!fs::is_regular_file(tuned, ec)) return "";
+  applyTuned(sc, tuned.string(), t);
+  return tuned.string();
 }
 
 Comparison runComparison(const CompareOptions& opt) {
@@ -61,22 +89,8 @@ Comparison runComparison(const CompareOptions& opt) {
   out.controllers = opt.controllers;
   out.overrides = opt.overrides;
   const std::vector<std::string> files = suiteFiles(opt.suite_dir);
-  const std::string tuned_dir = tunedDirFor(opt);
-  if (!tuned_dir.empty()) {
-    // A directory that is not there, or that holds no gains for any of the
-    // controllers compared, would silently compare the defaults.
-    std::error_code ec;
-    bool any = false;
-    for (ControllerType t : opt.controllers) {
-      any = any || fs::is_regular_file(
-                       fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml"), ec);
-    }
-    if (!any) {
-      throw ConfigError("--tuned", "\"" + tuned_dir + "\"",
-                        "a directory with <controller>.toml gains (hydroarc tune writes them) for "
-                        "at least one compared controller, or --tuned \"\" for the defaults");
-    }
-  }
+  const std::string tuned_dir = tunedDirFor(opt.suite_dir, opt.tuned_dir);
+  checkTunedDir(tuned_dir, opt.controllers);
   std::vector<Scenario> runs;
   for (const std::string& file : files) {
     const Scenario sc = loadScenarioFile(file);
@@ -87,11 +101,7 @@ Comparison runComparison(const CompareOptions& opt) {
       CompareEntry e;
       e.type = t;
       e.scenario = out.scenarios.back();
-      const fs::path tuned = fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml");
-      if (!tuned_dir.empty() && fs::is_regular_file(tuned)) {
-        applyTuned(s, tuned.string(), t);
-        e.tuned = true;
-      }
+      e.tuned = !applyTunedGains(s, tuned_dir, t).empty();
       s.controller.type = t;
       for (const auto& o : opt.overrides) applyOverride(s, o);
       validate(s);

@@ -487,7 +487,8 @@ bool isRunDirectoryFile(const std::string& name) {
   return false;
 }
 
-RunDirectory::RunDirectory(const std::string& out_dir) : final_(resolveOut(out_dir)) {
+RunDirectory::RunDirectory(const std::string& out_dir, OwnFile own_file)
+    : final_(resolveOut(out_dir)) {
   const fs::path parent = final_.parent_path();
   const std::string name = final_.filename().string();
   makeDirectories(parent);
@@ -510,7 +511,7 @@ RunDirectory::RunDirectory(const std::string& out_dir) : final_(resolveOut(out_d
     if (!fs::is_directory(final_, ec)) throwOs("cannot use as a run directory", final_, ENOTDIR);
     for (const auto& e : fs::directory_iterator(final_, ec)) {
       const std::string f = e.path().filename().string();
-      if (!isRunDirectoryFile(f) || e.is_directory(ec)) {
+      if (!own_file(f) || e.is_directory(ec)) {
         throw std::runtime_error("'" + final_.string() + "' holds '" + f +
                                  "', which no hydroarc run wrote; a run replaces the whole "
                                  "directory, so it refuses: choose another --out or move it");

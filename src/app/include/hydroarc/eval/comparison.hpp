@@ -11,6 +11,7 @@
 
 #include "hydroarc/control/controller_type.hpp"
 #include "hydroarc/sim/metrics.hpp"
+#include "hydroarc/sim/scenario.hpp"
 
 namespace hydroarc {
 
@@ -56,6 +57,22 @@ struct Comparison {
     return entries[scenario * controllers.size() + controller];
   }
 };
+
+/// The folder of tuned gains for scenario files in `suite_dir`: `tuned_dir`
+/// itself, or for kTunedBesideSuite the folder `tuned` beside the suite's folder
+/// (configs/suite -> configs/tuned), whatever the working directory.
+std::string tunedDirFor(const std::string& suite_dir, const std::string& tuned_dir);
+
+/// Refuses (ConfigError naming `option`) a non-empty tuned_dir that holds no
+/// <controller>.toml for any of `controllers`: it would silently run the defaults.
+void checkTunedDir(const std::string& tuned_dir, const std::vector<ControllerType>& controllers,
+                   const std::string& option = "--tuned");
+
+/// THE place that picks a scenario's tuned gains (compare and campaign call it):
+/// applies tuned_dir/<name of t>.toml to sc if it is there (its controller.type,
+/// if any, must name t: ConfigError otherwise). Returns the file applied, or ""
+/// when there is none (or tuned_dir is ""): the defaults.
+std::string applyTunedGains(Scenario& sc, const std::string& tuned_dir, ControllerType t);
 
 /// Scenario files (*.toml) of a suite directory, sorted; throws ConfigError if none.
 std::vector<std::string> suiteFiles(const std::string& dir);

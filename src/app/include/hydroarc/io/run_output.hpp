@@ -70,7 +70,10 @@ bool isRunDirectoryFile(const std::string& name);
 /// are std::runtime_error naming the path and the operating system's reason.
 class RunDirectory {
  public:
-  explicit RunDirectory(const std::string& out_dir);
+  /// Which names an existing directory may hold (the files this kind of
+  /// directory is made of); isRunDirectoryFile for a run's.
+  using OwnFile = bool (*)(const std::string& name);
+  explicit RunDirectory(const std::string& out_dir, OwnFile own_file = isRunDirectoryFile);
   ~RunDirectory();
   RunDirectory(const RunDirectory&) = delete;
   RunDirectory& operator=(const RunDirectory&) = delete;

@@ -26,6 +26,16 @@ struct KeyInfo {
 
 std::vector<KeyInfo> schema();
 
+/// What one key may take: its type, its numeric range (reals and integers;
+/// anyValue() for the others) and the allowed text of the messages. Throws
+/// ConfigError for an unknown key (the campaign spec checks drawn keys with it).
+struct KeyDomain {
+  ParamType type = ParamType::kReal;
+  Range range{};
+  std::string allowed;
+};
+KeyDomain keyDomain(std::string_view key);
+
 /// Defaults (the paper scenario) overridden by a TOML document.
 Scenario loadScenarioFile(const std::string& path);
 Scenario loadScenarioString(std::string_view toml_text, std::string_view source_name = "<string>");

@@ -9,6 +9,7 @@
 #include "hydroarc/control/controller.hpp"
 #include "hydroarc/interface/true_rate.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/metrics.hpp"
 #include "hydroarc/sim/scenario.hpp"
 
 namespace hydroarc {
@@ -25,5 +26,11 @@ BuiltController makeController(const Scenario& sc);
 
 /// Builds the controller of sc and runs the closed loop with it.
 Recording simulateScenario(const Scenario& sc);
+
+/// The same run reduced to its summary as it goes: each row goes into a
+/// SummaryAccumulator and is gone (nothing stored per step). The same bits as
+/// summarize(simulateScenario(sc), sc.simulation.window_start_s). Campaigns run
+/// this; it may be made faster, never different.
+RunSummary simulateSummary(const Scenario& sc);
 
 }  // namespace hydroarc

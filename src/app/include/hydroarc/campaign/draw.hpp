@@ -1,0 +1,84 @@
+#pragma once
+// From a campaign spec to the scenario of each work item: the base scenarios
+// (one per scenario file and controller, tuned gains and campaign.set applied),
+// the draws of sample i and the scenario they give.
+//
+// Determinism: the numbers of sample i come from a counter-based stream, a
+// SplitMix64 (model/random.hpp) seeded by a hash of (campaign.seed, i, draw
+// index), never from a shared sequential generator: sample i is the same
+// whatever the threads, ranks or order, and whichever other samples run.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hydroarc/campaign/spec.hpp"
+#include "hydroarc/sim/scenario.hpp"
+
+namespace hydroarc {
+
+/// One drawn number (or choice value) of one sample.
+struct DrawnValue {
+  double number = 0.0;  ///< the drawn number (the index's value for a choice)
+  int choice = -1;      ///< index into Draw::values for a choice, else -1
+};
+
+/// Everything a campaign runs, loaded and checked before any simulation.
+struct CampaignPlan {
+  CampaignSpec spec;
+  std::vector<std::string> scenarios;        ///< file stems (one for a single base file)
+  std::vector<std::string> scenario_titles;  ///< scenario.name of each
+  std::vector<ControllerType> controllers;
+  /// Base scenario of (scenario s, controller c) at s * controllers.size() + c:
+  /// the file, the tuned gains, controller.type, campaign.set; validated.
+  std::vector<Scenario> bases;
+  std::vector<std::string> tuned_files;  ///< the gains file applied to each base ("" = defaults)
+  std::string spec_toml;                 ///< renderCampaignSpec
+  std::string hash;  ///< 16 hex digits over spec_toml and every base's resolved TOML
+
+  std::size_t itemCount() const {
+    return static_cast<std::size_t>(spec.samples) * scenarios.size() * controllers.size();
+  }
+  /// Items are ordered sample-major, then scenario, then controller.
+  struct Item {
+    long sample;
+    std::size_t scenario;
+    std::size_t controller;
+  };
+  Item item(std::size_t index) const;
+  std::size_t index(long sample, std::size_t scenario, std::size_t controller) const;
+  const Scenario& base(std::size_t scenario, std::size_t controller) const {
+    return bases[scenario * controllers.size() + controller];
+  }
+};
+
+/// Loads the base scenario(s), applies the tuned gains (applyTunedGains, as
+/// compare picks them), the controller and campaign.set, validates them, and
+/// checks the draws against the keys' ranges and the bases' values: a draw
+/// whose whole support maps outside a key's allowed range, a choice value the
+/// key refuses, a relative draw of a key that is 0 in a base, a normal with
+/// (almost) no mass inside its truncation: ConfigError naming the draw.
+CampaignPlan planCampaign(const CampaignSpec& spec);
+
+/// The drawn values of sample i (one per draw), from (seed, i, draw index) only.
+std::vector<DrawnValue> drawSample(const CampaignPlan& plan, long sample);
+
+/// The value of draw d written in runs.csv (a number, or a choice value).
+std::string drawnText(const Draw& d, const DrawnValue& v);
+
+/// The scenario of sample i for (scenario s, controller c): the base with the
+/// drawn values applied (applyOverride) and validated. Throws ConfigError if
+/// the drawn scenario is invalid (the item is then recorded as failed).
+Scenario sampleScenario(const CampaignPlan& plan, long sample, std::size_t scenario,
+                        std::size_t controller);
+
+/// The counter-based generator's seed for (seed, sample, stream): exposed for tests.
+std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t sample, std::uint64_t stream);
+
+/// Draws one value of d from the stream seeded by `stream_seed` (tests use it
+/// for the distributions' statistics). `accept` tells whether a candidate of a
+/// truncated normal maps into every key's range (nullptr: accept all).
+double drawNumber(const Draw& d, std::uint64_t stream_seed,
+                  bool (*accept)(double, const void*) = nullptr, const void* ctx = nullptr);
+
+}  // namespace hydroarc

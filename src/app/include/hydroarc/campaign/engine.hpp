@@ -1,0 +1,170 @@
+#pragma once
+// The campaign engine (docs/campaigns.md): work items (sample, scenario,
+// controller) run on threads that take the next item from an atomic counter
+// (runs differ in length); each finished item is one small row, appended to a
+// journal as it finishes (one write per row, each row one complete line with
+// its checksum); nothing is kept per step. `--resume` reads the journal and
+// runs only the items missing. At the end runs.csv (sorted by item), the
+// aggregates, the resolved spec and summary.json are published as one
+// directory (RunDirectory: the lock, a temporary sibling, one rename).
+
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hydroarc/campaign/draw.hpp"
+#include "hydroarc/io/progress.hpp"
+#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/sim/metrics.hpp"
+
+namespace hydroarc {
+
+/// ok: finite, max error < kDivergedErrorRad, command within the chattering
+///     allowance; chattering: ok but for u_total_variation_V_per_s > 20 V/s
+///     (isChattering, tuning.hpp); unstable: finite values, but the max error
+///     reached kDivergedErrorRad (0.1 rad: the arm no longer follows, e.g. a
+///     limit cycle); diverged: non-finite values (the loop blew up);
+///     failed: the drawn scenario was invalid or the run threw (message).
+/// diverged() of sim/metrics.hpp is "diverged or unstable" here.
+enum class RunStatus { kOk, kChattering, kUnstable, kDiverged, kFailed };
+std::string_view runStatusName(RunStatus s);
+std::optional<RunStatus> parseRunStatus(std::string_view s);
+RunStatus classifyRun(const RunSummary& s);
+
+/// One result row: the item, the drawn values (as text), every metric.
+struct RunRow {
+  long sample = 0;
+  std::size_t scenario = 0;
+  std::size_t controller = 0;
+  std::vector<std::string> drawn;
+  RunStatus status = RunStatus::kFailed;
+  RunSummary summary{};
+  std::string message;
+};
+
+/// Runs item `index` of the plan (simulateSummary). Never throws for a bad
+/// sample: an invalid drawn scenario or a run that throws is a failed row.
+RunRow runItem(const CampaignPlan& plan, std::size_t index);
+
+/// runs.csv: the header line, and a row as one line (no newline); numbers in
+/// shortest round-trip form, so parseRow gives back the same bits.
+std::string runsCsvHeader(const CampaignPlan& plan);
+std::string renderRow(const CampaignPlan& plan, const RunRow& row);
+/// Throws std::runtime_error for a line that is not a row of this plan.
+RunRow parseRow(const CampaignPlan& plan, std::string_view line);
+
+/// Names a campaign directory may hold (its files, and the figures and
+/// report a later `hydroarc plot` may add: *.png, *.svg, report.html).
+bool isCampaignDirectoryFile(const std::string& name);
+
+/// The journal beside the campaign directory, `.NAME.journal.csv` (it must
+/// outlive the temporary directory). Its first line states the plan's hash,
+/// its item count and the program; each row line ends with ",<checksum>"
+/// (FNV-1a of the row). A torn last line (no newline) and lines whose checksum
+/// does not match are dropped (their items run again); the file is cut back to
+/// its last whole line before anything is appended.
+class Journal {
+ public:
+  /// Opens or creates the journal of `plan` for the directory `final_dir`.
+  /// Without resume, an existing journal is refused (ConfigError: say
+  /// --resume, or remove it); with resume, one for another plan hash or another
+  /// program is refused.
+  Journal(const std::filesystem::path& final_dir, const CampaignPlan& plan, bool resume,
+          const std::string& program);
+  ~Journal();
+  Journal(const Journal&) = delete;
+  Journal& operator=(const Journal&) = delete;
+
+  const std::filesystem::path& path() const { return path_; }
+  /// Row line of each item ("" = not finished), indexed like the plan's items.
+  const std::vector<std::string>& rows() const { return rows_; }
+  std::size_t finished() const { return finished_; }
+  std::size_t dropped() const { return dropped_; }
+  /// Appends the row of `index` (one write, thread-safe); a row already in the
+  /// journal is not written again.
+  void append(std::size_t index, const std::string& row);
+  /// Removes the journal file (after the directory was published).
+  void remove();
+
+ private:
+  std::filesystem::path path_;
+  int fd_ = -1;
+  std::vector<std::string> rows_;
+  std::size_t finished_ = 0;
+  std::size_t dropped_ = 0;
+  std::unique_ptr<std::mutex> mu_;
+};
+
+/// Runs the pending items on `threads` threads (0 = all cores): each thread
+/// takes the next item from `next` (nullopt: no more) and hands its row line
+/// to `done` (called from the worker threads). Stops taking items once a
+/// stop signal arrived (stopSignal()); items in flight finish.
+void runItems(const CampaignPlan& plan, unsigned threads,
+              const std::function<std::optional<std::size_t>()>& next,
+              const std::function<void(std::size_t, const std::string&)>& done);
+
+struct CampaignOptions {
+  std::string out_dir;
+  unsigned threads = 0;  ///< 0 = all cores
+  bool resume = false;
+  bool quiet = false;
+  std::string program;  ///< "hydroarc 0.1.0 (commit ...)", checked on resume
+};
+
+/// The coordinator: locks and opens the directory and its journal, lists the
+/// items left, records finished rows, and at the end publishes the results.
+class CampaignRun {
+ public:
+  CampaignRun(const CampaignPlan& plan, const CampaignOptions& opt);
+  ~CampaignRun();
+  CampaignRun(const CampaignRun&) = delete;
+  CampaignRun& operator=(const CampaignRun&) = delete;
+
+  /// Items not in the journal, in order.
+  const std::vector<std::size_t>& pending() const { return pending_; }
+  std::size_t reused() const { return plan_.itemCount() - pending_.size(); }
+  /// Records one finished row (thread-safe): journal and progress.
+  void record(std::size_t index, const std::string& row);
+  /// The next pending item (thread-safe); nullopt when none is left or a stop
+  /// signal arrived.
+  std::optional<std::size_t> next();
+  /// Up to n next pending items (for a remote rank).
+  std::vector<std::size_t> nextChunk(std::size_t n);
+  /// Whether every item has its row.
+  bool complete() const;
+  /// Ends the progress display without its final line (the run was stopped).
+  void cancelProgress();
+  /// Writes runs.csv, aggregate.csv, aggregate.md, spec.toml and summary.json
+  /// into the temporary directory, publishes it and removes the journal.
+  void publish();
+  const Journal& journal() const { return *journal_; }
+  /// Rows of the finished campaign (after publish), in item order.
+  const std::vector<RunRow>& results() const { return results_; }
+
+ private:
+  const CampaignPlan& plan_;
+  CampaignOptions opt_;
+  std::unique_ptr<RunDirectory> dir_;
+  std::unique_ptr<Journal> journal_;
+  std::vector<std::size_t> pending_;
+  std::size_t cursor_ = 0;
+  std::mutex mu_;
+  std::unique_ptr<Progress> progress_;
+  std::vector<RunRow> results_;
+};
+
+/// The whole campaign on this process's threads. Returns the exit code: 0
+/// done (and published), 128 + signal when stopped (the finished rows are in
+/// the journal; --resume completes it).
+int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt);
+
+/// The end-of-run lines printed on stdout (the aggregate table in short).
+std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& rows);
+
+}  // namespace hydroarc
