@@ -67,6 +67,22 @@ add_executable(hydroarc_cli apps/hydroarc_main.cpp)
 set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
 target_link_libraries(hydroarc_cli PRIVATE hydroarc::app CLI11::CLI11)
 target_compile_options(hydroarc_cli PRIVATE ${HYDROARC_WARNINGS})
+# MPI (OpenMPI from Debian): the campaign engine across ranks, in the CLI only
+# (HYDROARC_WITH_MPI is defined for the CLI, never for a library layer).
+option(HYDROARC_MPI "Build hydroarc campaign with MPI when MPI is found" ON)
+if(HYDROARC_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(HYDROARC_MPI AND MPI_CXX_FOUND)
+  target_sources(hydroarc_cli PRIVATE src/app/campaign/mpi_backend.cpp)
+  target_link_libraries(hydroarc_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(hydroarc_cli PRIVATE HYDROARC_WITH_MPI)
+  set(HYDROARC_WITH_MPI ON)
+  message(STATUS "hydroarc campaign: MPI ${MPI_CXX_VERSION} (mpiexec: ${MPIEXEC_EXECUTABLE})")
+else()
+  set(HYDROARC_WITH_MPI OFF)
+  message(STATUS "hydroarc campaign: threads only (no MPI found)")
+endif()
 # `hydroarc plot DIR` runs this interpreter on the source tree's python/ package.
 target_compile_definitions(hydroarc_cli PRIVATE
   HYDROARC_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}"

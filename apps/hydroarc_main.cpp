@@ -30,6 +30,9 @@
 
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/campaign/engine.hpp"
+#ifdef HYDROARC_WITH_MPI
+#include "hydroarc/campaign/mpi_backend.hpp"
+#endif
 #include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
@@ -355,8 +358,23 @@ int printCampaignScenario(const hydroarc::CampaignPlan& plan, const CampaignArgs
 }
 
 int campaignCommand(const CampaignArgs& a) {
-  const hydroarc::CampaignPlan plan =
-      hydroarc::planCampaign(hydroarc::loadCampaignSpec(a.spec, a.sets));
+  hydroarc::CampaignOptions opt;
+  opt.out_dir = a.out_dir;
+  opt.threads = a.threads;
+  opt.resume = a.resume;
+  opt.quiet = a.quiet;
+  opt.program = versionLine();
+  const auto make_plan = [&a] {
+    return hydroarc::planCampaign(hydroarc::loadCampaignSpec(a.spec, a.sets));
+  };
+#ifdef HYDROARC_WITH_MPI
+  // Under mpirun only: MPI_Init is never called otherwise (nor by run, tune...).
+  if (hydroarc::launchedUnderMpi() && !a.print_scenario && a.sample < 0 && !a.out_dir.empty()) {
+    hydroarc::installStopHandlers();
+    return hydroarc::runCampaignMpi(make_plan, opt);
+  }
+#endif
+  const hydroarc::CampaignPlan plan = make_plan();
   if (a.print_scenario || a.sample >= 0) {
     if (!a.print_scenario || !a.out_dir.empty()) {
       throw hydroarc::ConfigError("--sample", std::to_string(a.sample),
@@ -367,12 +385,6 @@ int campaignCommand(const CampaignArgs& a) {
   if (a.out_dir.empty()) {
     throw hydroarc::ConfigError("--out", "(missing)", "the campaign's output directory");
   }
-  hydroarc::CampaignOptions opt;
-  opt.out_dir = a.out_dir;
-  opt.threads = a.threads;
-  opt.resume = a.resume;
-  opt.quiet = a.quiet;
-  opt.program = versionLine();
   hydroarc::installStopHandlers();
   return hydroarc::runCampaignLocal(plan, opt);
 }

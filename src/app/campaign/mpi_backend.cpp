@@ -1,0 +1,279 @@
+#include "hydroarc/campaign/mpi_backend.hpp"
+
+#include <mpi.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <deque>
+#include <exception>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "hydroarc/eval/parallel.hpp"
+
+namespace hydroarc {
+
+namespace {
+
+constexpr int kTagRequest = 1;  // worker -> 0: rows finished (text), wants more work
+constexpr int kTagWork = 2;     // 0 -> worker: item indices (uint64), none = no more
+constexpr int kTagFinal = 3;    // worker -> 0: the last rows; the worker is done
+
+/// Rows as text: "index<TAB>row\n" each (a row holds no tab or newline).
+std::string packRows(const std::vector<std::pair<std::size_t, std::string>>& rows) {
+  std::string s;
+  for (const auto& [i, line] : rows) {
+    s += std::to_string(i);
+    s += '\t';
+    s += line;
+    s += '\n';
+  }
+  return s;
+}
+
+std::vector<std::pair<std::size_t, std::string>> unpackRows(const std::string& s) {
+  std::vector<std::pair<std::size_t, std::string>> out;
+  std::size_t p = 0;
+  while (p < s.size()) {
+    const std::size_t tab = s.find('\t', p);
+    const std::size_t nl = s.find('\n', tab);
+    out.emplace_back(std::stoull(s.substr(p, tab - p)), s.substr(tab + 1, nl - tab - 1));
+    p = nl + 1;
+  }
+  return out;
+}
+
+void sendText(const std::string& s, int dest, int tag) {
+  MPI_Send(s.data(), static_cast<int>(s.size()), MPI_CHAR, dest, tag, MPI_COMM_WORLD);
+}
+
+std::string recvText(const MPI_Status& st) {
+  int n = 0;
+  MPI_Get_count(&st, MPI_CHAR, &n);
+  std::string s(static_cast<std::size_t>(n), '\0');
+  MPI_Recv(s.data(), n, MPI_CHAR, st.MPI_SOURCE, st.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return s;
+}
+
+/// Rank 0: the coordinator, with its own worker threads beside it.
+int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun& run, int size) {
+  const auto t0 = std::chrono::steady_clock::now();
+  std::exception_ptr local_error;
+  std::thread local([&] {
+    try {
+      runItems(
+          plan, opt.threads, [&run] { return run.next(); },
+          [&run](std::size_t i, const std::string& row) { run.record(i, row); });
+    } catch (...) {
+      local_error = std::current_exception();
+    }
+  });
+  int active = size - 1;
+  while (active > 0) {
+    int flag = 0;
+    MPI_Status st;
+    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+    if (flag == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      continue;
+    }
+    const std::string text = recvText(st);
+    // A request: "<wanted>\n" then the rows.
+    std::size_t wanted = 0;
+    std::string rows = text;
+    if (st.MPI_TAG == kTagRequest) {
+      const std::size_t nl = text.find('\n');
+      wanted = std::stoul(text.substr(0, nl));
+      rows = text.substr(nl + 1);
+    }
+    for (const auto& [i, line] : unpackRows(rows)) run.record(i, line);
+    if (st.MPI_TAG == kTagRequest) {
+      std::vector<std::uint64_t> chunk;
+      for (std::size_t i : run.nextChunk(wanted)) chunk.push_back(i);
+      MPI_Send(chunk.data(), static_cast<int>(chunk.size()), MPI_UINT64_T, st.MPI_SOURCE, kTagWork,
+               MPI_COMM_WORLD);
+    } else if (st.MPI_TAG == kTagFinal) {
+      --active;
+    }
+  }
+  local.join();
+  if (local_error) std::rethrow_exception(local_error);
+  if (stopSignal() != 0 && !run.complete()) {
+    run.cancelProgress();
+    std::fprintf(stderr,
+                 "hydroarc campaign: stopped by signal %d: %zu of %zu rows are in the journal %s; "
+                 "run the same command with --resume to finish\n",
+                 stopSignal(), run.journal().finished(), plan.itemCount(),
+                 run.journal().path().c_str());
+    return 128 + stopSignal();
+  }
+  run.publish();
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf(
+      "hydroarc campaign '%s': %ld samples x %zu scenarios x %zu controllers = %zu runs (%zu "
+      "now, %zu from the journal), %d ranks x %u threads, %.1f s; results in %s\n",
+      plan.spec.name.c_str(), plan.spec.samples, plan.scenarios.size(), plan.controllers.size(),
+      plan.itemCount(), run.pending().size(), run.reused(), size, resolveThreads(opt.threads), secs,
+      opt.out_dir.c_str());
+  std::fputs(campaignReport(plan, run.results()).c_str(), stdout);
+  return 0;
+}
+
+/// Any other rank: worker threads on a local queue, refilled from rank 0.
+int work(const CampaignPlan& plan, const CampaignOptions& opt) {
+  const unsigned threads = resolveThreads(opt.threads);
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<std::size_t> queue;
+  std::vector<std::pair<std::size_t, std::string>> done;
+  bool no_more = false;
+  unsigned running = threads;
+  const auto next = [&]() -> std::optional<std::size_t> {
+    std::unique_lock<std::mutex> lock(mu);
+    cv.notify_all();  // the main thread may want to refill
+    cv.wait(lock, [&] { return !queue.empty() || no_more || stopSignal() != 0; });
+    if (queue.empty() || stopSignal() != 0) return std::nullopt;
+    const std::size_t i = queue.front();
+    queue.pop_front();
+    return i;
+  };
+  const auto finished = [&](std::size_t i, const std::string& row) {
+    std::lock_guard<std::mutex> lock(mu);
+    done.emplace_back(i, row);
+    cv.notify_all();
+  };
+  std::exception_ptr error;
+  std::thread pool([&] {
+    try {
+      runItems(plan, threads, next, finished);
+    } catch (...) {
+      error = std::current_exception();
+    }
+    std::lock_guard<std::mutex> lock(mu);
+    running = 0;
+    cv.notify_all();
+  });
+  const std::size_t chunk = 2 * threads;
+  while (true) {
+    std::unique_lock<std::mutex> lock(mu);
+    // Refill when fewer items are queued than threads; otherwise wait (rows
+    // travel with the next request, or with the final message).
+    cv.wait_for(lock, std::chrono::milliseconds(50), [&] {
+      return running == 0 || (!no_more && queue.size() < threads) || stopSignal() != 0;
+    });
+    if (stopSignal() != 0 && !no_more) {
+      no_more = true;  // stop asking; the queued items are left for --resume
+      cv.notify_all();
+    }
+    if (running == 0) {
+      const std::string rows = packRows(done);
+      done.clear();
+      lock.unlock();
+      sendText(rows, 0, kTagFinal);
+      break;
+    }
+    if (!no_more && queue.size() < threads) {
+      const std::string msg = std::to_string(chunk) + "\n" + packRows(done);
+      done.clear();
+      lock.unlock();
+      sendText(msg, 0, kTagRequest);
+      MPI_Status st;
+      MPI_Probe(0, kTagWork, MPI_COMM_WORLD, &st);
+      int n = 0;
+      MPI_Get_count(&st, MPI_UINT64_T, &n);
+      std::vector<std::uint64_t> items(static_cast<std::size_t>(n));
+      MPI_Recv(items.data(), n, MPI_UINT64_T, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      lock.lock();
+      for (std::uint64_t i : items) queue.push_back(static_cast<std::size_t>(i));
+      if (items.empty()) no_more = true;
+      cv.notify_all();
+    }
+  }
+  pool.join();
+  if (error) std::rethrow_exception(error);
+  return stopSignal() != 0 ? 128 + stopSignal() : 0;
+}
+
+}  // namespace
+
+bool launchedUnderMpi() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK", "PMI_RANK"}) {
+    if (std::getenv(v) != nullptr) return true;
+  }
+  return false;
+}
+
+int runCampaignMpi(const std::function<CampaignPlan()>& make_plan, const CampaignOptions& opt) {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  int rank = 0;
+  int size = 1;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  MPI_Comm_size(MPI_COMM_WORLD, &size);
+  struct Finalize {
+    ~Finalize() { MPI_Finalize(); }
+  } finalize;
+
+  // Every rank plans; an error anywhere ends every rank with the worst code.
+  int code = 0;
+  std::string message;
+  CampaignPlan plan;
+  try {
+    plan = make_plan();
+  } catch (const std::invalid_argument& e) {  // ConfigError and bad input
+    code = 2;
+    message = std::string("hydroarc: error: ") + e.what();
+  } catch (const std::exception& e) {
+    code = 1;
+    message = std::string("hydroarc: failure: ") + e.what();
+  }
+  // Rank 0 opens the directory and the journal (the lock, --resume checks).
+  std::unique_ptr<CampaignRun> run;
+  if (rank == 0 && code == 0) {
+    try {
+      run = std::make_unique<CampaignRun>(plan, opt);
+    } catch (const std::invalid_argument& e) {
+      code = 2;
+      message = std::string("hydroarc: error: ") + e.what();
+    } catch (const std::exception& e) {
+      code = 1;
+      message = std::string("hydroarc: failure: ") + e.what();
+    }
+  }
+  int worst = 0;
+  MPI_Allreduce(&code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  if (worst != 0) {
+    if (code != 0 && (rank == 0 || !message.empty())) {
+      std::fprintf(stderr, "%s%s\n",
+                   rank == 0 ? "" : ("rank " + std::to_string(rank) + ": ").c_str(),
+                   message.c_str());
+    }
+    return worst;
+  }
+  // The same plan everywhere (the files each rank read agree).
+  char hash[17] = {0};
+  if (rank == 0) std::snprintf(hash, sizeof hash, "%s", plan.hash.c_str());
+  MPI_Bcast(hash, 17, MPI_CHAR, 0, MPI_COMM_WORLD);
+  if (plan.hash != hash) {
+    std::fprintf(stderr,
+                 "hydroarc: error: rank %d planned another campaign (hash %s, rank 0: %s): every "
+                 "rank must read the same spec and scenario files\n",
+                 rank, plan.hash.c_str(), hash);
+    MPI_Abort(MPI_COMM_WORLD, 2);
+  }
+  try {
+    return rank == 0 ? coordinate(plan, opt, *run, size) : work(plan, opt);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hydroarc: failure (rank %d): %s\n", rank, e.what());
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+  return 1;
+}
+
+}  // namespace hydroarc
