@@ -38,6 +38,13 @@ target_compile_definitions(hydroarc_baseline_tests PRIVATE
   HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_baseline_tests DISCOVERY_TIMEOUT 60)
 
+# Campaigns: spec, draws, rows, journal, statistics.
+add_executable(hydroarc_campaign_tests test_campaign.cpp)
+target_link_libraries(hydroarc_campaign_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)
+target_compile_options(hydroarc_campaign_tests PRIVATE ${HYDROARC_WARNINGS})
+target_compile_definitions(hydroarc_campaign_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(hydroarc_campaign_tests DISCOVERY_TIMEOUT 60)
+
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(hydroarc_alloc_tests test_alloc.cpp)
 target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})

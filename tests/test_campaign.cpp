@@ -1,0 +1,425 @@
+// Campaigns (issue 11): the spec's schema and errors, the distributions
+// (statistical checks with fixed seeds and tolerances from the sample size),
+// the independence of a sample from every other, rows that round-trip their
+// bits, the journal's torn-line handling, and the statistics.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "hydroarc/campaign/aggregate.hpp"
+#include "hydroarc/campaign/draw.hpp"
+#include "hydroarc/campaign/engine.hpp"
+#include "hydroarc/campaign/spec.hpp"
+#include "hydroarc/io/config.hpp"
+
+namespace hydroarc {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kSrc = HYDROARC_SOURCE_DIR;
+
+/// A spec on the paper scenario, short runs, the given draws appended.
+std::string specText(const std::string& draws, long samples = 10,
+                     const std::string& controllers = "[\"pid\"]") {
+  return "[campaign]\nname = \"t\"\nbase = \"" + kSrc +
+         "/configs/paper.toml\"\ntuned = \"\"\ncontrollers = " + controllers +
+         "\nsamples = " + std::to_string(samples) +
+         "\nseed = 7\nset = [\"simulation.duration_s=0.2\", \"simulation.window_start_s=0.1\"]\n" +
+         draws;
+}
+
+CampaignPlan plan(const std::string& text, const std::vector<std::string>& sets = {}) {
+  return planCampaign(parseCampaignSpec(text, "test.toml", kSrc, sets));
+}
+
+/// The ConfigError of loading `text` (fails the test if none).
+ConfigError specError(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    (void)plan(text, sets);
+  } catch (const ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << "no ConfigError for:\n" << text;
+  return ConfigError("", "", "");
+}
+
+Draw drawOf(const std::string& body) {
+  return plan(specText("[[draw]]\n" + body)).spec.draws.at(0);
+}
+
+std::vector<double> sampleMany(const Draw& d, int n, std::uint64_t seed = 11) {
+  std::vector<double> v;
+  for (int i = 0; i < n; ++i)
+    v.push_back(drawNumber(d, streamSeed(seed, static_cast<std::uint64_t>(i), 0)));
+  return v;
+}
+
+double mean(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return s / static_cast<double>(v.size());
+}
+
+TEST(CampaignDraws, UniformHasItsMeanAndStaysInBounds) {
+  const Draw d =
+      drawOf("key = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.01\nhigh = 0.03\n");
+  const int n = 20000;
+  const std::vector<double> v = sampleMany(d, n);
+  for (double x : v) {
+    ASSERT_GE(x, 0.01);
+    ASSERT_LE(x, 0.03);
+  }
+  // sigma of the mean = (high - low) / sqrt(12 n); 5 sigma.
+  const double tol = 5.0 * 0.02 / std::sqrt(12.0 * n);
+  EXPECT_NEAR(mean(v), 0.02, tol);
+  // Both halves of the interval are hit about equally (the variance too).
+  double var = 0.0;
+  for (double x : v) var += (x - 0.02) * (x - 0.02);
+  var /= n;
+  EXPECT_NEAR(var, 0.02 * 0.02 / 12.0, 0.1 * 0.02 * 0.02 / 12.0);
+}
+
+TEST(CampaignDraws, LogUniformIsUniformInLogSpace) {
+  const Draw d =
+      drawOf("key = \"plant.bulk_modulus_Pa\"\ndist = \"log_uniform\"\nlow = 1e8\nhigh = 1e10\n");
+  const int n = 20000;
+  std::vector<double> logs;
+  for (double x : sampleMany(d, n)) {
+    ASSERT_GE(x, 1e8 * (1 - 1e-12));
+    ASSERT_LE(x, 1e10 * (1 + 1e-12));
+    logs.push_back(std::log10(x));
+  }
+  EXPECT_NEAR(mean(logs), 9.0, 5.0 * 2.0 / std::sqrt(12.0 * n));
+  // A quarter of the decades' span below 10^8.5.
+  long below = 0;
+  for (double l : logs) below += l < 8.5 ? 1 : 0;
+  EXPECT_NEAR(static_cast<double>(below) / n, 0.25, 5.0 * std::sqrt(0.25 * 0.75 / n));
+}
+
+TEST(CampaignDraws, TruncatedNormalNeverLeavesTheKeysRangeOrItsBounds) {
+  // inertia > 0: a normal around 0.005 with std 0.01 puts 31 % of its mass below 0.
+  const CampaignPlan p = plan(specText(
+      "[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"normal\"\nmean = 0.005\nstd = 0.01\n"
+      "[[draw]]\nkey = \"disturbance.amplitude_Nm\"\ndist = \"normal\"\nmean = 10.0\nstd = 5.0\n"
+      "low = 8.0\nhigh = 11.0\n",
+      2000));
+  double lowest = 1.0;
+  double sum = 0.0;
+  for (long i = 0; i < p.spec.samples; ++i) {
+    const std::vector<DrawnValue> v = drawSample(p, i);
+    ASSERT_GT(v[0].number, 0.0);
+    ASSERT_GE(v[1].number, 8.0);
+    ASSERT_LE(v[1].number, 11.0);
+    lowest = std::min(lowest, v[0].number);
+    sum += v[0].number;
+  }
+  EXPECT_LT(lowest, 1e-4);  // the truncation is at the range's end, not further in
+  // Mean of N(0.005, 0.01) truncated to (0, inf): mu + sigma phi(a) / (1 - Phi(a)), a = -0.5.
+  const double a = -0.5;
+  const double phi = std::exp(-0.5 * a * a) / std::sqrt(2.0 * M_PI);
+  const double tail = 0.5 * std::erfc(a / std::sqrt(2.0));
+  const double expected = 0.005 + 0.01 * phi / tail;
+  EXPECT_NEAR(sum / static_cast<double>(p.spec.samples), expected, 5.0 * 0.01 / std::sqrt(2000.0));
+}
+
+TEST(CampaignDraws, ChoiceFrequenciesAndIntegerBounds) {
+  const Draw c =
+      drawOf("key = \"sensors.encoder_bits\"\ndist = \"choice\"\nvalues = [12, 14, 17]\n");
+  const int n = 30000;
+  std::map<int, long> freq;
+  for (double x : sampleMany(c, n)) ++freq[static_cast<int>(x)];
+  ASSERT_EQ(freq.size(), 3u);
+  for (const auto& [idx, count] : freq) {
+    EXPECT_NEAR(static_cast<double>(count) / n, 1.0 / 3.0, 5.0 * std::sqrt(2.0 / 9.0 / n)) << idx;
+  }
+  const Draw g =
+      drawOf("key = \"sensors.pressure_noise_seed\"\ndist = \"integer\"\nlow = 3\nhigh = 6\n");
+  std::set<double> seen;
+  for (double x : sampleMany(g, 2000)) {
+    ASSERT_EQ(x, std::floor(x));
+    ASSERT_GE(x, 3.0);
+    ASSERT_LE(x, 6.0);
+    seen.insert(x);
+  }
+  EXPECT_EQ(seen.size(), 4u);  // both ends included
+}
+
+TEST(CampaignDraws, SampleDependsOnlyOnSeedAndIndex) {
+  const std::string draws =
+      "[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = 1.3\n"
+      "relative = true\n[[draw]]\nkey = \"disturbance.amplitude_Nm\"\ndist = \"normal\"\n"
+      "mean = 10.0\nstd = 2.0\n";
+  const CampaignPlan small = plan(specText(draws, 8));
+  const CampaignPlan large = plan(specText(draws, 500));
+  // Sample 7 alone, before anything else, and after every other sample of a larger campaign.
+  const std::vector<DrawnValue> alone = drawSample(small, 7);
+  for (long i = 0; i < 500; ++i) (void)drawSample(large, i);
+  const std::vector<DrawnValue> again = drawSample(large, 7);
+  ASSERT_EQ(alone.size(), 2u);
+  for (std::size_t d = 0; d < 2; ++d) EXPECT_EQ(alone[d].number, again[d].number);
+  // Another seed, another sample index: other values.
+  EXPECT_NE(drawSample(small, 6)[0].number, alone[0].number);
+  const CampaignPlan other = plan(specText(draws, 8), {"campaign.seed=8"});
+  EXPECT_NE(drawSample(other, 7)[0].number, alone[0].number);
+  // The scenario of sample 7: inertia = base x the drawn factor.
+  const Scenario sc = sampleScenario(small, 7, 0, 0);
+  EXPECT_EQ(sc.plant.inertia_kgm2, 0.022 * alone[0].number);
+  EXPECT_EQ(sc.disturbance.amplitude_Nm, alone[1].number);
+}
+
+TEST(CampaignDraws, SeveralKeysOneNumberAffine) {
+  const CampaignPlan p = plan(specText(
+      "[[draw]]\nname = \"payload_kg\"\nkeys = [\"plant.link_mass_kg\", "
+      "\"plant.added_inertia_kgm2\"]\n"
+      "dist = \"uniform\"\nlow = 0.0\nhigh = 1.0\nscale = [1.4, 0.1]\noffset = [0.5, 0.02]\n"));
+  const double x = drawSample(p, 3)[0].number;
+  const Scenario sc = sampleScenario(p, 3, 0, 0);
+  EXPECT_EQ(sc.plant.link_mass_kg, 0.5 + 1.4 * x);
+  EXPECT_EQ(sc.plant.added_inertia_kgm2, 0.02 + 0.1 * x);
+  EXPECT_EQ(runsCsvHeader(p).find("payload_kg") != std::string::npos, true);
+}
+
+TEST(CampaignSpec, ErrorsNameTheKey) {
+  const std::string u =
+      "[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.01\nhigh = 0.03\n";
+  EXPECT_EQ(specError(specText(u) + "[extra]\nx = 1\n").key(), "extra");
+  EXPECT_EQ(specError("[campaign]\nbase = \"x\"\nsamples = 1\nsampels = 2\n").key(),
+            "campaign.sampels");
+  EXPECT_EQ(
+      specError(
+          specText(
+              "[[draw]]\nkey = \"plant.inertia\"\ndist = \"uniform\"\nlow = 1.0\nhigh = 2.0\n"))
+          .key(),
+      "draw.0.key");
+  EXPECT_EQ(specError(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = "
+                               "2.0\nhigh = 1.0\n"))
+                .key(),
+            "draw.0.high");
+  EXPECT_EQ(
+      specError(
+          specText(
+              "[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"normal\"\nmean = 1.0\nstd = 0.0\n"))
+          .key(),
+      "draw.0.std");
+  EXPECT_EQ(specError(specText(u + "colour = 3\n")).key(), "draw.0.colour");
+  EXPECT_EQ(specError(specText(u + "mean = 3\n")).key(), "draw.0.mean");  // not a uniform's
+  EXPECT_EQ(specError(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"gamma\"\n")).key(),
+            "draw.0.dist");
+  // The whole support outside the key's range (inertia > 0).
+  EXPECT_EQ(specError(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = "
+                               "-2.0\nhigh = -1.0\n"))
+                .key(),
+            "draw.0.low");
+  // A normal with no mass in the range.
+  EXPECT_EQ(specError(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"normal\"\nmean = "
+                               "-1.0\nstd = 0.01\n"))
+                .key(),
+            "draw.0.mean");
+  // A choice value the key refuses; a real draw of an integer key.
+  EXPECT_EQ(
+      specError(
+          specText(
+              "[[draw]]\nkey = \"sensors.encoder_bits\"\ndist = \"choice\"\nvalues = [12, 40]\n"))
+          .key(),
+      "draw.0.values");
+  EXPECT_EQ(specError(specText("[[draw]]\nkey = \"sensors.encoder_bits\"\ndist = \"uniform\"\nlow "
+                               "= 1.0\nhigh = 3.0\n"))
+                .key(),
+            "draw.0.dist");
+  // Relative on a key that is 0 in the base.
+  EXPECT_EQ(specError(specText("[[draw]]\nkey = \"plant.link_mass_kg\"\ndist = \"uniform\"\nlow = "
+                               "0.5\nhigh = 2.0\nrelative = true\n"))
+                .key(),
+            "draw.0.relative");
+  // A key drawn twice; a controller that does not exist; samples out of range.
+  EXPECT_EQ(specError(specText(u + u)).key(), "draw.1.key");
+  EXPECT_EQ(specError(specText("", 1, "[\"pidd\"]")).key(), "campaign.controllers");
+  EXPECT_EQ(specError(specText("", 0)).key(), "campaign.samples");
+  // --set: unknown keys, bad values, a draw that is not there.
+  EXPECT_EQ(specError(specText(u), {"campaign.sample=3"}).key(), "campaign.sample");
+  EXPECT_EQ(specError(specText(u), {"campaign.samples=-3"}).key(), "campaign.samples");
+  EXPECT_EQ(specError(specText(u), {"draw.0.high=0.001"}).key(), "draw.0.high");
+  EXPECT_EQ(specError(specText(u), {"draw.1.low=0.001"}).key(), "draw.1.low");
+  EXPECT_EQ(specError(specText(u), {"plant.inertia=3"}).key(), "plant.inertia");
+  EXPECT_EQ(specError(specText(u), {"plant.inertia_kgm2=-3"}).key(), "plant.inertia_kgm2");
+}
+
+TEST(CampaignSpec, SetEditsKeysAndTheResolvedSpecRoundTrips) {
+  const std::string u =
+      "[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.01\nhigh = 0.03\n"
+      "[[draw]]\nkey = \"sensors.encoder_bits\"\ndist = \"choice\"\nvalues = [12, 14]\n";
+  const CampaignPlan p =
+      plan(specText(u), {"campaign.samples=3", "draw.0.high=0.05", "campaign.controllers=arc",
+                         "reference.amplitude_rad=0.3"});
+  EXPECT_EQ(p.spec.samples, 3);
+  EXPECT_EQ(p.spec.draws[0].high, 0.05);
+  ASSERT_EQ(p.controllers.size(), 1u);
+  EXPECT_EQ(p.controllers[0], ControllerType::kArc);
+  EXPECT_EQ(p.base(0, 0).reference.amplitude_rad, 0.3);
+  // spec.toml parses back to the same spec (and hash).
+  const CampaignPlan q = planCampaign(parseCampaignSpec(p.spec_toml, "spec.toml", "/"));
+  EXPECT_EQ(q.spec_toml, p.spec_toml);
+  EXPECT_EQ(q.hash, p.hash);
+  const CampaignPlan r = plan(specText(u), {"campaign.samples=4"});
+  EXPECT_NE(r.hash, p.hash);
+}
+
+TEST(CampaignRows, RoundTripTheirBits) {
+  const CampaignPlan p =
+      plan(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = "
+                    "1.3\nrelative = true\n",
+                    2, "[\"pid\", \"arc\"]"));
+  ASSERT_EQ(p.itemCount(), 4u);
+  for (std::size_t i = 0; i < p.itemCount(); ++i) {
+    const RunRow r = runItem(p, i);
+    EXPECT_EQ(r.status, RunStatus::kOk) << r.message;
+    const std::string line = renderRow(p, r);
+    EXPECT_EQ(line.find('\n'), std::string::npos);
+    const RunRow back = parseRow(p, line);
+    EXPECT_EQ(back.summary.rms_error_rad, r.summary.rms_error_rad);
+    EXPECT_EQ(back.summary.max_error_rad, r.summary.max_error_rad);
+    EXPECT_EQ(back.summary.u_total_variation_V_per_s, r.summary.u_total_variation_V_per_s);
+    EXPECT_EQ(renderRow(p, back), line);
+  }
+  // A failed row: the message, quoted, survives.
+  RunRow f;
+  f.status = RunStatus::kFailed;
+  f.drawn = {""};
+  f.message = "config key 'x' = 1, \"two\"\nlines";
+  const RunRow g = parseRow(p, renderRow(p, f));
+  EXPECT_EQ(g.status, RunStatus::kFailed);
+  EXPECT_EQ(g.message, "config key 'x' = 1, \"two\" lines");
+}
+
+TEST(CampaignRows, StatusesFollowTheProjectsDefinitions) {
+  RunSummary s;
+  s.rms_error_rad = 1e-5;
+  s.max_error_rad = 2e-5;
+  s.u_total_variation_V_per_s = 1.0;
+  EXPECT_EQ(classifyRun(s), RunStatus::kOk);
+  s.u_total_variation_V_per_s = 25.0;
+  EXPECT_EQ(classifyRun(s), RunStatus::kChattering);
+  s.max_error_rad = 0.2;
+  EXPECT_EQ(classifyRun(s), RunStatus::kUnstable);
+  s.non_finite_values = 3;
+  EXPECT_EQ(classifyRun(s), RunStatus::kDiverged);
+}
+
+TEST(CampaignJournal, TornAndDamagedLinesAreDroppedAndCut) {
+  const CampaignPlan p =
+      plan(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = "
+                    "1.3\nrelative = true\n",
+                    3));
+  const fs::path dir =
+      fs::temp_directory_path() / ("hydroarc_journal_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path out = dir / "c";
+  std::vector<std::string> rows;
+  for (std::size_t i = 0; i < 3; ++i) rows.push_back(renderRow(p, runItem(p, i)));
+  fs::path path;
+  {
+    Journal j(out, p, false, "test");
+    path = j.path();
+    j.append(0, rows[0]);
+    j.append(2, rows[2]);
+    j.append(2, rows[2]);  // already there: not written twice
+    EXPECT_EQ(j.finished(), 2u);
+  }
+  // A row whose checksum does not match, then a torn last line.
+  {
+    std::ofstream f(path, std::ios::app | std::ios::binary);
+    f << rows[1] << ",0123456789abcdef\n" << rows[1].substr(0, 20);
+  }
+  // Without --resume an existing journal is refused; with it the rows come back.
+  EXPECT_THROW(Journal(out, p, false, "test"), ConfigError);
+  EXPECT_THROW(Journal(out, p, true, "another build"), ConfigError);
+  {
+    Journal j(out, p, true, "test");
+    EXPECT_EQ(j.finished(), 2u);
+    EXPECT_EQ(j.dropped(), 1u);
+    EXPECT_EQ(j.rows()[0], rows[0]);
+    EXPECT_TRUE(j.rows()[1].empty());
+    EXPECT_EQ(j.rows()[2], rows[2]);
+    j.append(1, rows[1]);
+  }
+  {
+    Journal j(out, p, true, "test");
+    EXPECT_EQ(j.finished(), 3u);
+    EXPECT_EQ(j.dropped(), 1u);  // the damaged line is still there, the torn tail is gone
+  }
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_EQ(ss.str().back(), '\n');
+  // Another spec (another hash) is refused on resume.
+  const CampaignPlan q =
+      plan(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = "
+                    "1.2\nrelative = true\n",
+                    3));
+  EXPECT_THROW(Journal(out, q, true, "test"), ConfigError);
+  fs::remove_all(dir);
+}
+
+TEST(CampaignStatistics, QuantilesAreType7) {
+  const std::vector<double> x = {1.0, 2.0, 3.0, 4.0};
+  EXPECT_DOUBLE_EQ(quantileType7(x, 0.5), 2.5);
+  EXPECT_DOUBLE_EQ(quantileType7(x, 0.9), 3.7);  // numpy.quantile(..., method="linear")
+  EXPECT_DOUBLE_EQ(quantileType7(x, 0.0), 1.0);
+  EXPECT_DOUBLE_EQ(quantileType7(x, 1.0), 4.0);
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(quantileType7({1.0, inf}, 0.5), inf);
+  EXPECT_EQ(quantileType7({1.0, 2.0, inf}, 0.5), 2.0);
+  EXPECT_TRUE(std::isnan(quantileType7({}, 0.5)));
+}
+
+TEST(CampaignStatistics, BootstrapIsSeededAndBracketsTheMedian) {
+  std::vector<double> v;
+  for (int i = 0; i < 200; ++i) v.push_back(static_cast<double>((i * 37) % 200));
+  const auto a = bootstrapInterval(v, 0.5, 1000, 42);
+  const auto b = bootstrapInterval(v, 0.5, 1000, 42);
+  const auto c = bootstrapInterval(v, 0.5, 1000, 43);
+  EXPECT_EQ(a, b);
+  EXPECT_NE(a, c);
+  EXPECT_LT(a.first, 99.5);
+  EXPECT_GT(a.second, 99.5);
+  // The median of 0..199 has a standard error of about 1.25 sqrt(pi/2)... ~ 7 here: a
+  // 95 % interval of width between 10 and 60.
+  EXPECT_GT(a.second - a.first, 10.0);
+  EXPECT_LT(a.second - a.first, 60.0);
+}
+
+TEST(CampaignStatistics, AggregateCountsBestAndFailures) {
+  const CampaignPlan p = plan(specText("", 3, "[\"pid\", \"arc\", \"nnarc_state\"]"));
+  std::vector<RunRow> rows(p.itemCount());
+  const double rms[3][3] = {{1e-5, 2e-5, 1e-7}, {3e-5, 2e-5, 1e-7}, {1e-5, 0.5, 1e-7}};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto it = p.item(i);
+    RunRow& r = rows[i];
+    r.sample = it.sample;
+    r.controller = it.controller;
+    r.summary.rms_error_rad = rms[it.sample][it.controller];
+    r.summary.max_error_rad = 2 * r.summary.rms_error_rad;
+    r.status = classifyRun(r.summary);
+  }
+  const std::vector<AggregateEntry> a = aggregateCampaign(p, rows);
+  ASSERT_EQ(a.size(), 3u);
+  EXPECT_NEAR(a[0].best, 2.0 / 3.0, 1e-15);  // pid: samples 0 and 2
+  EXPECT_NEAR(a[1].best, 1.0 / 3.0, 1e-15);  // arc: sample 1 (unstable in sample 2)
+  EXPECT_TRUE(std::isnan(a[2].best));        // the upper bound is never best
+  EXPECT_EQ(a[1].unstable, 1);
+  EXPECT_NEAR(a[1].failure_rate, 1.0 / 3.0, 1e-15);
+  EXPECT_DOUBLE_EQ(a[0].rms_median, 1e-5);
+  EXPECT_DOUBLE_EQ(a[0].rms_worst, 3e-5);
+}
+
+}  // namespace
+}  // namespace hydroarc
