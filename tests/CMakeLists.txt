@@ -75,6 +75,17 @@ add_test(NAME cli.outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
 
+# hydroarc campaign: files, threads, --print-scenario, SIGTERM + --resume, bad specs.
+add_test(NAME cli.campaign
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})
+
+# The campaign under mpirun (label mpi: a sanitizer run may leave it out).
+add_test(NAME cli.campaign_mpi
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_mpi_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR} ${HYDROARC_WITH_MPI} ${MPIEXEC_EXECUTABLE})
+set_tests_properties(cli.campaign_mpi PROPERTIES LABELS mpi)
+
 # cmake --install into a temporary prefix, then consumers of the installed tree:
 # find_package(hydroarc) (hydroarc::core, hydroarc::c) and pkg-config (C); and
 # the layering of what is installed: hydroarc::core's link interface names no

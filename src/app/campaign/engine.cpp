@@ -536,8 +536,9 @@ std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& 
   const std::vector<AggregateEntry> agg = aggregateCampaign(plan, rows);
   char buf[256];
   std::string o;
-  std::snprintf(buf, sizeof buf, "  %-20s %-26s %6s %8s %11s %11s %11s %6s\n", "scenario",
-                "controller", "n", "fail", "median RMS", "p95 RMS", "worst RMS", "best");
+  std::snprintf(buf, sizeof buf, "  %-20s %-26s %6s %6s %8s %11s %11s %11s %6s\n", "scenario",
+                "controller", "n", "failed", "failure", "median RMS", "p95 RMS", "worst RMS",
+                "best");
   o += buf;
   for (const AggregateEntry& e : agg) {
     const ControllerType t = plan.controllers[e.controller];
@@ -549,9 +550,9 @@ std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& 
     } else {
       std::snprintf(best, sizeof best, "%.0f%%", 100.0 * e.best);
     }
-    std::snprintf(buf, sizeof buf, "  %-20s %-26s %6ld %7.1f%% %11.3e %11.3e %11.3e %6s\n",
-                  plan.scenarios[e.scenario].c_str(), name.c_str(), e.n, 100.0 * e.failure_rate,
-                  e.rms_median, e.rms_p95, e.rms_worst, best);
+    std::snprintf(buf, sizeof buf, "  %-20s %-26s %6ld %6ld %7.1f%% %11.3e %11.3e %11.3e %6s\n",
+                  plan.scenarios[e.scenario].c_str(), name.c_str(), e.n, e.failed,
+                  100.0 * e.failure_rate, e.rms_median, e.rms_p95, e.rms_worst, best);
     o += buf;
   }
   return o;

@@ -248,11 +248,12 @@ int runCampaignMpi(const std::function<CampaignPlan()>& make_plan, const Campaig
   }
   int worst = 0;
   MPI_Allreduce(&code, &worst, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+  int code0 = code;  // rank 0's: the others print only what rank 0 did not see
+  MPI_Bcast(&code0, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (worst != 0) {
-    if (code != 0 && (rank == 0 || !message.empty())) {
-      std::fprintf(stderr, "%s%s\n",
-                   rank == 0 ? "" : ("rank " + std::to_string(rank) + ": ").c_str(),
-                   message.c_str());
+    if (code != 0 && (rank == 0 || code0 == 0)) {
+      if (rank != 0) std::fprintf(stderr, "rank %d: ", rank);
+      std::fprintf(stderr, "%s\n", message.c_str());
     }
     return worst;
   }
