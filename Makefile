@@ -56,7 +56,8 @@ sanitize: deps
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE long
 
-# libFuzzer campaigns on the scenario loader and the --set parser (clang-14).
+# libFuzzer campaigns on the scenario loader, the --set parser and the campaign spec
+# loader (clang-14).
 # FUZZ_SECONDS per target; the seed corpus in fuzz/corpus is read, never written.
 FUZZ_SECONDS ?= 30
 FUZZ_FLAGS = -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
@@ -66,8 +67,8 @@ fuzz: deps
 	  -DCMAKE_C_FLAGS="$(FUZZ_FLAGS)" -DCMAKE_CXX_FLAGS="$(FUZZ_FLAGS)" \
 	  -DHYDROARC_FUZZ=ON -DHYDROARC_BUILD_TESTS=OFF -DHYDROARC_BUILD_BENCH=OFF \
 	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_WARNINGS_AS_ERRORS=OFF
-	cmake --build build-fuzz -j $(JOBS) --target fuzz_config fuzz_set
-	for t in config set; do \
+	cmake --build build-fuzz -j $(JOBS) --target fuzz_config fuzz_set fuzz_campaign
+	for t in config set campaign; do \
 	  mkdir -p build-fuzz/corpus/$$t && \
 	  build-fuzz/fuzz/fuzz_$$t -max_total_time=$(FUZZ_SECONDS) -max_len=4096 \
 	    -print_final_stats=1 build-fuzz/corpus/$$t fuzz/corpus/$$t || exit 1; \

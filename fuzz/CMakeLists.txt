@@ -5,3 +5,8 @@ foreach(target fuzz_config fuzz_set)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
 endforeach()
+# The campaign spec loader (app layer).
+add_executable(fuzz_campaign fuzz_campaign.cpp)
+target_link_libraries(fuzz_campaign PRIVATE hydroarc::app)
+target_compile_options(fuzz_campaign PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_options(fuzz_campaign PRIVATE -fsanitize=fuzzer,address,undefined)
