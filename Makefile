@@ -54,7 +54,7 @@ sanitize: deps
 	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_BUILD_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE long
+	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE 'long|mpi'
 
 # libFuzzer campaigns on the scenario loader, the --set parser and the campaign spec
 # loader (clang-14).

@@ -30,6 +30,7 @@
 
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/campaign/engine.hpp"
+#include "hydroarc/campaign/robust_tuning.hpp"
 #ifdef HYDROARC_WITH_MPI
 #include "hydroarc/campaign/mpi_backend.hpp"
 #endif
@@ -207,18 +208,38 @@ std::vector<hydroarc::ControllerType> controllerList(const std::vector<std::stri
 }
 
 int tuneCommand(const std::vector<std::string>& names, const std::string& config,
-                const std::string& out_dir, int budget, unsigned threads,
-                const std::vector<std::string>& sets, bool quiet) {
-  const auto types = controllerList(names);
-  const hydroarc::Scenario tuning = resolveScenario(config, {}, sets);
+                const std::string& campaign_spec, const std::string& out_dir, int budget,
+                unsigned threads, const std::vector<std::string>& sets, bool quiet) {
   if (budget < 1)
     throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  // --campaign: the cost of a candidate is a campaign statistic (robust tuning).
+  std::unique_ptr<hydroarc::CampaignPlan> plan;
+  std::vector<hydroarc::ControllerType> types;
+  hydroarc::Scenario tuning;
+  std::string source = campaign_spec.empty() ? config : campaign_spec;
+  if (!campaign_spec.empty()) {
+    plan = std::make_unique<hydroarc::CampaignPlan>(
+        hydroarc::planCampaign(hydroarc::loadCampaignSpec(campaign_spec, sets)));
+    types = names.empty() ? plan->controllers : controllerList(names);
+    for (auto t : types) {
+      if (std::find(plan->controllers.begin(), plan->controllers.end(), t) ==
+          plan->controllers.end()) {
+        throw hydroarc::ConfigError("--controller",
+                                    "\"" + std::string(hydroarc::controllerName(t)) + "\"",
+                                    "a controller of the campaign (campaign.controllers)");
+      }
+    }
+    tuning = plan->base(0, 0);
+  } else {
+    types = controllerList(names);
+    tuning = resolveScenario(config, {}, sets);
+  }
   hydroarc::TuningOptions opt;
   opt.budget = budget;
-  std::string source = config;
+  if (plan) opt.objective = hydroarc::campaignObjective(*plan);
   for (const auto& s : sets) source += " --set " + s;
 
-  // One step per simulation of the budget, of every controller. The callback
+  // One step per candidate of the budget, of every controller. The callback
   // only counts; it never feeds back into the search.
   std::unique_ptr<hydroarc::Progress> progress;
   if (!quiet) {
@@ -230,7 +251,14 @@ int tuneCommand(const std::vector<std::string>& names, const std::string& config
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<hydroarc::TuningResult> results(types.size());
   hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
-    results[i] = hydroarc::tuneController(tuning, types[i], opt);
+    if (plan) {
+      const auto c = static_cast<std::size_t>(
+          std::find(plan->controllers.begin(), plan->controllers.end(), types[i]) -
+          plan->controllers.begin());
+      results[i] = hydroarc::tuneOnCampaign(*plan, c, opt);
+    } else {
+      results[i] = hydroarc::tuneController(tuning, types[i], opt);
+    }
     // A search that stops short of its budget still completes its share.
     if (progress && results[i].simulations < budget)
       progress->advance(budget - results[i].simulations);
@@ -244,11 +272,20 @@ int tuneCommand(const std::vector<std::string>& names, const std::string& config
                        hydroarc::renderTunedToml(r, opt, source));
   }
   hydroarc::writeFilesAtomically(out_dir, files);
-  std::printf(
-      "hydroarc tune: scenario '%s', budget %d simulations per controller, %u threads, "
-      "%.1f s; files in %s\n",
-      tuning.name.c_str(), budget, hydroarc::resolveThreads(threads),
-      std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
+  if (plan) {
+    std::printf(
+        "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
+        "%ld plants x %zu scenario(s) (p95 of J), %u threads, %.1f s; files in %s\n",
+        plan->spec.name.c_str(), budget, plan->spec.tune_samples, plan->scenarios.size(),
+        hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
+        out_dir.c_str());
+  } else {
+    std::printf(
+        "hydroarc tune: scenario '%s', budget %d simulations per controller, %u threads, "
+        "%.1f s; files in %s\n",
+        tuning.name.c_str(), budget, hydroarc::resolveThreads(threads),
+        std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
+  }
   std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J default", "J tuned", "rms tuned",
               "sims");
   for (const auto& r : results) {
@@ -486,7 +523,14 @@ int main(int argc, char** argv) {
   tune->add_option("--budget", budget, "closed-loop simulations per controller (default 200)");
   tune->add_option("--out,-o", out_dir, "output directory, e.g. configs/tuned")->required();
   tune->add_option("--threads", threads, "worker threads (default: all cores)");
-  tune->add_option("--set", sets, "override a key of the tuning scenario (repeatable)");
+  std::string tune_campaign;
+  tune->add_option("--campaign", tune_campaign,
+                   "robust tuning: minimise p95 of the cost over campaign.tune_samples plants "
+                   "drawn by this campaign spec (instead of --config)")
+      ->excludes("--config");
+  tune->add_option("--set", sets,
+                   "override a key of the tuning scenario, or with --campaign a spec key "
+                   "(repeatable)");
   tune->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
   std::string suite = "configs/suite";
@@ -544,7 +588,7 @@ int main(int argc, char** argv) {
       return runCommand(config, out_dir, withs, sets, quiet);
     }
     if (tune->parsed())
-      return tuneCommand(names, tune_config, out_dir, budget, threads, sets, quiet);
+      return tuneCommand(names, tune_config, tune_campaign, out_dir, budget, threads, sets, quiet);
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
     if (campaign->parsed()) return campaignCommand(ca);

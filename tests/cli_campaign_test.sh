@@ -90,6 +90,10 @@ check "--resume exits 0" "[ $? -eq 0 ]"
 check "--resume reused the journal's rows" "grep -Eq '\([0-9]+ now, [1-9][0-9]* from the journal\)' '$tmp/resume.out'"
 check "resumed runs.csv == uninterrupted runs.csv" "cmp -s '$tmp/cut/runs.csv' '$tmp/whole/runs.csv'"
 check "resumed aggregate.csv == uninterrupted" "cmp -s '$tmp/cut/aggregate.csv' '$tmp/whole/aggregate.csv'"
+touch -d '2001-01-01' "$tmp/cut/runs.csv"
+"$bin" campaign "$spec" "${long[@]}" --quiet --resume --out "$tmp/cut" > "$tmp/again.out" 2>&1
+check "--resume of a published campaign: nothing to do" \
+  "[ $? -eq 0 ] && grep -q 'already complete' '$tmp/again.out' && [ \$(stat -c %Y '$tmp/cut/runs.csv') -lt 1000000000 ]"
 
 # A campaign directory is locked while it is built.
 exec 9> "$tmp/.locked.lock"
@@ -99,6 +103,17 @@ flock -n 9
 check "a locked directory: exit 1, says who holds it" \
   "[ $? -eq 1 ] && grep -q 'holds the lock' '$tmp/locked.err'"
 exec 9>&-
+
+# Robust tuning: the tuner's procedure on a campaign statistic.
+"$bin" tune --campaign "$spec" "${short[@]}" --set campaign.tune_samples=2 --controller pid \
+  --budget 3 --quiet --out "$tmp/robust" > "$tmp/robust.out" 2>&1
+check "tune --campaign exits 0" "[ $? -eq 0 ]"
+check "tune --campaign writes the gains with the objective" \
+  "grep -q '^# Objective (robust tuning): p95 (type 7) of J over 2 drawn plants' '$tmp/robust/pid.toml'"
+check "tune --campaign: only the asked controller" "[ ! -e '$tmp/robust/arc.toml' ]"
+"$bin" tune --campaign "$spec" --config "$src/configs/tuning.toml" --out "$tmp/robust2" \
+  > /dev/null 2>&1
+check "tune --campaign with --config is refused" "[ $? -eq 2 ] && [ ! -e '$tmp/robust2' ]"
 
 # Bad specs: exit 2, the key named, nothing written.
 bad() {  # NAME KEY ARGS...

@@ -4,6 +4,7 @@
 // bits, the journal's torn-line handling, and the statistics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -16,8 +17,10 @@
 #include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/campaign/engine.hpp"
+#include "hydroarc/campaign/robust_tuning.hpp"
 #include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 namespace hydroarc {
 namespace {
@@ -419,6 +422,44 @@ TEST(CampaignStatistics, AggregateCountsBestAndFailures) {
   EXPECT_NEAR(a[1].failure_rate, 1.0 / 3.0, 1e-15);
   EXPECT_DOUBLE_EQ(a[0].rms_median, 1e-5);
   EXPECT_DOUBLE_EQ(a[0].rms_worst, 3e-5);
+}
+
+TEST(CampaignTuning, CostIsP95OverPlantsBeyondTheCampaignsOwn) {
+  const CampaignPlan p = plan(
+      specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = 1.3\n"
+               "relative = true\n",
+               5),
+      {"campaign.tune_samples=3"});
+  const std::vector<std::string> keys = {"pid.kp"};
+  const std::vector<double> gains = {80.0};
+  const auto [j, summary] = campaignCost(p, 0, keys, gains);
+  // By hand: samples 5, 6, 7 (after the campaign's 0..4), the gain applied, J of each.
+  std::vector<double> costs;
+  std::vector<RunSummary> runs;
+  for (long i = 5; i < 8; ++i) {
+    Scenario sc = sampleScenario(p, i, 0, 0);
+    applyOverride(sc, "pid.kp=80");
+    runs.push_back(simulateSummary(sc));
+    costs.push_back(tuningCost(runs.back()));
+  }
+  std::vector<double> sorted = costs;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(j, quantileType7(sorted, 0.95));
+  EXPECT_EQ(summary.rms_error_rad, [&] {  // nearest rank ceil(0.95 * 3) = 3: the largest J
+    std::size_t k = 0;
+    for (std::size_t i = 1; i < 3; ++i) k = costs[i] > costs[k] ? i : k;
+    return runs[k].rms_error_rad;
+  }());
+  // The procedure spends its budget of candidates and never ends worse than its start.
+  TuningOptions opt;
+  opt.budget = 3;
+  const TuningResult r = tuneOnCampaign(p, 0, opt);
+  EXPECT_EQ(r.simulations, 3);
+  EXPECT_LE(r.best_cost, r.start_cost);
+  TuningOptions shown;
+  shown.objective = campaignObjective(p);
+  EXPECT_NE(renderTunedToml(r, shown, "spec").find("Objective (robust tuning): p95"),
+            std::string::npos);
 }
 
 }  // namespace

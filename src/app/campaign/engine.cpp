@@ -451,6 +451,20 @@ void runItems(const CampaignPlan& plan, unsigned threads,
 CampaignRun::CampaignRun(const CampaignPlan& plan, const CampaignOptions& opt)
     : plan_(plan), opt_(opt) {
   dir_ = std::make_unique<RunDirectory>(opt.out_dir, isCampaignDirectoryFile);
+  if (opt.resume) {
+    const fs::path final_dir = dir_->finalDir();
+    const fs::path j =
+        final_dir.parent_path() / ("." + final_dir.filename().string() + ".journal.csv");
+    std::error_code ec;
+    std::ifstream in(final_dir / "summary.json");
+    std::stringstream ss;
+    if (in) ss << in.rdbuf();
+    if (!fs::exists(j, ec) &&
+        ss.str().find("\"spec_hash\": \"" + plan.hash + "\"") != std::string::npos) {
+      already_published_ = true;
+      return;
+    }
+  }
   journal_ = std::make_unique<Journal>(dir_->finalDir(), plan, opt.resume, opt.program);
   for (std::size_t i = 0; i < plan.itemCount(); ++i) {
     if (journal_->rows()[i].empty()) pending_.push_back(i);
@@ -561,6 +575,11 @@ std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& 
 int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   CampaignRun run(plan, opt);
+  if (run.alreadyPublished()) {
+    std::printf("hydroarc campaign '%s': already complete in %s (nothing to resume)\n",
+                plan.spec.name.c_str(), opt.out_dir.c_str());
+    return 0;
+  }
   if (run.journal().dropped() > 0) {
     std::fprintf(stderr,
                  "hydroarc campaign: %zu damaged journal lines dropped (their items run again)\n",

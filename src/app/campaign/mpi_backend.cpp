@@ -268,6 +268,16 @@ int runCampaignMpi(const std::function<CampaignPlan()>& make_plan, const Campaig
                  rank, plan.hash.c_str(), hash);
     MPI_Abort(MPI_COMM_WORLD, 2);
   }
+  // Already published (--resume with nothing to do): every rank ends.
+  int done = rank == 0 && run->alreadyPublished() ? 1 : 0;
+  MPI_Bcast(&done, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  if (done != 0) {
+    if (rank == 0) {
+      std::printf("hydroarc campaign '%s': already complete in %s (nothing to resume)\n",
+                  plan.spec.name.c_str(), opt.out_dir.c_str());
+    }
+    return 0;
+  }
   try {
     return rank == 0 ? coordinate(plan, opt, *run, size) : work(plan, opt);
   } catch (const std::exception& e) {

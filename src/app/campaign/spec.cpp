@@ -21,7 +21,7 @@ namespace {
 constexpr long kMaxSamples = 1000000000;
 
 const char* const kCampaignKeys[] = {"name",    "base", "controllers", "tuned",
-                                     "samples", "seed", "set"};
+                                     "samples", "seed", "set",         "tune_samples"};
 const char* const kDrawKeys[] = {"key",  "keys", "name",   "dist",     "low",   "high",
                                  "mean", "std",  "values", "relative", "scale", "offset"};
 const char* const kDistNames[] = {"uniform", "log_uniform", "normal", "integer", "choice"};
@@ -179,6 +179,11 @@ Draw parseDraw(const toml::table& t, std::size_t index) {
       throw ConfigError(where, tomlQuoted(k), "a scenario key (run 'hydroarc keys' for the list)");
     }
     (void)dom;
+    if (k == "controller.type") {
+      throw ConfigError(where, tomlQuoted(k),
+                        "a key other than controller.type (campaign.controllers names the "
+                        "controllers; every sample runs each of them)");
+    }
     if (!seen.insert(k).second) throw ConfigError(where, tomlQuoted(k), "each key once");
   }
   const toml::node* dist = t.get("dist");
@@ -564,6 +569,9 @@ CampaignSpec parseCampaignSpec(std::string_view toml_text, std::string_view sour
     s.seed = static_cast<std::uint64_t>(
         integer(*n, "campaign.seed", 0, std::numeric_limits<std::int64_t>::max()));
   }
+  if (const toml::node* n = c.get("tune_samples")) {
+    s.tune_samples = static_cast<long>(integer(*n, "campaign.tune_samples", 1, 100000));
+  }
   if (const toml::node* n = c.get("set")) {
     s.set = strings(*n, "campaign.set");
     for (const auto& a : s.set) {
@@ -637,6 +645,7 @@ std::string renderCampaignSpec(const CampaignSpec& s) {
   o << "tuned = " << tomlQuoted(s.tunedDir()) << "\n";
   o << "samples = " << s.samples << "\n";
   o << "seed = " << s.seed << "\n";
+  o << "tune_samples = " << s.tune_samples << "\n";
   o << "set = [";
   for (std::size_t i = 0; i < s.set.size(); ++i) o << (i ? ", " : "") << tomlQuoted(s.set[i]);
   o << "]\n";

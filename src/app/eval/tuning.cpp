@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
@@ -87,6 +88,16 @@ RunSummary evaluateGains(const Scenario& base, ControllerType t,
 }
 
 TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt) {
+  const CandidateCost one_run = [&tuning, t](const std::vector<std::string>& keys,
+                                             const std::vector<double>& values) {
+    const RunSummary s = evaluateGains(tuning, t, keys, values);
+    return std::make_pair(tuningCost(s), s);
+  };
+  return tuneController(tuning, t, opt, one_run);
+}
+
+TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt,
+                            const CandidateCost& evaluate) {
   TuningResult res;
   res.type = t;
   res.keys = tunedKeys(t);
@@ -122,8 +133,7 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
     double j = kFailedCostRad;
     ++res.simulations;
     try {
-      s = evaluateGains(base, t, res.keys, g);
-      j = tuningCost(s);
+      std::tie(j, s) = evaluate(res.keys, g);
     } catch (const std::exception&) {
       j = kFailedCostRad;  // rejected gains count as a failed run
     }
@@ -281,7 +291,11 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   if (isUpperBound(r.type)) {
     o += "# UPPER BOUND: nnarc_state is fed the plant's true rate, a sensor the paper lacks.\n";
   }
-  o += "# Tuning scenario: " + tuning_source + " (not one of the evaluation scenarios).\n";
+  if (opt.objective.empty()) {
+    o += "# Tuning scenario: " + tuning_source + " (not one of the evaluation scenarios).\n";
+  } else {
+    o += "# Tuning campaign: " + tuning_source + "\n";
+  }
   o += "# Procedure (the same for every controller), in log-gain space, box [default/" +
        formatDouble(opt.range_factor) + ", default*" + formatDouble(opt.range_factor) + "]:\n";
   o += "# stage 1, the defaults and all gains scaled together by s (time constants by 1/s),\n# s =";
@@ -293,18 +307,22 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   o += "# initial steps x" + formatDouble(opt.initial_step) + ", restart when collapsed,\n";
   o += "# candidates rounded to " + std::to_string(opt.significant_digits) + " digits; budget " +
        std::to_string(opt.budget) +
-       " closed-loop simulations (spent: " + std::to_string(r.simulations) +
-       ", restarts: " + std::to_string(r.restarts) + ").\n";
+       (opt.objective.empty() ? " closed-loop simulations" : " candidates (each a campaign cost)") +
+       " (spent: " + std::to_string(r.simulations) + ", restarts: " + std::to_string(r.restarts) +
+       ").\n";
+  if (!opt.objective.empty()) o += "# Objective (robust tuning): " + opt.objective + "\n";
   o += "# Cost: J = rms_error_rad * (1 + 10 saturated_fraction) * (1 + max(0, TV / 20 V/s - 1)),\n";
   o += "# TV = u_total_variation_V_per_s; J = 1000 rad if unstable (non-finite, or max error >= "
        "0.1 rad).\n";
-  o += "# Defaults: J = " + sci(r.start_cost) + " (rms " + sci(r.start_summary.rms_error_rad) +
+  const std::string start = opt.objective.empty() ? "Defaults" : "Start   ";
+  o += "# " + start + ": J = " + sci(r.start_cost) + " (rms " + sci(r.start_summary.rms_error_rad) +
        " rad, max " + sci(r.start_summary.max_error_rad) + " rad, TV " +
        sci(r.start_summary.u_total_variation_V_per_s) + " V/s)\n";
   o += "# Tuned:    J = " + sci(r.best_cost) + " (rms " + sci(r.best_summary.rms_error_rad) +
        " rad, max " + sci(r.best_summary.max_error_rad) + " rad, TV " +
        sci(r.best_summary.u_total_variation_V_per_s) + " V/s)\n";
-  o += "# Defaults of the tuned keys:";
+  o += opt.objective.empty() ? "# Defaults of the tuned keys:"
+                             : "# Start values of the tuned keys (the campaign's base gains):";
   for (std::size_t i = 0; i < r.keys.size(); ++i) {
     o += (i % 3 == 0 ? "\n#   " : ", ") + r.keys[i] + " = " + formatDouble(r.start[i]);
   }

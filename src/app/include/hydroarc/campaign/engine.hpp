@@ -126,6 +126,9 @@ class CampaignRun {
   CampaignRun(const CampaignRun&) = delete;
   CampaignRun& operator=(const CampaignRun&) = delete;
 
+  /// --resume of a campaign already published (no journal, DIR/summary.json
+  /// with this plan's hash): nothing to run, nothing to write.
+  bool alreadyPublished() const { return already_published_; }
   /// Items not in the journal, in order.
   const std::vector<std::size_t>& pending() const { return pending_; }
   std::size_t reused() const { return plan_.itemCount() - pending_.size(); }
@@ -157,6 +160,7 @@ class CampaignRun {
   std::mutex mu_;
   std::unique_ptr<Progress> progress_;
   std::vector<RunRow> results_;
+  bool already_published_ = false;
 };
 
 /// The whole campaign on this process's threads. Returns the exit code: 0

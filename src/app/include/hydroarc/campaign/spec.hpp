@@ -14,6 +14,7 @@
 //   samples = 1000
 //   seed = 1
 //   set = ["simulation.duration_s=2.0"] # scenario overrides applied to every base
+//   tune_samples = 16                   # hydroarc tune --campaign: plants per candidate
 //
 //   [[draw]]
 //   key = "plant.bulk_modulus_Pa"       # or keys = [...]: one drawn number for several keys
@@ -77,6 +78,7 @@ struct CampaignSpec {
   std::string tuned;  ///< as written ("" = defaults)
   long samples = 0;
   std::uint64_t seed = 1;
+  long tune_samples = 16;        ///< M of `hydroarc tune --campaign` (robust tuning)
   std::vector<std::string> set;  ///< key=value on every base scenario
   std::vector<Draw> draws;
 

@@ -62,6 +62,9 @@ struct TuningOptions {
   /// candidate, which counts as one); optional, never changes the result. With
   /// several controllers tuned in parallel it is called from several threads.
   std::function<void()> on_simulation;
+  /// What the cost is, for the tuned file's header; "" = tuningCost of one run
+  /// of the tuning scenario. A robust tune states its statistic here.
+  std::string objective;
 };
 
 struct TuningResult {
@@ -81,9 +84,19 @@ struct TuningResult {
 RunSummary evaluateGains(const Scenario& base, ControllerType t,
                          const std::vector<std::string>& keys, const std::vector<double>& values);
 
+/// The cost of one candidate (the tuned keys' values): J, and the run summary
+/// the tuned file reports for it. May throw (the candidate then costs
+/// kFailedCostRad). The procedure is the same whatever the cost is.
+using CandidateCost = std::function<std::pair<double, RunSummary>(
+    const std::vector<std::string>& keys, const std::vector<double>& values)>;
+
 /// Tunes controller t on the tuning scenario. Throws ConfigError if a tuned key
 /// has a non-positive default.
 TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt);
+/// The same procedure with another cost (e.g. a campaign statistic): the
+/// starting gains are those of `start` (controller.type set to t).
+TuningResult tuneController(const Scenario& start, ControllerType t, const TuningOptions& opt,
+                            const CandidateCost& cost);
 
 /// The TOML fragment configs/tuned/<name>.toml: controller.type and the tuned
 /// gains, with a header that states the procedure, budget, cost and result.
