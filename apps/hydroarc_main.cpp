@@ -1,6 +1,7 @@
 // hydroarc command line: config -> scenario -> closed loop -> recorder -> files.
 //   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
 //   hydroarc tune [--controller NAME|all] --out DIR     (configs/tuned/<name>.toml)
+//   hydroarc tune --campaign SPEC --out DIR            (robust: p95 over drawn plants)
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
 //   hydroarc campaign SPEC --out DIR [--threads N] [--resume] (runs.csv, aggregate.csv, .md)
 //   hydroarc campaign SPEC --sample I --print-scenario [--controller NAME] [--scenario STEM]
