@@ -2,7 +2,11 @@
 //   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
 //   hydroarc tune [--controller NAME|all] [--config F ...] --out DIR
 //                                  (DIR/<profile>/<name>.toml, profile = the stem of F)
+//   hydroarc tune --campaign SPEC --out DIR            (robust: p95 over drawn plants;
+//                                  DIR/<campaign name>/<name>.toml)
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
+//   hydroarc campaign SPEC --out DIR [--threads N] [--resume] (runs.csv, aggregate.csv, .md)
+//   hydroarc campaign SPEC --sample I --print-scenario [--controller NAME] [--scenario STEM]
 //   hydroarc plot DIR                  (figures and report.html: python3 -m hydroarc.plot)
 //   hydroarc keys                      (every scenario key, its range, unit and source)
 // run (after ~2 s), tune and compare report progress on stderr (--quiet: none).
@@ -28,6 +32,13 @@
 #include <string>
 #include <vector>
 
+#include "hydroarc/campaign/draw.hpp"
+#include "hydroarc/campaign/engine.hpp"
+#include "hydroarc/campaign/robust_tuning.hpp"
+#ifdef HYDROARC_WITH_MPI
+#include "hydroarc/campaign/mpi_backend.hpp"
+#endif
+#include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/profiles.hpp"
@@ -215,6 +226,76 @@ std::vector<std::string> tuningFiles(const std::vector<std::string>& configs) {
   return files;
 }
 
+// hydroarc tune --campaign: the cost of a candidate is a campaign statistic
+// (robust tuning); the same procedure, start and budget. The gains go to
+// OUT/<campaign name>/ with the profile.toml of the campaign's base scenario.
+int robustTuneCommand(const std::vector<std::string>& names, const std::string& campaign_spec,
+                      const std::string& out_root, int budget, unsigned threads,
+                      const std::vector<std::string>& sets, bool quiet) {
+  namespace fs = std::filesystem;
+  if (budget < 1)
+    throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  const hydroarc::CampaignPlan plan =
+      hydroarc::planCampaign(hydroarc::loadCampaignSpec(campaign_spec, sets));
+  const std::vector<hydroarc::ControllerType> types =
+      names.empty() ? plan.controllers : controllerList(names);
+  std::vector<std::size_t> index;
+  for (auto t : types) {
+    const auto it = std::find(plan.controllers.begin(), plan.controllers.end(), t);
+    if (it == plan.controllers.end()) {
+      throw hydroarc::ConfigError("--controller",
+                                  "\"" + std::string(hydroarc::controllerName(t)) + "\"",
+                                  "a controller of the campaign (campaign.controllers)");
+    }
+    index.push_back(static_cast<std::size_t>(it - plan.controllers.begin()));
+  }
+  hydroarc::TuningOptions opt;
+  opt.budget = budget;
+  opt.objective = hydroarc::campaignObjective(plan);
+  std::string source = campaign_spec;
+  for (const auto& s : sets) source += " --set " + s;
+  std::unique_ptr<hydroarc::Progress> progress;
+  if (!quiet) {
+    progress = std::make_unique<hydroarc::Progress>(
+        "hydroarc tune", static_cast<long>(types.size()) * budget, stderr);
+    opt.on_simulation = [&progress]() { progress->advance(); };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<hydroarc::TuningResult> results(types.size());
+  hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
+    results[i] = hydroarc::tuneOnCampaign(plan, index[i], opt);
+    if (progress && results[i].simulations < budget)
+      progress->advance(budget - results[i].simulations);
+  });
+  const auto t1 = std::chrono::steady_clock::now();
+  if (progress) progress->finish();
+  const std::string profile = plan.spec.name;
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back(hydroarc::kProfileFile,
+                     hydroarc::renderProfileToml(plan.base(0, 0), source, profile));
+  for (const auto& r : results) {
+    files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
+                       hydroarc::renderTunedToml(r, opt, source, profile));
+  }
+  hydroarc::writeFilesAtomically((fs::path(out_root) / profile).string(), files);
+  std::printf(
+      "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
+      "%ld plants x %zu scenario(s) (p95 of J), %u threads, %.1f s; files in %s/%s\n",
+      plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
+      hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
+      out_root.c_str(), profile.c_str());
+  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
+              "sims");
+  for (const auto& r : results) {
+    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
+                (std::string(hydroarc::controllerName(r.type)) +
+                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
+                    .c_str(),
+                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
+  }
+  return 0;
+}
+
 int tuneCommand(const std::vector<std::string>& names, const std::vector<std::string>& configs,
                 const std::string& out_root, int budget, unsigned threads,
                 const std::vector<std::string>& sets, bool quiet) {
@@ -362,6 +443,91 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
   return 0;
 }
 
+struct CampaignArgs {
+  std::string spec;
+  std::string out_dir;
+  unsigned threads = 0;
+  bool resume = false;
+  bool quiet = false;
+  std::vector<std::string> sets;
+  long sample = -1;
+  bool print_scenario = false;
+  std::string controller;
+  std::string scenario;
+};
+
+// --sample I --print-scenario: sample I's scenario for one controller (and
+// scenario of a suite) as TOML on stdout; `hydroarc run` of it gives the row's
+// metrics bit for bit.
+int printCampaignScenario(const hydroarc::CampaignPlan& plan, const CampaignArgs& a) {
+  if (a.sample < 0 || a.sample >= plan.spec.samples) {
+    throw hydroarc::ConfigError("--sample", std::to_string(a.sample),
+                                "an integer in [0, " + std::to_string(plan.spec.samples) + ")");
+  }
+  std::size_t c = 0;
+  if (!a.controller.empty()) {
+    const auto t = hydroarc::parseControllerName(a.controller);
+    const auto it = t ? std::find(plan.controllers.begin(), plan.controllers.end(), *t)
+                      : plan.controllers.end();
+    if (it == plan.controllers.end()) {
+      std::string allowed = "one of the campaign's controllers:";
+      for (auto x : plan.controllers)
+        allowed += " \"" + std::string(hydroarc::controllerName(x)) + "\"";
+      throw hydroarc::ConfigError("--controller", "\"" + a.controller + "\"", allowed);
+    }
+    c = static_cast<std::size_t>(it - plan.controllers.begin());
+  }
+  std::size_t s = 0;
+  if (!a.scenario.empty()) {
+    const auto it = std::find(plan.scenarios.begin(), plan.scenarios.end(), a.scenario);
+    if (it == plan.scenarios.end()) {
+      std::string allowed = "one of the campaign's scenarios:";
+      for (const auto& x : plan.scenarios) allowed += " \"" + x + "\"";
+      throw hydroarc::ConfigError("--scenario", "\"" + a.scenario + "\"", allowed);
+    }
+    s = static_cast<std::size_t>(it - plan.scenarios.begin());
+  }
+  const hydroarc::Scenario sc = hydroarc::sampleScenario(plan, a.sample, s, c);
+  std::printf("%s# campaign '%s', sample %ld, scenario '%s', controller '%s'\n%s",
+              provenanceComment().c_str(), plan.spec.name.c_str(), a.sample,
+              plan.scenarios[s].c_str(),
+              std::string(hydroarc::controllerName(plan.controllers[c])).c_str(),
+              hydroarc::toToml(sc).c_str());
+  return 0;
+}
+
+int campaignCommand(const CampaignArgs& a) {
+  hydroarc::CampaignOptions opt;
+  opt.out_dir = a.out_dir;
+  opt.threads = a.threads;
+  opt.resume = a.resume;
+  opt.quiet = a.quiet;
+  opt.program = versionLine();
+  const auto make_plan = [&a] {
+    return hydroarc::planCampaign(hydroarc::loadCampaignSpec(a.spec, a.sets));
+  };
+#ifdef HYDROARC_WITH_MPI
+  // Under mpirun only: MPI_Init is never called otherwise (nor by run, tune...).
+  if (hydroarc::launchedUnderMpi() && !a.print_scenario && a.sample < 0 && !a.out_dir.empty()) {
+    hydroarc::installStopHandlers();
+    return hydroarc::runCampaignMpi(make_plan, opt);
+  }
+#endif
+  const hydroarc::CampaignPlan plan = make_plan();
+  if (a.print_scenario || a.sample >= 0) {
+    if (!a.print_scenario || !a.out_dir.empty()) {
+      throw hydroarc::ConfigError("--sample", std::to_string(a.sample),
+                                  "with --print-scenario and without --out");
+    }
+    return printCampaignScenario(plan, a);
+  }
+  if (a.out_dir.empty()) {
+    throw hydroarc::ConfigError("--out", "(missing)", "the campaign's output directory");
+  }
+  hydroarc::installStopHandlers();
+  return hydroarc::runCampaignLocal(plan, opt);
+}
+
 // PYTHONPATH=<source python/>[:$PYTHONPATH] python3 -m hydroarc.plot DIR, with
 // no shell in between; returns the child's exit code.
 int plotCommand(const std::string& dir) {
@@ -466,7 +632,14 @@ int main(int argc, char** argv) {
                    "root of the profiles: writes OUT/<profile>/, e.g. configs/tuned")
       ->required();
   tune->add_option("--threads", threads, "worker threads (default: all cores)");
-  tune->add_option("--set", sets, "override a key of the tuning scenario (repeatable)");
+  std::string tune_campaign;
+  tune->add_option("--campaign", tune_campaign,
+                   "robust tuning: minimise p95 of the cost over campaign.tune_samples plants "
+                   "drawn by this campaign spec (instead of --config)")
+      ->excludes("--config");
+  tune->add_option("--set", sets,
+                   "override a key of the tuning scenario, or with --campaign a spec key "
+                   "(repeatable)");
   tune->add_flag("--quiet,-q", quiet, "no progress on stderr");
 
   std::string suite = "configs/suite";
@@ -484,6 +657,25 @@ int main(int argc, char** argv) {
   compare->add_option("--threads", threads, "worker threads (default: all cores)");
   compare->add_option("--set", sets, "override a key in every run (repeatable)");
   compare->add_flag("--quiet,-q", quiet, "no progress on stderr");
+
+  CampaignArgs ca;
+  CLI::App* campaign = app.add_subcommand(
+      "campaign", "Monte Carlo campaign: every controller on plants drawn from a spec");
+  campaign->add_option("spec", ca.spec, "campaign spec TOML (docs/campaigns.md)")->required();
+  campaign->add_option("--out,-o", ca.out_dir, "output directory");
+  campaign->add_option("--threads", ca.threads, "worker threads (default: all cores)");
+  campaign->add_flag("--resume", ca.resume, "finish a stopped campaign from its journal");
+  campaign->add_flag("--quiet,-q", ca.quiet, "no progress on stderr");
+  campaign->add_option("--set", ca.sets,
+                       "override a spec key (campaign.KEY, draw.N.KEY) or a scenario key of "
+                       "every base (repeatable)");
+  campaign->add_option("--sample", ca.sample, "with --print-scenario: the sample (from 0)");
+  campaign->add_flag("--print-scenario", ca.print_scenario,
+                     "write the sample's scenario as TOML to stdout (hydroarc run reproduces it)");
+  campaign->add_option("--controller", ca.controller,
+                       "with --print-scenario: the controller (default: the first)");
+  campaign->add_option("--scenario", ca.scenario,
+                       "with --print-scenario: the scenario of a suite (default: the first)");
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
@@ -507,9 +699,12 @@ int main(int argc, char** argv) {
       return runCommand(config, out_dir, withs, sets, quiet);
     }
     if (tune->parsed())
-      return tuneCommand(names, tune_configs, out_dir, budget, threads, sets, quiet);
+      return tune_campaign.empty()
+                 ? tuneCommand(names, tune_configs, out_dir, budget, threads, sets, quiet)
+                 : robustTuneCommand(names, tune_campaign, out_dir, budget, threads, sets, quiet);
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
+    if (campaign->parsed()) return campaignCommand(ca);
     if (plot->parsed()) return plotCommand(plot_dir);
     return keysCommand(markdown);
   } catch (const hydroarc::Interrupted& e) {

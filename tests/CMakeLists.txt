@@ -41,6 +41,13 @@ target_compile_definitions(hydroarc_baseline_tests PRIVATE
   HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_baseline_tests DISCOVERY_TIMEOUT 60)
 
+# Campaigns: spec, draws, rows, journal, statistics.
+add_executable(hydroarc_campaign_tests test_campaign.cpp)
+target_link_libraries(hydroarc_campaign_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)
+target_compile_options(hydroarc_campaign_tests PRIVATE ${HYDROARC_WARNINGS})
+target_compile_definitions(hydroarc_campaign_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(hydroarc_campaign_tests DISCOVERY_TIMEOUT 60)
+
 # Separate binary: it replaces the global operator new to count allocations.
 add_executable(hydroarc_alloc_tests test_alloc.cpp)
 target_link_libraries(hydroarc_alloc_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main ${CMAKE_DL_LIBS})
@@ -70,6 +77,17 @@ add_test(NAME cli.end_to_end
 add_test(NAME cli.outputs
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_output_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
+
+# hydroarc campaign: files, threads, --print-scenario, SIGTERM + --resume, bad specs.
+add_test(NAME cli.campaign
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})
+
+# The campaign under mpirun (label mpi: a sanitizer run may leave it out).
+add_test(NAME cli.campaign_mpi
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_mpi_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR} ${HYDROARC_WITH_MPI} ${MPIEXEC_EXECUTABLE})
+set_tests_properties(cli.campaign_mpi PROPERTIES LABELS mpi)
 
 # cmake --install into a temporary prefix, then consumers of the installed tree:
 # find_package(hydroarc) (hydroarc::core, hydroarc::c) and pkg-config (C); and

@@ -6,6 +6,7 @@
 #include <map>
 #include <numeric>
 #include <stdexcept>
+#include <tuple>
 
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
@@ -90,6 +91,22 @@ RunSummary evaluateGains(const Scenario& base, ControllerType t,
 }
 
 TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt) {
+  // Every candidate runs with the priors of the declared nominal model (fixed,
+  // not searched; the tuned file records them).
+  Scenario base = tuning;
+  for (const auto& [key, value] : plantPriors(tuning.controller.nominal, t)) {
+    applyOverride(base, key + "=" + formatDouble(value));
+  }
+  const CandidateCost one_run = [base, t](const std::vector<std::string>& keys,
+                                          const std::vector<double>& values) {
+    const RunSummary s = evaluateGains(base, t, keys, values);
+    return std::make_pair(tuningCost(s), s);
+  };
+  return tuneController(tuning, t, opt, one_run);
+}
+
+TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt,
+                            const CandidateCost& evaluate) {
   TuningResult res;
   res.type = t;
   res.keys = tunedKeys(t);
@@ -149,8 +166,7 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
     double j = kFailedCostRad;
     ++res.simulations;
     try {
-      s = evaluateGains(base, t, res.keys, g);
-      j = tuningCost(s);
+      std::tie(j, s) = evaluate(res.keys, g);
     } catch (const std::exception&) {
       j = kFailedCostRad;  // rejected gains count as a failed run
     }
@@ -309,11 +325,17 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   if (isUpperBound(r.type)) {
     o += "# UPPER BOUND: nnarc_state is fed the plant's true rate, a sensor the paper lacks.\n";
   }
-  o += "# Profile: " + profile + " (hydroarc compare uses it for the scenarios whose control\n";
-  o += "# period and declared nominal model are this tuning scenario's: profile.toml).\n";
-  o += "# Tuning scenario: " + tuning_source + " (not one of the evaluation scenarios).\n";
-  o += "# Start: " + describePlantStart(r.scales) + ",\n";
-  o += "# from the declared nominal model and control period (docs/tuning.md).\n";
+  if (opt.objective.empty()) {
+    o += "# Profile: " + profile + " (hydroarc compare uses it for the scenarios whose control\n";
+    o += "# period and declared nominal model are this tuning scenario's: profile.toml).\n";
+    o += "# Tuning scenario: " + tuning_source + " (not one of the evaluation scenarios).\n";
+    o += "# Start: " + describePlantStart(r.scales) + ",\n";
+    o += "# from the declared nominal model and control period (docs/tuning.md).\n";
+  } else {
+    o += "# Tuning campaign: " + tuning_source + " (robust tuning; profile " + profile + ")\n";
+    o += "# Start: " + describePlantStart(r.scales) + ",\n";
+    o += "# from the declared nominal model and control period (docs/tuning.md).\n";
+  }
   o += "# Procedure (the same for every controller), in log-gain space, box [start/" +
        formatDouble(opt.range_factor) + ", start*" + formatDouble(opt.range_factor) + "]:\n";
   o += "# stage 1, the start and all gains scaled together by s (time constants by 1/s),\n# s =";
@@ -325,8 +347,10 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   o += "# initial steps x" + formatDouble(opt.initial_step) + ", restart when collapsed,\n";
   o += "# candidates rounded to " + std::to_string(opt.significant_digits) + " digits; budget " +
        std::to_string(opt.budget) +
-       " closed-loop simulations (spent: " + std::to_string(r.simulations) +
-       ", restarts: " + std::to_string(r.restarts) + ").\n";
+       (opt.objective.empty() ? " closed-loop simulations" : " candidates (each a campaign cost)") +
+       " (spent: " + std::to_string(r.simulations) + ", restarts: " + std::to_string(r.restarts) +
+       ").\n";
+  if (!opt.objective.empty()) o += "# Objective (robust tuning): " + opt.objective + "\n";
   o += "# Cost: J = rms_error_rad * (1 + 10 saturated_fraction) * (1 + max(0, TV / 20 V/s - 1)),\n";
   o += "# TV = u_total_variation_V_per_s; J = 1000 rad if unstable (non-finite, or max error >= "
        "0.1 rad).\n";
