@@ -94,7 +94,8 @@ TunedGains applyTunedGains(Scenario& sc, const std::string& tuned_root, Controll
                            const std::string& source) {
   TunedGains g;
   if (tuned_root.empty()) return g;
-  const TunedProfile& profile = pickProfile(sc, tunedProfiles(tuned_root), source);
+  const std::vector<TunedProfile> profiles = tunedProfiles(tuned_root);
+  const TunedProfile& profile = pickProfile(sc, profiles, source);
   g.profile = profile.name;
   const fs::path tuned = fs::path(profile.dir) / (std::string(controllerName(t)) + ".toml");
   std::error_code ec;
