@@ -7,6 +7,10 @@
 source "$(dirname "$0")/cli_lib.sh"
 spec="$src/configs/campaigns/s4_box.toml"
 short=(--set simulation.duration_s=1.0 --set simulation.window_start_s=0.5)
+# The spec runs every controller the binary has (controller.type's choices).
+ncontrollers=$("$bin" keys | grep '^controller.type' | sed -e 's/ - .*//' -e 's/.*allowed//' | grep -o '"[a-z_]*"' | wc -l)
+nrows=$((8 * ncontrollers))
+first=$("$bin" keys | grep '^controller.type' | sed -e 's/ - .*//' -e 's/.*allowed//' | grep -o '"[a-z_]*"' | tr -d '"' | sed 's/^/0,/' | tr '\n' ' ')
 
 "$bin" campaign "$spec" "${short[@]}" --set campaign.samples=8 --threads 1 --out "$tmp/t1" \
   > "$tmp/t1.out" 2> "$tmp/t1.err"
@@ -19,14 +23,14 @@ for f in runs.csv aggregate.csv aggregate.md spec.toml summary.json; do
 done
 check "threads 1 and 2: the same runs.csv" "cmp -s '$tmp/t1/runs.csv' '$tmp/t2/runs.csv'"
 check "threads 1 and 2: the same aggregate.csv" "cmp -s '$tmp/t1/aggregate.csv' '$tmp/t2/aggregate.csv'"
-check "one row per sample and controller" "[ \$(wc -l < '$tmp/t1/runs.csv') -eq 41 ]"
+check "one row per sample and controller" "[ \$(wc -l < '$tmp/t1/runs.csv') -eq $((nrows + 1)) ]"
 check "runs.csv header" "head -1 '$tmp/t1/runs.csv' | grep -q '^sample,scenario,controller,bulk_modulus_factor,valve_gain_factor,viscous_factor,inertia_factor,supply_pressure_factor,sea_amplitude_factor,sea_frequency_factor,status,rms_error_rad,max_error_rad,'"
 check "rows sorted by sample, then controller" \
-  "[ \"\$(cut -d, -f1,3 '$tmp/t1/runs.csv' | sed -n '2,6p' | tr '\n' ' ')\" = '0,nnarc 0,drc 0,nnarc_state 0,pid 0,arc ' ]"
+  "[ \"\$(cut -d, -f1,3 '$tmp/t1/runs.csv' | sed -n '2,$((ncontrollers + 1))p' | tr '\n' ' ')\" = '$first' ]"
 check "every status is one of the five" \
   "tail -n +2 '$tmp/t1/runs.csv' | cut -d, -f11 | grep -Evq '^(ok|chattering|unstable|diverged|failed)\$' && false || true"
 check "progress on stderr, none with --quiet" \
-  "grep -Eq 'hydroarc campaign: 40/40 done in' '$tmp/t1.err' && [ ! -s '$tmp/t2.err' ]"
+  "grep -Eq 'hydroarc campaign: $nrows/$nrows done in' '$tmp/t1.err' && [ ! -s '$tmp/t2.err' ]"
 check "the report on stdout" "grep -q \"hydroarc campaign 's4_box': 8 samples\" '$tmp/t1.out'"
 check "no journal left after publishing" "[ ! -e '$tmp/.t1.journal.csv' ]"
 check "spec.toml is a spec that loads" \
@@ -109,8 +113,8 @@ exec 9>&-
   --budget 3 --quiet --out "$tmp/robust" > "$tmp/robust.out" 2>&1
 check "tune --campaign exits 0" "[ $? -eq 0 ]"
 check "tune --campaign writes the gains with the objective" \
-  "grep -q '^# Objective (robust tuning): p95 (type 7) of J over 2 drawn plants' '$tmp/robust/pid.toml'"
-check "tune --campaign: only the asked controller" "[ ! -e '$tmp/robust/arc.toml' ]"
+  "grep -q '^# Objective (robust tuning): p95 (type 7) of J over 2 drawn plants' '$tmp/robust/s4_box/pid.toml'"
+check "tune --campaign: only the asked controller" "[ -e '$tmp/robust/s4_box/profile.toml' ] && [ ! -e '$tmp/robust/s4_box/arc.toml' ]"
 "$bin" tune --campaign "$spec" --config "$src/configs/tuning.toml" --out "$tmp/robust2" \
   > /dev/null 2>&1
 check "tune --campaign with --config is refused" "[ $? -eq 2 ] && [ ! -e '$tmp/robust2' ]"
