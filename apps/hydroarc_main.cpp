@@ -1,7 +1,8 @@
 // hydroarc command line: config -> scenario -> closed loop -> recorder -> files.
 //   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
-//   hydroarc tune [--controller NAME|all] --out DIR     (configs/tuned/<name>.toml)
-//   hydroarc tune --campaign SPEC --out DIR            (robust: p95 over drawn plants)
+//   hydroarc tune [--controller NAME|all] [--config F ...] --out DIR
+//                                  (DIR/<profile>/<name>.toml, profile = the stem of F)
+//   hydroarc tune --campaign SPEC --out DIR  (robust: p95 over drawn plants; DIR/<campaign>/)
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
 //   hydroarc campaign SPEC --out DIR [--threads N] [--resume] (runs.csv, aggregate.csv, .md)
 //   hydroarc campaign SPEC --sample I --print-scenario [--controller NAME] [--scenario STEM]
@@ -24,6 +25,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -31,13 +33,14 @@
 
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/campaign/engine.hpp"
-#include "hydroarc/campaign/robust_tuning.hpp"
 #ifdef HYDROARC_WITH_MPI
 #include "hydroarc/campaign/mpi_backend.hpp"
 #endif
+#include "hydroarc/campaign/robust_tuning.hpp"
 #include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
@@ -61,6 +64,8 @@ extern char** environ;
 namespace {
 
 constexpr int kExitBadInput = 2;
+// Where `hydroarc tune` finds its tuning scenarios when no --config is given.
+constexpr const char* kTuningDir = "configs/tuning";
 
 // "hydroarc 0.1.0 (commit abc1234)"; without the parenthesis outside a git checkout.
 std::string versionLine() {
@@ -208,58 +213,78 @@ std::vector<hydroarc::ControllerType> controllerList(const std::vector<std::stri
   return out;
 }
 
-int tuneCommand(const std::vector<std::string>& names, const std::string& config,
-                const std::string& campaign_spec, const std::string& out_dir, int budget,
-                unsigned threads, const std::vector<std::string>& sets, bool quiet) {
+// The tuning files: those given, or every *.toml of configs/tuning/.
+std::vector<std::string> tuningFiles(const std::vector<std::string>& configs) {
+  if (!configs.empty()) return configs;
+  std::vector<std::string> files = hydroarc::tomlFilesIn(kTuningDir);
+  if (files.empty()) {
+    throw hydroarc::ConfigError("--config", "(none given)",
+                                std::string("a tuning scenario file, or *.toml files in ") +
+                                    kTuningDir + " (run from the source tree)");
+  }
+  return files;
+}
+
+int tuneCommand(const std::vector<std::string>& names, const std::vector<std::string>& configs,
+                const std::string& out_root, int budget, unsigned threads,
+                const std::vector<std::string>& sets, bool quiet) {
+  namespace fs = std::filesystem;
+  const auto types = controllerList(names);
   if (budget < 1)
     throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
-  // --campaign: the cost of a candidate is a campaign statistic (robust tuning).
-  std::unique_ptr<hydroarc::CampaignPlan> plan;
-  std::vector<hydroarc::ControllerType> types;
-  hydroarc::Scenario tuning;
-  std::string source = campaign_spec.empty() ? config : campaign_spec;
-  if (!campaign_spec.empty()) {
-    plan = std::make_unique<hydroarc::CampaignPlan>(
-        hydroarc::planCampaign(hydroarc::loadCampaignSpec(campaign_spec, sets)));
-    types = names.empty() ? plan->controllers : controllerList(names);
-    for (auto t : types) {
-      if (std::find(plan->controllers.begin(), plan->controllers.end(), t) ==
-          plan->controllers.end()) {
-        throw hydroarc::ConfigError("--controller",
-                                    "\"" + std::string(hydroarc::controllerName(t)) + "\"",
-                                    "a controller of the campaign (campaign.controllers)");
+  // Every tuning scenario is loaded and checked before any simulation. One
+  // profile per file, named by its stem.
+  struct Profile {
+    std::string name, source;
+    hydroarc::Scenario tuning;
+  };
+  std::vector<Profile> profiles;
+  for (const std::string& file : tuningFiles(configs)) {
+    Profile p{fs::path(file).stem().string(), file, resolveScenario(file, {}, sets)};
+    for (const auto& s : sets) p.source += " --set " + s;
+    for (const auto& q : profiles) {
+      if (q.name == p.name) {
+        throw hydroarc::ConfigError("--config", "\"" + file + "\"",
+                                    "tuning files with distinct names (the profile is the "
+                                    "file's stem; \"" +
+                                        q.source + "\" has it too)");
       }
     }
-    tuning = plan->base(0, 0);
-  } else {
-    types = controllerList(names);
-    tuning = resolveScenario(config, {}, sets);
+    // A profile folder tuned for another declared model would mix gains.
+    const fs::path existing = fs::path(out_root) / p.name / hydroarc::kProfileFile;
+    std::error_code ec;
+    if (fs::is_regular_file(existing, ec)) {
+      hydroarc::Scenario old;
+      hydroarc::applyScenarioFile(old, existing.string());
+      if (hydroarc::profileKeys(old.controller.nominal) !=
+          hydroarc::profileKeys(p.tuning.controller.nominal)) {
+        throw hydroarc::ConfigError(
+            "--out", "\"" + out_root + "\"",
+            "a folder whose profile '" + p.name + "' was tuned for the same control period and " +
+                "declared nominal model as " + file + " (" + existing.string() +
+                " differs): another --out, or remove that folder");
+      }
+    }
+    profiles.push_back(std::move(p));
   }
   hydroarc::TuningOptions opt;
   opt.budget = budget;
-  if (plan) opt.objective = hydroarc::campaignObjective(*plan);
-  for (const auto& s : sets) source += " --set " + s;
 
-  // One step per candidate of the budget, of every controller. The callback
-  // only counts; it never feeds back into the search.
+  // One step per simulation of the budget, of every controller and profile.
+  // The callback only counts; it never feeds back into the search.
+  const std::size_t jobs = profiles.size() * types.size();
   std::unique_ptr<hydroarc::Progress> progress;
   if (!quiet) {
     progress = std::make_unique<hydroarc::Progress>(
-        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(types.size()));
+        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(jobs));
     opt.on_simulation = [p = progress.get()] { p->advance(); };
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<hydroarc::TuningResult> results(types.size());
-  hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
-    if (plan) {
-      const auto c = static_cast<std::size_t>(
-          std::find(plan->controllers.begin(), plan->controllers.end(), types[i]) -
-          plan->controllers.begin());
-      results[i] = hydroarc::tuneOnCampaign(*plan, c, opt);
-    } else {
-      results[i] = hydroarc::tuneController(tuning, types[i], opt);
-    }
+  std::vector<hydroarc::TuningResult> results(jobs);
+  hydroarc::parallelFor(jobs, threads, [&](std::size_t i) {
+    const Profile& p = profiles[i / types.size()];
+    results[i] = hydroarc::tuneController(p.tuning, types[i % types.size()], opt);
     // A search that stops short of its budget still completes its share.
     if (progress && results[i].simulations < budget)
       progress->advance(budget - results[i].simulations);
@@ -267,34 +292,39 @@ int tuneCommand(const std::vector<std::string>& names, const std::string& config
   const auto t1 = std::chrono::steady_clock::now();
   if (progress) progress->finish();
 
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const auto& r : results) {
-    files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
-                       hydroarc::renderTunedToml(r, opt, source));
+  // Each profile's folder is written whole (its files renamed into place together).
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const Profile& p = profiles[k];
+    std::vector<std::pair<std::string, std::string>> files;
+    files.emplace_back(hydroarc::kProfileFile,
+                       hydroarc::renderProfileToml(p.tuning, p.source, p.name));
+    for (std::size_t j = 0; j < types.size(); ++j) {
+      const auto& r = results[k * types.size() + j];
+      files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
+                         hydroarc::renderTunedToml(r, opt, p.source, p.name));
+    }
+    hydroarc::writeFilesAtomically((fs::path(out_root) / p.name).string(), files);
   }
-  hydroarc::writeFilesAtomically(out_dir, files);
-  if (plan) {
-    std::printf(
-        "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
-        "%ld plants x %zu scenario(s) (p95 of J), %u threads, %.1f s; files in %s\n",
-        plan->spec.name.c_str(), budget, plan->spec.tune_samples, plan->scenarios.size(),
-        hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
-        out_dir.c_str());
-  } else {
-    std::printf(
-        "hydroarc tune: scenario '%s', budget %d simulations per controller, %u threads, "
-        "%.1f s; files in %s\n",
-        tuning.name.c_str(), budget, hydroarc::resolveThreads(threads),
-        std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
-  }
-  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J default", "J tuned", "rms tuned",
-              "sims");
-  for (const auto& r : results) {
-    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
-                (std::string(hydroarc::controllerName(r.type)) +
-                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
-                    .c_str(),
-                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
+  std::printf(
+      "hydroarc tune: %zu profile(s), budget %d simulations per controller, %u threads, "
+      "%.1f s; files in %s/<profile>\n",
+      profiles.size(), budget, hydroarc::resolveThreads(threads),
+      std::chrono::duration<double>(t1 - t0).count(), out_root.c_str());
+  for (std::size_t k = 0; k < profiles.size(); ++k) {
+    const auto& sc = results[k * types.size()].scales;
+    std::printf("  profile %s (%s, scenario '%s'): w_h %.4g rad/s, w_c %.4g rad/s\n",
+                profiles[k].name.c_str(), profiles[k].source.c_str(),
+                profiles[k].tuning.name.c_str(), sc.w_h, sc.w_c);
+    std::printf("    %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
+                "sims");
+    for (std::size_t j = 0; j < types.size(); ++j) {
+      const auto& r = results[k * types.size() + j];
+      std::printf("    %-22s %12.3e %12.3e %12.3e %6d\n",
+                  (std::string(hydroarc::controllerName(r.type)) +
+                   (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
+                      .c_str(),
+                  r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
+    }
   }
   return 0;
 }
@@ -338,6 +368,75 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
                   e.best ? " (best)" : "");
     }
     std::printf("\n");
+  }
+  return 0;
+}
+
+// tune --campaign SPEC: the tuner's procedure with a campaign statistic as the
+// cost (robust tuning); OUT/<campaign name>/ holds profile.toml and the gains.
+int tuneCampaignCommand(const std::vector<std::string>& names, const std::string& spec_path,
+                        const std::string& out_root, int budget, unsigned threads,
+                        const std::vector<std::string>& sets, bool quiet) {
+  namespace fs = std::filesystem;
+  if (budget < 1)
+    throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  const hydroarc::CampaignPlan plan =
+      hydroarc::planCampaign(hydroarc::loadCampaignSpec(spec_path, sets));
+  const std::vector<hydroarc::ControllerType> types =
+      names.empty() ? plan.controllers : controllerList(names);
+  std::vector<std::size_t> index;
+  for (auto t : types) {
+    const auto it = std::find(plan.controllers.begin(), plan.controllers.end(), t);
+    if (it == plan.controllers.end()) {
+      throw hydroarc::ConfigError("--controller",
+                                  "\"" + std::string(hydroarc::controllerName(t)) + "\"",
+                                  "a controller of the campaign (campaign.controllers)");
+    }
+    index.push_back(static_cast<std::size_t>(it - plan.controllers.begin()));
+  }
+  std::string source = spec_path;
+  for (const auto& s : sets) source += " --set " + s;
+  hydroarc::TuningOptions opt;
+  opt.budget = budget;
+  opt.objective = hydroarc::campaignObjective(plan);
+  std::unique_ptr<hydroarc::Progress> progress;
+  if (!quiet) {
+    progress = std::make_unique<hydroarc::Progress>(
+        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(types.size()));
+    opt.on_simulation = [p = progress.get()] { p->advance(); };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<hydroarc::TuningResult> results(types.size());
+  hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
+    results[i] = hydroarc::tuneOnCampaign(plan, index[i], opt);
+    if (progress && results[i].simulations < budget)
+      progress->advance(budget - results[i].simulations);
+  });
+  const auto t1 = std::chrono::steady_clock::now();
+  if (progress) progress->finish();
+  const std::string profile = plan.spec.name;
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back(hydroarc::kProfileFile,
+                     hydroarc::renderProfileToml(plan.base(0, 0), source, profile));
+  for (const auto& r : results) {
+    files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
+                       hydroarc::renderTunedToml(r, opt, source, profile));
+  }
+  hydroarc::writeFilesAtomically((fs::path(out_root) / profile).string(), files);
+  std::printf(
+      "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
+      "%ld plants x %zu scenario(s) (p95 of J), %u threads, %.1f s; files in %s/%s\n",
+      plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
+      hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
+      out_root.c_str(), profile.c_str());
+  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
+              "sims");
+  for (const auto& r : results) {
+    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
+                (std::string(hydroarc::controllerName(r.type)) +
+                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
+                    .c_str(),
+                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
   }
   return 0;
 }
@@ -507,27 +606,34 @@ int main(int argc, char** argv) {
   CLI::App* run = app.add_subcommand("run", "run one scenario and write its results");
   run->add_option("config", config, "scenario TOML file (default: built-in paper scenario)");
   run->add_option("--out,-o", out_dir, "output directory")->required();
-  run->add_option("--with", withs,
-                  "apply a TOML fragment after CONFIG, e.g. configs/tuned/pid.toml (repeatable)");
+  run->add_option(
+      "--with", withs,
+      "apply a TOML fragment after CONFIG, e.g. configs/tuned/1khz/pid.toml (repeatable)");
   run->add_option("--set", sets, "override a key: --set key=value (repeatable)");
   bool quiet = false;
   run->add_flag("--quiet,-q", quiet, "no progress on stderr (shown for runs over ~2 s)");
 
   std::vector<std::string> names;
-  std::string tune_config = "configs/tuning.toml";
+  std::vector<std::string> tune_configs;
   int budget = 200;
   unsigned threads = 0;
   CLI::App* tune = app.add_subcommand(
-      "tune", "tune controllers' gains on the tuning scenario with one procedure and budget");
+      "tune",
+      "tune controllers' gains on each tuning scenario (one profile each) with one procedure "
+      "and budget");
   tune->add_option("--controller", names, "a controller name or all (repeatable; default all)");
-  tune->add_option("--config", tune_config, "tuning scenario (default configs/tuning.toml)");
+  tune->add_option("--config", tune_configs,
+                   "tuning scenario; its stem names the profile (repeatable; default every "
+                   "*.toml of configs/tuning)");
   tune->add_option("--budget", budget, "closed-loop simulations per controller (default 200)");
-  tune->add_option("--out,-o", out_dir, "output directory, e.g. configs/tuned")->required();
+  tune->add_option("--out,-o", out_dir,
+                   "root of the profiles: writes OUT/<profile>/, e.g. configs/tuned")
+      ->required();
   tune->add_option("--threads", threads, "worker threads (default: all cores)");
   std::string tune_campaign;
   tune->add_option("--campaign", tune_campaign,
                    "robust tuning: minimise p95 of the cost over campaign.tune_samples plants "
-                   "drawn by this campaign spec (instead of --config)")
+                   "drawn by this campaign spec (instead of --config); writes OUT/<campaign>/")
       ->excludes("--config");
   tune->add_option("--set", sets,
                    "override a key of the tuning scenario, or with --campaign a spec key "
@@ -540,8 +646,10 @@ int main(int argc, char** argv) {
       app.add_subcommand("compare", "run every controller on every scenario of a suite");
   compare->add_option("--suite", suite, "directory of scenario files (default configs/suite)");
   compare->add_option("--tuned", tuned_dir,
-                      "directory of tuned gains <controller>.toml (default: the folder 'tuned' "
-                      "beside the suite's folder, e.g. configs/tuned; \"\" = defaults)");
+                      "root of the tuned profiles <profile>/<controller>.toml; each scenario "
+                      "uses the profile of its control period and declared nominal model "
+                      "(default: the folder 'tuned' beside the suite's folder, e.g. "
+                      "configs/tuned; \"\" = defaults)");
   compare->add_option("--controller", names, "a controller name or all (repeatable; default all)");
   compare->add_option("--out,-o", out_dir, "output directory")->required();
   compare->add_option("--threads", threads, "worker threads (default: all cores)");
@@ -588,11 +696,13 @@ int main(int argc, char** argv) {
       hydroarc::installStopHandlers();
       return runCommand(config, out_dir, withs, sets, quiet);
     }
+    if (tune->parsed() && !tune_campaign.empty())
+      return tuneCampaignCommand(names, tune_campaign, out_dir, budget, threads, sets, quiet);
     if (tune->parsed())
-      return tuneCommand(names, tune_config, tune_campaign, out_dir, budget, threads, sets, quiet);
+      return tuneCommand(names, tune_configs, out_dir, budget, threads, sets, quiet);
+    if (campaign->parsed()) return campaignCommand(ca);
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
-    if (campaign->parsed()) return campaignCommand(ca);
     if (plot->parsed()) return plotCommand(plot_dir);
     return keysCommand(markdown);
   } catch (const hydroarc::Interrupted& e) {

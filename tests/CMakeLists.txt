@@ -16,6 +16,7 @@ add_executable(hydroarc_tests
   test_capi.cpp
   test_progress.cpp
   test_outputs.cpp
+  test_plant_simulator.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
@@ -29,7 +30,9 @@ add_executable(hydroarc_baseline_tests
   test_pid.cpp
   test_arc.cpp
   test_nnarc_state.cpp
+  test_nnarc_dc.cpp
   test_comparison.cpp
+  test_tuning_profiles.cpp
   test_skeleton.cpp
 )
 target_link_libraries(hydroarc_baseline_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)

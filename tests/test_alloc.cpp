@@ -18,8 +18,10 @@
 
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/control/nnarc_dc.hpp"
 #include "hydroarc/control/nnarc_state.hpp"
 #include "hydroarc/control/pid.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
@@ -87,13 +89,14 @@ TEST(RealTime, ControllerStepAndResetAllocateNothing) {
   }
 }
 
-// The baselines under the same discipline: pid, arc and the upper bound
-// nnarc_state (drc is NnarcController, covered above).
+// The other controllers under the same discipline: pid, arc, nnarc_dc and the
+// upper bound nnarc_state (drc is NnarcController, covered above).
 TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
   PidController pid{NominalModel{}};
   ArcController arc{NominalModel{}};
   NnarcStateController state{NominalModel{}};
-  Controller* all[] = {&pid, &arc, &state};
+  NnarcDcController dc{NominalModel{}};
+  Controller* all[] = {&pid, &arc, &state, &dc};
   const long before = g_allocations.load();
   double sum = 0.0;
   for (Controller* c : all) {
@@ -113,10 +116,39 @@ TEST(RealTime, BaselineControllersStepAndResetAllocateNothing) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
+// A summary-only run (simulateSummary: what the tuner, the comparison and
+// campaigns run) allocates in its set-up only: as many allocations for 3 s as
+// for 1 s, for every controller, with the noise, delay and spool-lag paths on.
+TEST(RealTime, SummaryRunAllocatesNothingPerSample) {
+  const auto allocationsOf = [](Scenario sc, double duration_s) {
+    sc.simulation.duration_s = duration_s;
+    sc.simulation.window_start_s = 0.5;
+    const long before = g_allocations.load();
+    const RunSummary s = simulateSummary(sc);
+    const long n = g_allocations.load() - before;
+    EXPECT_EQ(s.samples, sampleCount(sc));
+    EXPECT_FALSE(diverged(s)) << divergence(s);
+    return n;
+  };
+  for (ControllerType t : kAllControllerTypes) {
+    SCOPED_TRACE(std::string(controllerName(t)));
+    Scenario sc;
+    sc.controller.type = t;
+    sc.disturbance.noise_std_Nm = 2.0;
+    sc.sensors.pressure_noise_std_Pa = 1e4;
+    sc.simulation.computation_delay_samples = 2;
+    sc.plant.valve_time_constant_s = 1e-3;
+    const long one = allocationsOf(sc, 1.0);
+    EXPECT_GT(one, 0);  // the set-up allocates (the counter sees it)
+    EXPECT_EQ(allocationsOf(sc, 3.0), one);
+  }
+}
+
 // No exception can leave a step: every controller's step is noexcept (a throw
 // inside would terminate, never unwind into the loop).
 static_assert(noexcept(std::declval<Controller&>().step(Measurement{}, ReferenceSample{})));
 static_assert(noexcept(std::declval<NnarcController&>().step(Measurement{}, ReferenceSample{})));
+static_assert(noexcept(std::declval<NnarcDcController&>().step(Measurement{}, ReferenceSample{})));
 
 TEST(RealTime, LockCounterSeesLocks) {
   std::mutex m;
@@ -130,7 +162,8 @@ TEST(RealTime, ControllerStepsTakeNoLock) {
   NnarcController nn{NominalModel{}};
   PidController pid{NominalModel{}};
   ArcController arc{NominalModel{}};
-  Controller* all[] = {&nn, &pid, &arc};
+  NnarcDcController dc{NominalModel{}};
+  Controller* all[] = {&nn, &pid, &arc, &dc};
   for (Controller* c : all) c->reset(Measurement{0.0, 0.0, 0.0});
   const long before = g_locks.load();
   double sum = 0.0;

@@ -2,6 +2,7 @@
 
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/nnarc.hpp"
+#include "hydroarc/control/nnarc_dc.hpp"
 #include "hydroarc/control/nnarc_state.hpp"
 #include "hydroarc/control/pid.hpp"
 
@@ -32,6 +33,9 @@ BuiltController makeController(const Scenario& sc) {
     case ControllerType::kArc:
       b.controller = std::make_unique<ArcController>(c.nominal, c.arc);
       break;
+    case ControllerType::kNnarcDc:
+      b.controller = std::make_unique<NnarcDcController>(c.nominal, c.nnarc_dc);
+      break;
   }
   return b;
 }
@@ -43,10 +47,7 @@ Recording simulateScenario(const Scenario& sc) {
 
 RunSummary simulateSummary(const Scenario& sc) {
   BuiltController b = makeController(sc);
-  SummaryAccumulator acc(sc.simulation.window_start_s);
-  simulate(
-      sc, *b.controller, [&acc](const Row& row) { acc.add(row); }, b.true_rate);
-  return acc.finish();
+  return simulateSummary(sc, *b.controller, b.true_rate);
 }
 
 }  // namespace hydroarc

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
@@ -14,7 +15,7 @@
 namespace hydroarc {
 namespace fs = std::filesystem;
 
-std::vector<std::string> suiteFiles(const std::string& dir) {
+std::vector<std::string> tomlFilesIn(const std::string& dir) {
   std::vector<std::string> files;
   std::error_code ec;
   if (fs::is_directory(dir, ec)) {
@@ -24,6 +25,11 @@ std::vector<std::string> suiteFiles(const std::string& dir) {
     }
   }
   std::sort(files.begin(), files.end());
+  return files;
+}
+
+std::vector<std::string> suiteFiles(const std::string& dir) {
+  std::vector<std::string> files = tomlFilesIn(dir);
   if (files.empty())
     throw ConfigError("--suite", "\"" + dir + "\"", "a directory with *.toml files");
   return files;
@@ -47,41 +53,21 @@ void applyTuned(Scenario& sc, const std::string& path, ControllerType t) {
 
 }  // namespace
 
-std::string tunedDirFor(const std::string& suite_dir, const std::string& tuned_dir) {
-  if (tuned_dir != kTunedBesideSuite) return tuned_dir;
-  // Beside the suite, not in the working directory: configs/suite -> configs/tuned.
-  // Absolute first, so that "--suite ." or "suite/" has a parent too.
-  fs::path suite = fs::absolute(fs::path(suite_dir)).lexically_normal();
-  if (suite.filename().empty()) suite = suite.parent_path();  // ".../suite/"
-  return (suite.parent_path() / "tuned").string();
-}
-
-void checkTunedDir(const std::string& tuned_dir, const std::vector<ControllerType>& controllers,
-                   const std::string& option) {
-  if (tuned_dir.empty()) return;
-  // A directory that is not there, or that holds no gains for any of the
-  // controllers compared, would silently compare the defaults.
-  std::error_code ec;
-  bool any = false;
-  for (ControllerType t : controllers) {
-    any = any ||
-          fs::is_regular_file(fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml"), ec);
-  }
-  if (!any) {
-    throw ConfigError(option, "\"" + tuned_dir + "\"",
-                      "a directory with <controller>.toml gains (hydroarc tune writes them) for "
-                      "at least one compared controller, or " +
-                          option + " \"\" for the defaults");
-  }
-}
-
-std::string applyTunedGains(Scenario& sc, const std::string& tuned_dir, ControllerType t) {
-  if (tuned_dir.empty()) return "";
-  const fs::path tuned = fs::path(tuned_dir) / (std::string(controllerName(t)) + ".toml");
+std::string applyTunedGains(Scenario& sc, const TunedProfile& profile, ControllerType t) {
+  const fs::path tuned = fs::path(profile.dir) / (std::string(controllerName(t)) + ".toml");
   std::error_code ec;
   if (!fs::is_regular_file(tuned, ec)) return "";
   applyTuned(sc, tuned.string(), t);
   return tuned.string();
+}
+
+std::string tunedDirFor(const CompareOptions& opt) {
+  if (opt.tuned_dir != kTunedBesideSuite) return opt.tuned_dir;
+  // Beside the suite, not in the working directory: configs/suite -> configs/tuned.
+  // Absolute first, so that "--suite ." or "suite/" has a parent too.
+  fs::path suite = fs::absolute(fs::path(opt.suite_dir)).lexically_normal();
+  if (suite.filename().empty()) suite = suite.parent_path();  // ".../suite/"
+  return (suite.parent_path() / "tuned").string();
 }
 
 Comparison runComparison(const CompareOptions& opt) {
@@ -89,19 +75,45 @@ Comparison runComparison(const CompareOptions& opt) {
   out.controllers = opt.controllers;
   out.overrides = opt.overrides;
   const std::vector<std::string> files = suiteFiles(opt.suite_dir);
-  const std::string tuned_dir = tunedDirFor(opt.suite_dir, opt.tuned_dir);
-  checkTunedDir(tuned_dir, opt.controllers);
+  const std::string tuned_dir = tunedDirFor(opt);
+  std::vector<TunedProfile> profiles;
+  if (!tuned_dir.empty()) profiles = tunedProfiles(tuned_dir);
   std::vector<Scenario> runs;
   for (const std::string& file : files) {
     const Scenario sc = loadScenarioFile(file);
     out.scenarios.push_back(fs::path(file).stem().string());
     out.scenario_titles.push_back(sc.name);
+    // The profile of the scenario as it runs: after the overrides (the tuned
+    // fragments set gains, never the nominal model).
+    const TunedProfile* profile = nullptr;
+    if (!profiles.empty()) {
+      Scenario probe = sc;
+      for (const auto& o : opt.overrides) applyOverride(probe, o);
+      profile = &pickProfile(probe, profiles, file);
+      // A profile holding none of the compared controllers' gains would
+      // silently compare the defaults.
+      std::error_code ec;
+      bool any = false;
+      for (ControllerType t : opt.controllers) {
+        any = any || fs::is_regular_file(
+                         fs::path(profile->dir) / (std::string(controllerName(t)) + ".toml"), ec);
+      }
+      if (!any) {
+        throw ConfigError("--tuned", "\"" + profile->dir + "\"",
+                          "a profile with <controller>.toml gains (hydroarc tune writes them) for "
+                          "at least one compared controller (it is " +
+                              file + "'s profile), or --tuned \"\" for the defaults");
+      }
+    }
     for (ControllerType t : opt.controllers) {
       Scenario s = sc;
       CompareEntry e;
       e.type = t;
       e.scenario = out.scenarios.back();
-      e.tuned = !applyTunedGains(s, tuned_dir, t).empty();
+      if (profile) {
+        e.profile = profile->name;
+        e.tuned = !applyTunedGains(s, *profile, t).empty();
+      }
       s.controller.type = t;
       for (const auto& o : opt.overrides) applyOverride(s, o);
       validate(s);
@@ -113,8 +125,7 @@ Comparison runComparison(const CompareOptions& opt) {
 
   if (opt.on_start) opt.on_start(runs.size());
   parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
-    const Recording rec = simulateScenario(runs[i]);
-    out.entries[i].summary = summarize(rec, runs[i].simulation.window_start_s);
+    out.entries[i].summary = simulateSummary(runs[i]);
     out.entries[i].unstable = isUnstable(out.entries[i].summary);
     if (opt.on_run_done) opt.on_run_done();
   });
@@ -149,15 +160,15 @@ Comparison runComparison(const CompareOptions& opt) {
 
 std::string renderComparisonCsv(const Comparison& c) {
   std::string o =
-      "controller,scenario,upper_bound,gains,rms_error_rad,max_error_rad,max_abs_u_V,"
+      "controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,max_abs_u_V,"
       "u_total_variation_V_per_s,saturated_fraction,non_finite_values,unstable,chattering,"
       "rms_ratio_to_best,max_ratio_to_best,best\n";
   for (const CompareEntry& e : c.entries) {
     const RunSummary& s = e.summary;
     o += std::string(controllerName(e.type)) + "," + e.scenario + "," +
          (isUpperBound(e.type) ? "1" : "0") + "," + (e.tuned ? "tuned" : "default") + "," +
-         formatDouble(s.rms_error_rad) + "," + formatDouble(s.max_error_rad) + "," +
-         formatDouble(s.max_abs_u_V) + "," + formatDouble(s.u_total_variation_V_per_s) + "," +
+         e.profile + "," + formatDouble(s.rms_error_rad) + "," + formatDouble(s.max_error_rad) +
+         "," + formatDouble(s.max_abs_u_V) + "," + formatDouble(s.u_total_variation_V_per_s) + "," +
          formatDouble(s.saturated_fraction) + "," + std::to_string(s.non_finite_values) + "," +
          (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
          formatDouble(e.rms_ratio) + "," + formatDouble(e.max_ratio) + "," + (e.best ? "1" : "0") +
@@ -204,7 +215,9 @@ std::string renderComparisonMarkdown(const Comparison& c) {
   for (std::size_t s = 0; s < c.scenarios.size(); ++s) o += "---|";
   o += "\n";
   for (std::size_t k = 0; k < nc; ++k) {
-    o += "| " + label(c.controllers[k]) + (c.at(0, k).tuned ? "" : " (defaults)") + " |";
+    bool any_tuned = false;
+    for (std::size_t s = 0; s < c.scenarios.size(); ++s) any_tuned = any_tuned || c.at(s, k).tuned;
+    o += "| " + label(c.controllers[k]) + (any_tuned ? "" : " (defaults)") + " |";
     for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
       const CompareEntry& e = c.at(s, k);
       // Appended piecewise: GCC 12 warns falsely (-Wrestrict) on "x" + std::string.
@@ -218,18 +231,22 @@ std::string renderComparisonMarkdown(const Comparison& c) {
   }
   for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
     o += "\n## " + c.scenarios[s] + " (`" + c.scenario_titles[s] + "`)\n\n";
+    if (!c.at(s, 0).profile.empty()) {
+      o += "Tuned gains of the profile `" + c.at(s, 0).profile +
+           "` (the same control period and declared nominal model).\n\n";
+    }
     o += "| controller | gains | RMS error [rad] | max error [rad] | RMS ratio | max ratio | "
          "max abs u [V] | u TV [V/s] | saturated | non-finite | unstable | chattering |\n";
     o += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < nc; ++k) {
       const CompareEntry& e = c.at(s, k);
       const RunSummary& r = e.summary;
-      o += "| " + label(e.type) + " | " + (e.tuned ? "tuned" : "defaults") + " | " +
-           fmt("%.3e", r.rms_error_rad) + " | " + fmt("%.3e", r.max_error_rad) + " | " + ratio(e) +
-           " | " + (std::isfinite(e.max_ratio) ? fmt("%.3gx", e.max_ratio) : "-") + " | " +
-           fmt("%.3f", r.max_abs_u_V) + " | " + fmt("%.3g", r.u_total_variation_V_per_s) + " | " +
-           fmt("%.4f", r.saturated_fraction) + " | " + std::to_string(r.non_finite_values) + " | " +
-           (e.unstable ? "yes" : "no") + " | " + (isChattering(r) ? "yes" : "no") + " |\n";
+      o += "| " + label(e.type) + " | " + (e.tuned ? "tuned (" + e.profile + ")" : "defaults") +
+           " | " + fmt("%.3e", r.rms_error_rad) + " | " + fmt("%.3e", r.max_error_rad) + " | " +
+           ratio(e) + " | " + (std::isfinite(e.max_ratio) ? fmt("%.3gx", e.max_ratio) : "-") +
+           " | " + fmt("%.3f", r.max_abs_u_V) + " | " + fmt("%.3g", r.u_total_variation_V_per_s) +
+           " | " + fmt("%.4f", r.saturated_fraction) + " | " + std::to_string(r.non_finite_values) +
+           " | " + (e.unstable ? "yes" : "no") + " | " + (isChattering(r) ? "yes" : "no") + " |\n";
     }
   }
   return o;

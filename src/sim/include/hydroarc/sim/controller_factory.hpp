@@ -27,10 +27,11 @@ BuiltController makeController(const Scenario& sc);
 /// Builds the controller of sc and runs the closed loop with it.
 Recording simulateScenario(const Scenario& sc);
 
-/// The same run reduced to its summary as it goes: each row goes into a
-/// SummaryAccumulator and is gone (nothing stored per step). The same bits as
-/// summarize(simulateScenario(sc), sc.simulation.window_start_s). Campaigns run
-/// this; it may be made faster, never different.
+/// Builds the controller of sc and runs the closed loop into its summary only:
+/// no time series is built or stored, nothing is allocated per sample (only
+/// the set-up allocates) and nothing is written. The bits of
+/// summarize(simulateScenario(sc), sc.simulation.window_start_s). For the
+/// tuner, the comparison and campaigns, which need only the figures of merit.
 RunSummary simulateSummary(const Scenario& sc);
 
 }  // namespace hydroarc
