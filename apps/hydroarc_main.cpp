@@ -2,8 +2,7 @@
 //   hydroarc run [CONFIG] --out DIR [--with FRAGMENT ...] [--set key=value ...]
 //   hydroarc tune [--controller NAME|all] [--config F ...] --out DIR
 //                                  (DIR/<profile>/<name>.toml, profile = the stem of F)
-//   hydroarc tune --campaign SPEC --out DIR            (robust: p95 over drawn plants;
-//                                  DIR/<campaign name>/<name>.toml)
+//   hydroarc tune --campaign SPEC --out DIR  (robust: p95 over drawn plants; DIR/<campaign>/)
 //   hydroarc compare [--suite DIR] --out DIR [--threads N]  (comparison.csv, .md)
 //   hydroarc campaign SPEC --out DIR [--threads N] [--resume] (runs.csv, aggregate.csv, .md)
 //   hydroarc campaign SPEC --sample I --print-scenario [--controller NAME] [--scenario STEM]
@@ -34,10 +33,10 @@
 
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/campaign/engine.hpp"
-#include "hydroarc/campaign/robust_tuning.hpp"
 #ifdef HYDROARC_WITH_MPI
 #include "hydroarc/campaign/mpi_backend.hpp"
 #endif
+#include "hydroarc/campaign/robust_tuning.hpp"
 #include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
@@ -226,76 +225,6 @@ std::vector<std::string> tuningFiles(const std::vector<std::string>& configs) {
   return files;
 }
 
-// hydroarc tune --campaign: the cost of a candidate is a campaign statistic
-// (robust tuning); the same procedure, start and budget. The gains go to
-// OUT/<campaign name>/ with the profile.toml of the campaign's base scenario.
-int robustTuneCommand(const std::vector<std::string>& names, const std::string& campaign_spec,
-                      const std::string& out_root, int budget, unsigned threads,
-                      const std::vector<std::string>& sets, bool quiet) {
-  namespace fs = std::filesystem;
-  if (budget < 1)
-    throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
-  const hydroarc::CampaignPlan plan =
-      hydroarc::planCampaign(hydroarc::loadCampaignSpec(campaign_spec, sets));
-  const std::vector<hydroarc::ControllerType> types =
-      names.empty() ? plan.controllers : controllerList(names);
-  std::vector<std::size_t> index;
-  for (auto t : types) {
-    const auto it = std::find(plan.controllers.begin(), plan.controllers.end(), t);
-    if (it == plan.controllers.end()) {
-      throw hydroarc::ConfigError("--controller",
-                                  "\"" + std::string(hydroarc::controllerName(t)) + "\"",
-                                  "a controller of the campaign (campaign.controllers)");
-    }
-    index.push_back(static_cast<std::size_t>(it - plan.controllers.begin()));
-  }
-  hydroarc::TuningOptions opt;
-  opt.budget = budget;
-  opt.objective = hydroarc::campaignObjective(plan);
-  std::string source = campaign_spec;
-  for (const auto& s : sets) source += " --set " + s;
-  std::unique_ptr<hydroarc::Progress> progress;
-  if (!quiet) {
-    progress = std::make_unique<hydroarc::Progress>(
-        "hydroarc tune", static_cast<long>(types.size()) * budget, stderr);
-    opt.on_simulation = [&progress]() { progress->advance(); };
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<hydroarc::TuningResult> results(types.size());
-  hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
-    results[i] = hydroarc::tuneOnCampaign(plan, index[i], opt);
-    if (progress && results[i].simulations < budget)
-      progress->advance(budget - results[i].simulations);
-  });
-  const auto t1 = std::chrono::steady_clock::now();
-  if (progress) progress->finish();
-  const std::string profile = plan.spec.name;
-  std::vector<std::pair<std::string, std::string>> files;
-  files.emplace_back(hydroarc::kProfileFile,
-                     hydroarc::renderProfileToml(plan.base(0, 0), source, profile));
-  for (const auto& r : results) {
-    files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
-                       hydroarc::renderTunedToml(r, opt, source, profile));
-  }
-  hydroarc::writeFilesAtomically((fs::path(out_root) / profile).string(), files);
-  std::printf(
-      "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
-      "%ld plants x %zu scenario(s) (p95 of J), %u threads, %.1f s; files in %s/%s\n",
-      plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
-      hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
-      out_root.c_str(), profile.c_str());
-  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
-              "sims");
-  for (const auto& r : results) {
-    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
-                (std::string(hydroarc::controllerName(r.type)) +
-                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
-                    .c_str(),
-                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
-  }
-  return 0;
-}
-
 int tuneCommand(const std::vector<std::string>& names, const std::vector<std::string>& configs,
                 const std::string& out_root, int budget, unsigned threads,
                 const std::vector<std::string>& sets, bool quiet) {
@@ -439,6 +368,75 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
                   e.best ? " (best)" : "");
     }
     std::printf("\n");
+  }
+  return 0;
+}
+
+// tune --campaign SPEC: the tuner's procedure with a campaign statistic as the
+// cost (robust tuning); OUT/<campaign name>/ holds profile.toml and the gains.
+int tuneCampaignCommand(const std::vector<std::string>& names, const std::string& spec_path,
+                        const std::string& out_root, int budget, unsigned threads,
+                        const std::vector<std::string>& sets, bool quiet) {
+  namespace fs = std::filesystem;
+  if (budget < 1)
+    throw hydroarc::ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  const hydroarc::CampaignPlan plan =
+      hydroarc::planCampaign(hydroarc::loadCampaignSpec(spec_path, sets));
+  const std::vector<hydroarc::ControllerType> types =
+      names.empty() ? plan.controllers : controllerList(names);
+  std::vector<std::size_t> index;
+  for (auto t : types) {
+    const auto it = std::find(plan.controllers.begin(), plan.controllers.end(), t);
+    if (it == plan.controllers.end()) {
+      throw hydroarc::ConfigError("--controller",
+                                  "\"" + std::string(hydroarc::controllerName(t)) + "\"",
+                                  "a controller of the campaign (campaign.controllers)");
+    }
+    index.push_back(static_cast<std::size_t>(it - plan.controllers.begin()));
+  }
+  std::string source = spec_path;
+  for (const auto& s : sets) source += " --set " + s;
+  hydroarc::TuningOptions opt;
+  opt.budget = budget;
+  opt.objective = hydroarc::campaignObjective(plan);
+  std::unique_ptr<hydroarc::Progress> progress;
+  if (!quiet) {
+    progress = std::make_unique<hydroarc::Progress>(
+        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(types.size()));
+    opt.on_simulation = [p = progress.get()] { p->advance(); };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<hydroarc::TuningResult> results(types.size());
+  hydroarc::parallelFor(types.size(), threads, [&](std::size_t i) {
+    results[i] = hydroarc::tuneOnCampaign(plan, index[i], opt);
+    if (progress && results[i].simulations < budget)
+      progress->advance(budget - results[i].simulations);
+  });
+  const auto t1 = std::chrono::steady_clock::now();
+  if (progress) progress->finish();
+  const std::string profile = plan.spec.name;
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back(hydroarc::kProfileFile,
+                     hydroarc::renderProfileToml(plan.base(0, 0), source, profile));
+  for (const auto& r : results) {
+    files.emplace_back(std::string(hydroarc::controllerName(r.type)) + ".toml",
+                       hydroarc::renderTunedToml(r, opt, source, profile));
+  }
+  hydroarc::writeFilesAtomically((fs::path(out_root) / profile).string(), files);
+  std::printf(
+      "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
+      "%ld plants x %zu scenario(s) (p95 of J), %u threads, %.1f s; files in %s/%s\n",
+      plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
+      hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
+      out_root.c_str(), profile.c_str());
+  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
+              "sims");
+  for (const auto& r : results) {
+    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
+                (std::string(hydroarc::controllerName(r.type)) +
+                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
+                    .c_str(),
+                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
   }
   return 0;
 }
@@ -635,7 +633,7 @@ int main(int argc, char** argv) {
   std::string tune_campaign;
   tune->add_option("--campaign", tune_campaign,
                    "robust tuning: minimise p95 of the cost over campaign.tune_samples plants "
-                   "drawn by this campaign spec (instead of --config)")
+                   "drawn by this campaign spec (instead of --config); writes OUT/<campaign>/")
       ->excludes("--config");
   tune->add_option("--set", sets,
                    "override a key of the tuning scenario, or with --campaign a spec key "
@@ -698,13 +696,13 @@ int main(int argc, char** argv) {
       hydroarc::installStopHandlers();
       return runCommand(config, out_dir, withs, sets, quiet);
     }
+    if (tune->parsed() && !tune_campaign.empty())
+      return tuneCampaignCommand(names, tune_campaign, out_dir, budget, threads, sets, quiet);
     if (tune->parsed())
-      return tune_campaign.empty()
-                 ? tuneCommand(names, tune_configs, out_dir, budget, threads, sets, quiet)
-                 : robustTuneCommand(names, tune_campaign, out_dir, budget, threads, sets, quiet);
+      return tuneCommand(names, tune_configs, out_dir, budget, threads, sets, quiet);
+    if (campaign->parsed()) return campaignCommand(ca);
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
-    if (campaign->parsed()) return campaignCommand(ca);
     if (plot->parsed()) return plotCommand(plot_dir);
     return keysCommand(markdown);
   } catch (const hydroarc::Interrupted& e) {

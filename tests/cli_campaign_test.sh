@@ -7,10 +7,6 @@
 source "$(dirname "$0")/cli_lib.sh"
 spec="$src/configs/campaigns/s4_box.toml"
 short=(--set simulation.duration_s=1.0 --set simulation.window_start_s=0.5)
-# The spec runs every controller the binary has (controller.type's choices).
-ncontrollers=$("$bin" keys | grep '^controller.type' | sed -e 's/ - .*//' -e 's/.*allowed//' | grep -o '"[a-z_]*"' | wc -l)
-nrows=$((8 * ncontrollers))
-first=$("$bin" keys | grep '^controller.type' | sed -e 's/ - .*//' -e 's/.*allowed//' | grep -o '"[a-z_]*"' | tr -d '"' | sed 's/^/0,/' | tr '\n' ' ')
 
 "$bin" campaign "$spec" "${short[@]}" --set campaign.samples=8 --threads 1 --out "$tmp/t1" \
   > "$tmp/t1.out" 2> "$tmp/t1.err"
@@ -23,14 +19,19 @@ for f in runs.csv aggregate.csv aggregate.md spec.toml summary.json; do
 done
 check "threads 1 and 2: the same runs.csv" "cmp -s '$tmp/t1/runs.csv' '$tmp/t2/runs.csv'"
 check "threads 1 and 2: the same aggregate.csv" "cmp -s '$tmp/t1/aggregate.csv' '$tmp/t2/aggregate.csv'"
-check "one row per sample and controller" "[ \$(wc -l < '$tmp/t1/runs.csv') -eq $((nrows + 1)) ]"
+# The controllers of "all" (kAllControllerTypes), in order, from summary.json.
+ctrls=$(grep '"controllers"' "$tmp/t1/summary.json" | grep -o '"[a-z_]*"' | tail -n +2 | tr -d '"')
+nc=$(wc -w <<< "$ctrls")
+check "every controller ($nc)" "[ $nc -ge 5 ] && grep -qw pid <<< '$ctrls' && grep -qw nnarc_state <<< '$ctrls'"
+check "one row per sample and controller" "[ \$(wc -l < '$tmp/t1/runs.csv') -eq \$((8 * nc + 1)) ]"
 check "runs.csv header" "head -1 '$tmp/t1/runs.csv' | grep -q '^sample,scenario,controller,bulk_modulus_factor,valve_gain_factor,viscous_factor,inertia_factor,supply_pressure_factor,sea_amplitude_factor,sea_frequency_factor,status,rms_error_rad,max_error_rad,'"
+expected=$(for c in $ctrls; do printf '0,%s ' "$c"; done; for c in $ctrls; do printf '1,%s ' "$c"; done)
 check "rows sorted by sample, then controller" \
-  "[ \"\$(cut -d, -f1,3 '$tmp/t1/runs.csv' | sed -n '2,$((ncontrollers + 1))p' | tr '\n' ' ')\" = '$first' ]"
+  "[ \"\$(cut -d, -f1,3 '$tmp/t1/runs.csv' | sed -n \"2,\$((2 * nc + 1))p\" | tr '\n' ' ')\" = '$expected' ]"
 check "every status is one of the five" \
   "tail -n +2 '$tmp/t1/runs.csv' | cut -d, -f11 | grep -Evq '^(ok|chattering|unstable|diverged|failed)\$' && false || true"
 check "progress on stderr, none with --quiet" \
-  "grep -Eq 'hydroarc campaign: $nrows/$nrows done in' '$tmp/t1.err' && [ ! -s '$tmp/t2.err' ]"
+  "grep -Eq \"hydroarc campaign: \$((8 * nc))/\$((8 * nc)) done in\" '$tmp/t1.err' && [ ! -s '$tmp/t2.err' ]"
 check "the report on stdout" "grep -q \"hydroarc campaign 's4_box': 8 samples\" '$tmp/t1.out'"
 check "no journal left after publishing" "[ ! -e '$tmp/.t1.journal.csv' ]"
 check "spec.toml is a spec that loads" \
@@ -79,7 +80,7 @@ check "SIGTERM: exit 143" "[ $rc -eq 143 ]"
 check "stopped: nothing published" "[ ! -e '$tmp/cut' ]"
 check "stopped: the journal holds rows" "[ \$(wc -l < '$journal') -ge 12 ]"
 check "stopped: says how to resume" "grep -q 'with --resume to finish' '$tmp/cut.err'"
-check "stopped part-way" "[ \$(wc -l < '$journal') -lt 302 ]"
+check "stopped part-way" "[ \$(wc -l < '$journal') -lt $((60 * nc + 2)) ]"
 # A torn last line, as a kill in the middle of a write leaves.
 printf '41,s4_mismatch,pid,0.9' >> "$journal"
 "$bin" campaign "$spec" "${long[@]}" --quiet --out "$tmp/cut" > /dev/null 2> "$tmp/again.err"
@@ -114,7 +115,7 @@ exec 9>&-
 check "tune --campaign exits 0" "[ $? -eq 0 ]"
 check "tune --campaign writes the gains with the objective" \
   "grep -q '^# Objective (robust tuning): p95 (type 7) of J over 2 drawn plants' '$tmp/robust/s4_box/pid.toml'"
-check "tune --campaign: only the asked controller" "[ -e '$tmp/robust/s4_box/profile.toml' ] && [ ! -e '$tmp/robust/s4_box/arc.toml' ]"
+check "tune --campaign: only the asked controller" "[ ! -e '$tmp/robust/s4_box/arc.toml' ] && [ -s '$tmp/robust/s4_box/profile.toml' ]"
 "$bin" tune --campaign "$spec" --config "$src/configs/tuning.toml" --out "$tmp/robust2" \
   > /dev/null 2>&1
 check "tune --campaign with --config is refused" "[ $? -eq 2 ] && [ ! -e '$tmp/robust2' ]"

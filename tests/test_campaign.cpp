@@ -458,7 +458,7 @@ TEST(CampaignTuning, CostIsP95OverPlantsBeyondTheCampaignsOwn) {
   EXPECT_LE(r.best_cost, r.start_cost);
   TuningOptions shown;
   shown.objective = campaignObjective(p);
-  EXPECT_NE(renderTunedToml(r, shown, "spec", "box").find("Objective (robust tuning): p95"),
+  EXPECT_NE(renderTunedToml(r, shown, "spec", "t").find("Objective (robust tuning): p95"),
             std::string::npos);
 }
 

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "hydroarc/eval/comparison.hpp"
+#include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/model/random.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
@@ -233,15 +234,43 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
                       "path " +
                           base + ")");
   }
+  // Tuned gains as compare picks them: the profile of each base (its control
+  // period and declared nominal model, after campaign.set), then the gains.
   const std::string tuned = spec.tunedDir();
-  checkTunedDir(tuned, plan.controllers, "campaign.tuned");
+  std::vector<TunedProfile> profiles;
+  if (!tuned.empty()) {
+    try {
+      profiles = tunedProfiles(tuned);
+    } catch (const ConfigError& e) {
+      throw ConfigError("campaign.tuned", e.value(),
+                        e.allowed() + " (or tuned = \"\" for the defaults)");
+    }
+  }
   for (const std::string& file : files) {
     const Scenario sc = loadScenarioFile(file);
     plan.scenarios.push_back(fs::path(file).stem().string());
     plan.scenario_titles.push_back(sc.name);
+    const TunedProfile* profile = nullptr;
+    if (!profiles.empty()) {
+      Scenario probe = sc;
+      for (const auto& o : spec.set) applyOverride(probe, o);
+      profile = &pickProfile(probe, profiles, file);
+      std::error_code ec2;
+      bool any = false;
+      for (ControllerType t : plan.controllers) {
+        any = any || fs::is_regular_file(
+                         fs::path(profile->dir) / (std::string(controllerName(t)) + ".toml"), ec2);
+      }
+      if (!any) {
+        throw ConfigError("campaign.tuned", "\"" + profile->dir + "\"",
+                          "a profile with <controller>.toml gains for at least one of the "
+                          "campaign's controllers (it is " +
+                              file + "'s profile), or tuned = \"\" for the defaults");
+      }
+    }
     for (ControllerType t : plan.controllers) {
       Scenario s = sc;
-      plan.tuned_files.push_back(applyTunedGains(s, tuned, t, file).file);
+      plan.tuned_files.push_back(profile ? applyTunedGains(s, *profile, t) : std::string());
       s.controller.type = t;
       for (const auto& o : spec.set) applyOverride(s, o);
       validate(s);

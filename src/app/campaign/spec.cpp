@@ -479,7 +479,10 @@ std::string CampaignSpec::tunedDir() const {
     const std::string b = basePath();
     std::error_code ec;
     const std::string suite = fs::is_directory(b, ec) ? b : fs::path(b).parent_path().string();
-    return tunedDirFor(suite, kTunedBesideSuite);
+    CompareOptions o;
+    o.suite_dir = suite;
+    o.tuned_dir = kTunedBesideSuite;
+    return tunedDirFor(o);
   }
   if (tuned.empty()) return "";
   fs::path p(tuned);

@@ -53,56 +53,21 @@ void applyTuned(Scenario& sc, const std::string& path, ControllerType t) {
 
 }  // namespace
 
-std::string tunedDirFor(const std::string& suite_dir, const std::string& tuned_dir) {
-  if (tuned_dir != kTunedBesideSuite) return tuned_dir;
-  // Beside the suite, not in the working directory: configs/suite -> configs/tuned.
-  // Absolute first, so that "--suite ." or "suite/" has a parent too.
-  fs::path suite = fs::absolute(fs::path(suite_dir)).lexically_normal();
-  if (suite.filename().empty()) suite = suite.parent_path();  // ".../suite/"
-  return (suite.parent_path() / "tuned").string();
+std::string applyTunedGains(Scenario& sc, const TunedProfile& profile, ControllerType t) {
+  const fs::path tuned = fs::path(profile.dir) / (std::string(controllerName(t)) + ".toml");
+  std::error_code ec;
+  if (!fs::is_regular_file(tuned, ec)) return "";
+  applyTuned(sc, tuned.string(), t);
+  return tuned.string();
 }
 
 std::string tunedDirFor(const CompareOptions& opt) {
-  return tunedDirFor(opt.suite_dir, opt.tuned_dir);
-}
-
-void checkTunedDir(const std::string& tuned_root, const std::vector<ControllerType>& controllers,
-                   const std::string& option) {
-  if (tuned_root.empty()) return;
-  // A root with no profile, or whose profiles hold no gains for any of the
-  // controllers, would silently run the defaults.
-  std::vector<TunedProfile> profiles;
-  try {
-    profiles = tunedProfiles(tuned_root);
-  } catch (const ConfigError& e) {
-    throw ConfigError(option, e.value(), e.allowed());
-  }
-  std::error_code ec;
-  for (const TunedProfile& p : profiles) {
-    for (ControllerType t : controllers) {
-      if (fs::is_regular_file(fs::path(p.dir) / (std::string(controllerName(t)) + ".toml"), ec))
-        return;
-    }
-  }
-  throw ConfigError(option, "\"" + tuned_root + "\"",
-                    "tuned profiles (<profile>/<controller>.toml, hydroarc tune writes them) "
-                    "with gains for at least one of the controllers, or " +
-                        option + " \"\" for the defaults");
-}
-
-TunedGains applyTunedGains(Scenario& sc, const std::string& tuned_root, ControllerType t,
-                           const std::string& source) {
-  TunedGains g;
-  if (tuned_root.empty()) return g;
-  const std::vector<TunedProfile> profiles = tunedProfiles(tuned_root);
-  const TunedProfile& profile = pickProfile(sc, profiles, source);
-  g.profile = profile.name;
-  const fs::path tuned = fs::path(profile.dir) / (std::string(controllerName(t)) + ".toml");
-  std::error_code ec;
-  if (!fs::is_regular_file(tuned, ec)) return g;
-  applyTuned(sc, tuned.string(), t);
-  g.file = tuned.string();
-  return g;
+  if (opt.tuned_dir != kTunedBesideSuite) return opt.tuned_dir;
+  // Beside the suite, not in the working directory: configs/suite -> configs/tuned.
+  // Absolute first, so that "--suite ." or "suite/" has a parent too.
+  fs::path suite = fs::absolute(fs::path(opt.suite_dir)).lexically_normal();
+  if (suite.filename().empty()) suite = suite.parent_path();  // ".../suite/"
+  return (suite.parent_path() / "tuned").string();
 }
 
 Comparison runComparison(const CompareOptions& opt) {
@@ -146,10 +111,8 @@ Comparison runComparison(const CompareOptions& opt) {
       e.type = t;
       e.scenario = out.scenarios.back();
       if (profile) {
-        // The scenario's profile, picked above; the one place that applies it.
-        const TunedGains g = applyTunedGains(s, tuned_dir, t, file);
-        e.profile = g.profile;
-        e.tuned = !g.file.empty();
+        e.profile = profile->name;
+        e.tuned = !applyTunedGains(s, *profile, t).empty();
       }
       s.controller.type = t;
       for (const auto& o : opt.overrides) applyOverride(s, o);

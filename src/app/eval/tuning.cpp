@@ -91,15 +91,9 @@ RunSummary evaluateGains(const Scenario& base, ControllerType t,
 }
 
 TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt) {
-  // Every candidate runs with the priors of the declared nominal model (fixed,
-  // not searched; the tuned file records them).
-  Scenario base = tuning;
-  for (const auto& [key, value] : plantPriors(tuning.controller.nominal, t)) {
-    applyOverride(base, key + "=" + formatDouble(value));
-  }
-  const CandidateCost one_run = [base, t](const std::vector<std::string>& keys,
-                                          const std::vector<double>& values) {
-    const RunSummary s = evaluateGains(base, t, keys, values);
+  const CandidateCost one_run = [&tuning, t](const std::vector<std::string>& keys,
+                                             const std::vector<double>& values) {
+    const RunSummary s = evaluateGains(tuning, t, keys, values);
     return std::make_pair(tuningCost(s), s);
   };
   return tuneController(tuning, t, opt, one_run);
@@ -166,7 +160,16 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
     double j = kFailedCostRad;
     ++res.simulations;
     try {
-      std::tie(j, s) = evaluate(res.keys, g);
+      // The priors first, then the candidate: the scenario evaluateGains runs.
+      std::vector<std::string> keys;
+      std::vector<double> values;
+      for (const auto& [key, value] : res.priors) {
+        keys.push_back(key);
+        values.push_back(value);
+      }
+      keys.insert(keys.end(), res.keys.begin(), res.keys.end());
+      values.insert(values.end(), g.begin(), g.end());
+      std::tie(j, s) = evaluate(keys, values);
     } catch (const std::exception&) {
       j = kFailedCostRad;  // rejected gains count as a failed run
     }
@@ -325,17 +328,15 @@ std::string renderTunedToml(const TuningResult& r, const TuningOptions& opt,
   if (isUpperBound(r.type)) {
     o += "# UPPER BOUND: nnarc_state is fed the plant's true rate, a sensor the paper lacks.\n";
   }
+  o += "# Profile: " + profile + " (hydroarc compare uses it for the scenarios whose control\n";
+  o += "# period and declared nominal model are this tuning scenario's: profile.toml).\n";
   if (opt.objective.empty()) {
-    o += "# Profile: " + profile + " (hydroarc compare uses it for the scenarios whose control\n";
-    o += "# period and declared nominal model are this tuning scenario's: profile.toml).\n";
     o += "# Tuning scenario: " + tuning_source + " (not one of the evaluation scenarios).\n";
-    o += "# Start: " + describePlantStart(r.scales) + ",\n";
-    o += "# from the declared nominal model and control period (docs/tuning.md).\n";
   } else {
-    o += "# Tuning campaign: " + tuning_source + " (robust tuning; profile " + profile + ")\n";
-    o += "# Start: " + describePlantStart(r.scales) + ",\n";
-    o += "# from the declared nominal model and control period (docs/tuning.md).\n";
+    o += "# Tuning campaign: " + tuning_source + "\n";
   }
+  o += "# Start: " + describePlantStart(r.scales) + ",\n";
+  o += "# from the declared nominal model and control period (docs/tuning.md).\n";
   o += "# Procedure (the same for every controller), in log-gain space, box [start/" +
        formatDouble(opt.range_factor) + ", start*" + formatDouble(opt.range_factor) + "]:\n";
   o += "# stage 1, the start and all gains scaled together by s (time constants by 1/s),\n# s =";

@@ -25,8 +25,8 @@ std::pair<double, RunSummary> campaignCost(const CampaignPlan& plan, std::size_t
 /// The objective as the tuned file's header states it.
 std::string campaignObjective(const CampaignPlan& plan);
 
-/// Tunes the plan's controller number `controller`, starting from the gains
-/// of its base scenario (the spec's tuned gains, or the defaults with tuned = "").
+/// Tunes the plan's controller number `controller` with tuneController's
+/// procedure, start (from the declared nominal model of the first base) and priors.
 /// opt.objective: campaignObjective(plan) when empty.
 TuningResult tuneOnCampaign(const CampaignPlan& plan, std::size_t controller, TuningOptions opt);
 

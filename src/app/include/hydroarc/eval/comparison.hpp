@@ -65,38 +65,19 @@ struct Comparison {
 
 /// The *.toml files directly in dir, sorted (none if dir is not a directory).
 std::vector<std::string> tomlFilesIn(const std::string& dir);
-
-/// The root of tuned profiles for scenario files in `suite_dir`: `tuned_dir`
-/// itself, or for kTunedBesideSuite the folder `tuned` beside the suite's folder
-/// (configs/suite -> configs/tuned), whatever the working directory.
-std::string tunedDirFor(const std::string& suite_dir, const std::string& tuned_dir);
-
-/// Refuses (ConfigError naming `option`) a non-empty tuned root that holds no
-/// profile, or no <profile>/<controller>.toml for any of `controllers`: it
-/// would silently run the defaults.
-void checkTunedDir(const std::string& tuned_root, const std::vector<ControllerType>& controllers,
-                   const std::string& option = "--tuned");
-
-/// What applyTunedGains applied: the scenario's profile and the file of gains
-/// ("" when the profile holds none for the controller, or the root is "").
-struct TunedGains {
-  std::string profile;
-  std::string file;
-};
-
-/// THE place that picks a scenario's tuned gains (compare and campaign call it):
-/// the profile of tuned_root whose control period and declared nominal model are
-/// sc's (pickProfile; ConfigError naming `source` when none or two match), then
-/// <profile>/<name of t>.toml applied to sc if it is there (its controller.type,
-/// if any, must name t). An empty tuned_root applies nothing: the defaults.
-TunedGains applyTunedGains(Scenario& sc, const std::string& tuned_root, ControllerType t,
-                           const std::string& source = "");
-
 /// Scenario files (*.toml) of a suite directory, sorted; throws ConfigError if none.
 std::vector<std::string> suiteFiles(const std::string& dir);
 
 /// The tuned root CompareOptions::tuned_dir stands for (kTunedBesideSuite resolved).
 std::string tunedDirFor(const CompareOptions& opt);
+
+struct TunedProfile;  // eval/profiles.hpp
+
+/// THE place that applies a scenario's tuned gains (compare and campaign call
+/// it; the profile comes from pickProfile): profile.dir/<name of t>.toml is
+/// applied to sc if it is there (its controller.type, if any, must name t:
+/// ConfigError otherwise). Returns the file applied, or "" (the defaults).
+std::string applyTunedGains(Scenario& sc, const TunedProfile& profile, ControllerType t);
 
 /// Loads and checks everything first (ConfigError / invalid_argument before
 /// any simulation), then runs the simulations on the pool.

@@ -92,18 +92,21 @@ struct TuningResult {
 RunSummary evaluateGains(const Scenario& base, ControllerType t,
                          const std::vector<std::string>& keys, const std::vector<double>& values);
 
-/// The cost of one candidate (the tuned keys' values): J, and the run summary
-/// the tuned file reports for it. May throw (the candidate then costs
-/// kFailedCostRad). The procedure is the same whatever the cost is.
+/// The cost of one candidate: J, and the run summary the tuned file reports
+/// for it. `keys`/`values` are the priors (plantPriors) followed by the tuned
+/// keys' candidate values, to be applied in that order (applyOverride). May
+/// throw (the candidate then costs kFailedCostRad).
 using CandidateCost = std::function<std::pair<double, RunSummary>(
     const std::vector<std::string>& keys, const std::vector<double>& values)>;
 
 /// Tunes controller t on the tuning scenario, from the start its declared
 /// nominal model gives. Throws ConfigError if that start is not finite and > 0.
 TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt);
-/// The same procedure with another cost (e.g. a campaign statistic): the
-/// starting gains are those of `start` (controller.type set to t).
-TuningResult tuneController(const Scenario& start, ControllerType t, const TuningOptions& opt,
+/// The same procedure, start, priors and budget with another cost (e.g. a
+/// campaign statistic); `tuning` gives the declared nominal model the start
+/// comes from. The three-argument form is this with the cost of one run of
+/// `tuning` (evaluateGains, tuningCost).
+TuningResult tuneController(const Scenario& tuning, ControllerType t, const TuningOptions& opt,
                             const CandidateCost& cost);
 
 /// The TOML fragment configs/tuned/<profile>/<name>.toml: controller.type, the
