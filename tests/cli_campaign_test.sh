@@ -134,6 +134,7 @@ bad "--set unknown" campaign.sampels "$spec" --set campaign.sampels=3
 bad "--set out of range" campaign.samples "$spec" --set campaign.samples=0
 bad "--set a draw's bound" draw.0.high "$spec" --set draw.0.high=0.1
 bad "--set a scenario key's range" plant.inertia_kgm2 "$spec" --set plant.inertia_kgm2=-1
+bad "a name that is no folder name" campaign.name "$spec" --set 'campaign.name="../up"'
 printf '[campaign]\nbase = "%s/configs/paper.toml"\nsamples = 2\n[[draw]]\nkey = "plant.nonsense"\ndist = "uniform"\nlow = 1.0\nhigh = 2.0\n' "$src" > "$tmp/k.toml"
 bad "unknown drawn key" draw.0.key "$tmp/k.toml"
 printf '[campaign]\nbase = "%s/configs/paper.toml"\ntuned = ""\nsamples = 2\n[[draw]]\nkey = "plant.inertia_kgm2"\ndist = "uniform"\nlow = -2.0\nhigh = -1.0\n' "$src" > "$tmp/o.toml"

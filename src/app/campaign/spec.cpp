@@ -531,6 +531,11 @@ CampaignSpec parseCampaignSpec(std::string_view toml_text, std::string_view sour
   } else {
     s.name = fs::path(std::string(source)).stem().string();
   }
+  // It names a folder (tune --campaign writes OUT/<name>/) and the summary.
+  if (!validName(s.name) || s.name == "." || s.name == "..") {
+    throw ConfigError("campaign.name", "\"" + s.name + "\"",
+                      "letters, digits, _ . + - (a folder name, not . or ..)");
+  }
   const toml::node* base = c.get("base");
   if (base == nullptr) {
     throw ConfigError("campaign.base", "(missing)",
