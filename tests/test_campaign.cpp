@@ -462,5 +462,27 @@ TEST(CampaignTuning, CostIsP95OverPlantsBeyondTheCampaignsOwn) {
             std::string::npos);
 }
 
+TEST(CampaignTuning, CandidatesRunWithThePriorsTheTunedFileRecords) {
+  // nnarc has priors (its networks' start values from the declared model).
+  const CampaignPlan p = plan(
+      specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.9\nhigh = 1.1\n"
+               "relative = true\n",
+               2, "[\"nnarc\"]"),
+      {"campaign.tune_samples=2"});
+  TuningOptions opt;
+  opt.budget = 1;
+  const TuningResult r = tuneOnCampaign(p, 0, opt);
+  ASSERT_FALSE(r.priors.empty());
+  std::vector<std::string> keys;
+  std::vector<double> values;
+  for (const auto& [k, v] : r.priors) {
+    keys.push_back(k);
+    values.push_back(v);
+  }
+  keys.insert(keys.end(), r.keys.begin(), r.keys.end());
+  values.insert(values.end(), r.best.begin(), r.best.end());  // budget 1: the start, rounded
+  EXPECT_EQ(r.start_cost, campaignCost(p, 0, keys, values).first);
+}
+
 }  // namespace
 }  // namespace hydroarc
