@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "hydroarc/campaign/aggregate.hpp"
-#include "hydroarc/eval/starting_gains.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 
@@ -56,22 +55,13 @@ std::string campaignObjective(const CampaignPlan& plan) {
 TuningResult tuneOnCampaign(const CampaignPlan& plan, std::size_t controller, TuningOptions opt) {
   const ControllerType t = plan.controllers[controller];
   if (opt.objective.empty()) opt.objective = campaignObjective(plan);
-  // Every candidate runs with the priors of the declared nominal model, as the
-  // single-scenario tuner's do (fixed, not searched; the tuned file records them).
-  const auto priors = plantPriors(plan.base(0, controller).controller.nominal, t);
-  return tuneController(plan.base(0, controller), t, opt,
-                        [&plan, controller, priors](const std::vector<std::string>& keys,
-                                                    const std::vector<double>& v) {
-                          std::vector<std::string> all_keys;
-                          std::vector<double> all_values;
-                          for (const auto& [key, value] : priors) {
-                            all_keys.push_back(key);
-                            all_values.push_back(value);
-                          }
-                          all_keys.insert(all_keys.end(), keys.begin(), keys.end());
-                          all_values.insert(all_values.end(), v.begin(), v.end());
-                          return campaignCost(plan, controller, all_keys, all_values);
-                        });
+  // tuneController hands every candidate the priors of the declared nominal
+  // model first (fixed, not searched; the tuned file records them).
+  return tuneController(
+      plan.base(0, controller), t, opt,
+      [&plan, controller](const std::vector<std::string>& keys, const std::vector<double>& v) {
+        return campaignCost(plan, controller, keys, v);
+      });
 }
 
 }  // namespace hydroarc
