@@ -110,14 +110,7 @@ struct NnarcDcGains {
 
   template <class V>
   static void visitMore(V& v) {
-    v.block(
-        "f2.", [](auto& s) -> auto& { return s.f2; });
-    v.block(
-        "b2.", [](auto& s) -> auto& { return s.b2; });
-    v.block(
-        "f3.", [](auto& s) -> auto& { return s.f3; });
-    v.block(
-        "b3.", [](auto& s) -> auto& { return s.b3; });
+    visitBacksteppingNetworks(v);
   }
 };
 

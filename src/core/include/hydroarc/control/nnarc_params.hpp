@@ -132,14 +132,7 @@ struct NnarcGains {
   static void visitMore(V& v) {
     v.block(
         "bounds.", [](auto& s) -> auto& { return s.bounds; });
-    v.block(
-        "f2.", [](auto& s) -> auto& { return s.f2; });
-    v.block(
-        "b2.", [](auto& s) -> auto& { return s.b2; });
-    v.block(
-        "f3.", [](auto& s) -> auto& { return s.f3; });
-    v.block(
-        "b3.", [](auto& s) -> auto& { return s.b3; });
+    visitBacksteppingNetworks(v);
   }
 };
 

@@ -32,7 +32,7 @@ namespace hydroarc {
     "declared nominal b2 = K_T A S_c / I (paper: 0.0078 * 0.00481 * 5e6 / 0.022); nnarc_dc's "   \
     "b2 prior and the tuner's starting gains")                                                   \
   X(double, b3_nominal, 7.883e7, above(0.0), "1/m^3", "paper",                                   \
-    "declared nominal b3 = 4 beta_e / (V_t S_c) (paper: 4 * 7e8 / (7.104e-6 * 5e6)); "            \
+    "declared nominal b3 = 4 beta_e / (V_t S_c) (paper: 4 * 7e8 / (7.104e-6 * 5e6)); "           \
     "nnarc_dc's b3 prior and the tuner's starting gains")                                        \
   X(double, displacement_m3_per_rad, 5.01202e-5, above(0.0), "m^3/rad", "paper",                 \
     "nominal A K_theta (flow per unit joint rate; paper: 0.00481 * 0.01042) of pid's "           \

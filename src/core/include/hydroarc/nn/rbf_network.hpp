@@ -100,6 +100,20 @@ struct NamedRbfNetworkParams : RbfNetworkParams<D> {
   }
 };
 
+/// The keys f2.*, b2.*, f3.*, b3.* of a backstepping controller's four networks
+/// (members f2, b2, f3, b3: nnarc's and nnarc_dc's gains).
+template <class V>
+void visitBacksteppingNetworks(V& v) {
+  v.block(
+      "f2.", [](auto& s) -> auto& { return s.f2; });
+  v.block(
+      "b2.", [](auto& s) -> auto& { return s.b2; });
+  v.block(
+      "f3.", [](auto& s) -> auto& { return s.f3; });
+  v.block(
+      "b3.", [](auto& s) -> auto& { return s.b3; });
+}
+
 /// Input names of a network that is not part of a scenario.
 template <int D>
 struct UnnamedInputs {
