@@ -155,6 +155,43 @@ TEST(CampaignDraws, ChoiceFrequenciesAndIntegerBounds) {
   EXPECT_EQ(seen.size(), 4u);  // both ends included
 }
 
+// A choice among strings reaches the scenario (the value as TOML, whichever
+// quotes it is written with), and runs.h5's table has it as a string column.
+TEST(CampaignDraws, StringChoicesReachTheScenario) {
+  const CampaignPlan p =
+      plan(specText("[[draw]]\nname = \"shape\"\nkey = \"reference.type\"\ndist = \"choice\"\n"
+                    "values = [\"sine\", 'multisine']\n",
+                    40));
+  std::set<std::string> seen;
+  for (long i = 0; i < 40; ++i) {
+    const Scenario sc = sampleScenario(p, i, 0, 0);
+    const std::string v = keyValue(sc, "reference.type");
+    const std::string drawn = drawnText(p.spec.draws[0], drawSample(p, i).at(0));
+    EXPECT_EQ(v, std::string(1, '"').append(drawn).append(1, '"')) << i;
+    seen.insert(v);
+  }
+  EXPECT_EQ(seen, (std::set<std::string>{"\"sine\"", "\"multisine\""}));
+  std::vector<RunRow> rows(2);
+  rows[0].drawn = {"sine"};
+  rows[1].drawn = {"multisine"};
+  rows[1].status = RunStatus::kOk;
+  rows[1].summary.rms_error_rad = 2.5e-6;
+  rows[1].summary.samples = 2000;
+  const std::vector<TableColumn> t = runsTable(p, rows);
+  std::string names;
+  for (const TableColumn& c : t) {
+    if (!names.empty()) names += ',';
+    names += c.name;
+  }
+  EXPECT_EQ(names, runsCsvHeader(p));  // the CSV's columns, in its order
+  const auto& shape = std::get<std::vector<std::string>>(t.at(3).values);
+  EXPECT_EQ(shape, (std::vector<std::string>{"sine", "multisine"}));
+  const auto& rms = std::get<std::vector<double>>(t.at(5).values);
+  EXPECT_TRUE(std::isnan(rms[0]));  // the failed row
+  EXPECT_EQ(rms[1], 2.5e-6);
+  EXPECT_EQ(std::get<std::vector<double>>(t.at(10).values)[1], 2000.0);  // samples
+}
+
 TEST(CampaignDraws, SampleDependsOnlyOnSeedAndIndex) {
   const std::string draws =
       "[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = 1.3\n"

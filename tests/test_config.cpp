@@ -98,6 +98,12 @@ TEST(Config, OverridesUseTheSameValidation) {
   EXPECT_EQ(sc.controller.nnarc.robust_gain, RobustGainMode::kNonlinear);
   applyOverride(sc, "scenario.name=my run");
   EXPECT_EQ(sc.name, "my run");
+  // Quoted values are TOML strings, basic or literal (a campaign writes 'x').
+  applyOverride(sc, "reference.type='multisine'");
+  EXPECT_EQ(sc.reference.type, ReferenceType::kMultiSine);
+  applyOverride(sc, "scenario.name=\"a \\\"b\\\"\"");
+  EXPECT_EQ(sc.name, "a \"b\"");
+  expectOverrideError("reference.type='square'", "reference.type");
   expectOverrideError("plant.inertia_kgm2=-1", "plant.inertia_kgm2");
   expectOverrideError("plant.inertia_kgm2=abc", "plant.inertia_kgm2");
   expectOverrideError("plant.inertia_kgm2=nan", "plant.inertia_kgm2");

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <charconv>
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -28,7 +30,26 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr const char* kStatusNames[] = {"ok", "chattering", "unstable", "diverged", "failed"};
-constexpr std::size_t kMetricFields = 10;
+/// The metric columns of runs.csv / runs.h5, after status, in this order.
+constexpr const char* kMetricNames[] = {
+    "rms_error_rad",      "max_error_rad", "max_abs_u_V",       "u_total_variation_V_per_s",
+    "saturated_fraction", "samples",       "non_finite_values", "first_non_finite_t_s",
+    "window_start_s",     "window_end_s"};
+constexpr std::size_t kMetricFields = std::size(kMetricNames);
+
+/// The metrics of a row, in kMetricNames' order (the counts as doubles: exact).
+std::array<double, kMetricFields> metricValues(const RunSummary& s) {
+  return {s.rms_error_rad,
+          s.max_error_rad,
+          s.max_abs_u_V,
+          s.u_total_variation_V_per_s,
+          s.saturated_fraction,
+          static_cast<double>(s.samples),
+          static_cast<double>(s.non_finite_values),
+          s.first_non_finite_t_s,
+          s.window_start_s,
+          s.window_end_s};
+}
 
 std::string checksum(std::string_view s) {
   std::uint64_t h = 0xcbf29ce484222325ULL;
@@ -185,10 +206,74 @@ RunRow runItem(const CampaignPlan& plan, std::size_t index) {
 std::string runsCsvHeader(const CampaignPlan& plan) {
   std::string h = "sample,scenario,controller";
   for (const Draw& d : plan.spec.draws) h += "," + d.name;
-  h += ",status,rms_error_rad,max_error_rad,max_abs_u_V,u_total_variation_V_per_s,"
-       "saturated_fraction,samples,non_finite_values,first_non_finite_t_s,window_start_s,"
-       "window_end_s,message";
+  h += ",status";
+  for (const char* m : kMetricNames) h += std::string(",") + m;
+  h += ",message";
   return h;
+}
+
+namespace {
+
+/// Whether a draw's values are numbers (a float64 column of runs.h5).
+bool numericDraw(const Draw& d) {
+  if (d.dist != DrawDist::kChoice) return true;
+  for (const ChoiceValue& v : d.values) {
+    if (v.kind != ChoiceValue::Kind::kNumber) return false;
+  }
+  return true;
+}
+
+double numberOrNan(const std::string& text) {
+  double v = std::nan("");
+  if (!text.empty()) std::from_chars(text.data(), text.data() + text.size(), v);
+  return v;
+}
+
+}  // namespace
+
+std::vector<TableColumn> runsTable(const CampaignPlan& plan, const std::vector<RunRow>& rows) {
+  const std::size_t n = rows.size();
+  std::vector<std::int64_t> sample(n);
+  std::vector<std::string> scenario(n), controller(n), status(n), message(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    sample[i] = rows[i].sample;
+    scenario[i] = plan.scenarios[rows[i].scenario];
+    controller[i] = controllerName(plan.controllers[rows[i].controller]);
+    status[i] = runStatusName(rows[i].status);
+    message[i] = rows[i].message;
+  }
+  std::vector<TableColumn> t;
+  t.push_back({"sample", std::move(sample)});
+  t.push_back({"scenario", std::move(scenario)});
+  t.push_back({"controller", std::move(controller)});
+  for (std::size_t d = 0; d < plan.spec.draws.size(); ++d) {
+    const bool numeric = numericDraw(plan.spec.draws[d]);
+    std::vector<double> reals(numeric ? n : 0);
+    std::vector<std::string> texts(numeric ? 0 : n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::string& v = d < rows[i].drawn.size() ? rows[i].drawn[d] : std::string();
+      if (numeric) {
+        reals[i] = numberOrNan(v);
+      } else {
+        texts[i] = v;
+      }
+    }
+    if (numeric) {
+      t.push_back({plan.spec.draws[d].name, std::move(reals)});
+    } else {
+      t.push_back({plan.spec.draws[d].name, std::move(texts)});
+    }
+  }
+  t.push_back({"status", std::move(status)});
+  for (std::size_t m = 0; m < kMetricFields; ++m) {
+    std::vector<double> v(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      v[i] = rows[i].status == RunStatus::kFailed ? std::nan("") : metricValues(rows[i].summary)[m];
+    }
+    t.push_back({kMetricNames[m], std::move(v)});
+  }
+  t.push_back({"message", std::move(message)});
+  return t;
 }
 
 std::string renderRow(const CampaignPlan& plan, const RunRow& r) {
@@ -275,8 +360,8 @@ RunRow parseRow(const CampaignPlan& plan, std::string_view line) {
 }
 
 bool isCampaignDirectoryFile(const std::string& name) {
-  static const char* const kKnown[] = {"runs.csv",  "aggregate.csv", "aggregate.md",
-                                       "spec.toml", "summary.json",  "report.html"};
+  static const char* const kKnown[] = {"runs.csv",  "runs.h5",      "aggregate.csv", "aggregate.md",
+                                       "spec.toml", "summary.json", "report.html"};
   const auto ends = [&name](const char* suffix) {
     const std::size_t n = std::strlen(suffix);
     return name.size() > n && name.compare(name.size() - n, n, suffix) == 0;
@@ -537,7 +622,14 @@ void CampaignRun::publish() {
         std::string(k ? ", " : "") + "\"" + kStatusNames[k] + "\": " + std::to_string(counts[k]);
   }
   json += "}\n}\n";
-  dir_->writeFile("runs.csv", runs);
+  if (plan_.spec.format == OutputFormat::kHdf5) {
+    writeHdf5Table(dir_->tempDir() / "runs.h5", runsTable(plan_, results_),
+                   {{"columns", runsCsvHeader(plan_)},
+                    {"spec_toml", plan_.spec_toml},
+                    {"summary_json", json}});
+  } else {
+    dir_->writeFile("runs.csv", runs);
+  }
   dir_->writeFile("aggregate.csv", renderAggregateCsv(plan_, agg));
   dir_->writeFile("aggregate.md", renderAggregateMarkdown(plan_, agg));
   dir_->writeFile("spec.toml", plan_.spec_toml);

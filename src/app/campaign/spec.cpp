@@ -20,8 +20,8 @@ namespace {
 
 constexpr long kMaxSamples = 1000000000;
 
-const char* const kCampaignKeys[] = {"name",    "base", "controllers", "tuned",
-                                     "samples", "seed", "set",         "tune_samples"};
+const char* const kCampaignKeys[] = {"name", "base", "controllers",  "tuned", "samples",
+                                     "seed", "set",  "tune_samples", "format"};
 const char* const kDrawKeys[] = {"key",  "keys", "name",   "dist",     "low",   "high",
                                  "mean", "std",  "values", "relative", "scale", "offset"};
 const char* const kDistNames[] = {"uniform", "log_uniform", "normal", "integer", "choice"};
@@ -368,7 +368,7 @@ toml::table parseValue(const std::string& key, const std::string& value, bool st
 }
 
 bool isStringField(std::string_view f) {
-  return f == "name" || f == "base" || f == "tuned" || f == "key" || f == "dist";
+  return f == "name" || f == "base" || f == "tuned" || f == "key" || f == "dist" || f == "format";
 }
 bool isArrayField(std::string_view f) {
   return f == "controllers" || f == "set" || f == "keys" || f == "values";
@@ -580,6 +580,17 @@ CampaignSpec parseCampaignSpec(std::string_view toml_text, std::string_view sour
   if (const toml::node* n = c.get("tune_samples")) {
     s.tune_samples = static_cast<long>(integer(*n, "campaign.tune_samples", 1, 100000));
   }
+  if (const toml::node* n = c.get("format")) {
+    const std::string f = text(*n, "campaign.format");
+    if (f == "csv") {
+      s.format = OutputFormat::kCsv;
+    } else if (f == "hdf5") {
+      s.format = OutputFormat::kHdf5;
+    } else {
+      throw ConfigError("campaign.format", tomlQuoted(f),
+                        "\"csv\" (runs.csv) or \"hdf5\" (runs.h5)");
+    }
+  }
   if (const toml::node* n = c.get("set")) {
     s.set = strings(*n, "campaign.set");
     for (const auto& a : s.set) {
@@ -654,6 +665,7 @@ std::string renderCampaignSpec(const CampaignSpec& s) {
   o << "samples = " << s.samples << "\n";
   o << "seed = " << s.seed << "\n";
   o << "tune_samples = " << s.tune_samples << "\n";
+  o << "format = " << (s.format == OutputFormat::kHdf5 ? "\"hdf5\"" : "\"csv\"") << "\n";
   o << "set = [";
   for (std::size_t i = 0; i < s.set.size(); ++i) o << (i ? ", " : "") << tomlQuoted(s.set[i]);
   o << "]\n";

@@ -193,6 +193,33 @@ class H5Id {
   herr_t (*close_)(hid_t) = nullptr;
 };
 
+[[noreturn]] void h5Fail(const std::string& what, const fs::path& path) {
+  const int err = errno;
+  throw std::runtime_error(what + " '" + path.string() +
+                           "': " + (err != 0 ? osError(err) : std::string("HDF5 library error")));
+}
+
+/// A variable-length UTF-8 string type.
+H5Id h5Utf8Type(const fs::path& path) {
+  H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
+  if (!type.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 ||
+      H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
+    h5Fail("cannot create a string type for", path);
+  }
+  return type;
+}
+
+/// Writes the UTF-8 string attribute `name` on `obj` of the file at `path`.
+void h5StringAttribute(hid_t obj, const char* name, const std::string& text, const fs::path& path) {
+  const H5Id type = h5Utf8Type(path);
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  if (!space.ok()) h5Fail("cannot write attribute '" + std::string(name) + "' to", path);
+  H5Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  const char* p = text.c_str();
+  if (!attr.ok() || H5Awrite(attr.get(), type.get(), &p) < 0)
+    h5Fail("cannot write attribute '" + std::string(name) + "' to", path);
+}
+
 /// timeseries.h5: one chunked, extensible 1-D float64 dataset per selected
 /// column (named as in the CSV header, attribute "unit"), appended a block of
 /// kBlock samples at a time; file attributes "columns" (the CSV header),
@@ -251,23 +278,10 @@ class Hdf5Writer final : public TimeseriesWriter {
  private:
   static constexpr hsize_t kBlock = 16384;  // samples per chunk and per append
 
-  [[noreturn]] void fail(const std::string& what) const {
-    const int err = errno;
-    throw std::runtime_error(what + " '" + path_.string() +
-                             "': " + (err != 0 ? osError(err) : std::string("HDF5 library error")));
-  }
+  [[noreturn]] void fail(const std::string& what) const { h5Fail(what, path_); }
 
   void stringAttribute(hid_t obj, const char* name, const std::string& text) const {
-    H5Id type(H5Tcopy(H5T_C_S1), H5Tclose);
-    H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
-    if (!type.ok() || !space.ok() || H5Tset_size(type.get(), H5T_VARIABLE) < 0 ||
-        H5Tset_cset(type.get(), H5T_CSET_UTF8) < 0) {
-      fail("cannot write attribute '" + std::string(name) + "' to");
-    }
-    H5Id attr(H5Acreate2(obj, name, type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
-    const char* p = text.c_str();
-    if (!attr.ok() || H5Awrite(attr.get(), type.get(), &p) < 0)
-      fail("cannot write attribute '" + std::string(name) + "' to");
+    h5StringAttribute(obj, name, text, path_);
   }
 
   void flush() {
@@ -612,6 +626,57 @@ std::unique_ptr<TimeseriesWriter> makeTimeseriesWriter(OutputFormat format, cons
     inner = std::make_unique<CsvWriter>(path, std::move(columns));
   }
   return std::make_unique<AsyncWriter>(std::move(inner), decimation);
+}
+
+void writeHdf5Table(const fs::path& path, const std::vector<TableColumn>& columns,
+                    const std::vector<std::pair<std::string, std::string>>& attributes) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions
+  const auto rows = [](const TableColumn& c) {
+    return std::visit([](const auto& v) { return v.size(); }, c.values);
+  };
+  const std::size_t n = columns.empty() ? 0 : rows(columns.front());
+  for (const TableColumn& c : columns) {
+    if (rows(c) != n) throw std::logic_error("writeHdf5Table: columns of different lengths");
+  }
+  errno = 0;
+  H5Id file(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+  if (!file.ok()) h5Fail("cannot create", path);
+  const hsize_t len = n;
+  H5Id space(H5Screate_simple(1, &len, nullptr), H5Sclose);
+  if (!space.ok()) h5Fail("cannot create", path);
+  for (const TableColumn& c : columns) {
+    const auto dataset = [&](hid_t file_type, hid_t mem_type, const void* data) {
+      H5Id ds(H5Dcreate2(file.get(), c.name.c_str(), file_type, space.get(), H5P_DEFAULT,
+                         H5P_DEFAULT, H5P_DEFAULT),
+              H5Dclose);
+      errno = 0;
+      if (!ds.ok() ||
+          (n > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)) {
+        h5Fail("cannot write dataset '" + c.name + "' to", path);
+      }
+    };
+    if (const auto* reals = std::get_if<std::vector<double>>(&c.values)) {
+      std::vector<double> v(*reals);
+      for (double& x : v) {
+        if (x == 0.0) x = 0.0;  // -0 as the CSV prints it
+      }
+      dataset(H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, v.data());
+    } else if (const auto* ints = std::get_if<std::vector<std::int64_t>>(&c.values)) {
+      dataset(H5T_STD_I64LE, H5T_NATIVE_INT64, ints->data());
+    } else {
+      const auto& texts = std::get<std::vector<std::string>>(c.values);
+      std::vector<const char*> p;
+      p.reserve(texts.size());
+      for (const std::string& t : texts) p.push_back(t.c_str());
+      const H5Id type = h5Utf8Type(path);
+      dataset(type.get(), type.get(), p.data());
+    }
+  }
+  for (const auto& [name, text] : attributes) {
+    h5StringAttribute(file.get(), name.c_str(), text, path);
+  }
+  errno = 0;
+  if (!file.reset()) h5Fail("cannot write", path);
 }
 
 }  // namespace hydroarc

@@ -56,6 +56,11 @@ RunRow runItem(const CampaignPlan& plan, std::size_t index);
 /// shortest round-trip form, so parseRow gives back the same bits.
 std::string runsCsvHeader(const CampaignPlan& plan);
 std::string renderRow(const CampaignPlan& plan, const RunRow& row);
+/// The rows as runs.h5's columns (the names and order of runs.csv): sample
+/// int64; scenario, controller, status, message strings; a drawn column
+/// float64 when the draw's values are numbers, else strings; every metric
+/// float64 (NaN in a failed row; the counts exact). The same values as runs.csv.
+std::vector<TableColumn> runsTable(const CampaignPlan& plan, const std::vector<RunRow>& rows);
 /// Throws std::runtime_error for a line that is not a row of this plan.
 RunRow parseRow(const CampaignPlan& plan, std::string_view line);
 
@@ -143,7 +148,7 @@ class CampaignRun {
   bool complete() const;
   /// Ends the progress display without its final line (the run was stopped).
   void cancelProgress();
-  /// Writes runs.csv, aggregate.csv, aggregate.md, spec.toml and summary.json
+  /// Writes runs.csv (or runs.h5), aggregate.csv, aggregate.md, spec.toml and summary.json
   /// into the temporary directory, publishes it and removes the journal.
   void publish();
   const Journal& journal() const { return *journal_; }

@@ -6,6 +6,7 @@
 // `--set key=value` edits spec keys with the same checks; any violation throws
 // ConfigError{key, value, allowed}.
 //
+// clang-format off
 //   [campaign]
 //   name = "s4_box"                     # default: the file's stem
 //   base = "../suite/s4_mismatch.toml"  # a scenario file or a suite folder (relative to the spec)
@@ -15,17 +16,21 @@
 //   seed = 1
 //   set = ["simulation.duration_s=2.0"] # scenario overrides applied to every base
 //   tune_samples = 16                   # hydroarc tune --campaign: plants per candidate
+//   format = "csv"                      # runs.csv, or "hdf5": runs.h5
 //
 //   [[draw]]
 //   key = "plant.bulk_modulus_Pa"       # or keys = [...]: one drawn number for several keys
 //   dist = "uniform"                    # uniform | log_uniform | normal | integer | choice
-//   low = 0.7                           # uniform, log_uniform, integer; normal: optional
-//   truncation high = 1.3 mean = 1.0                          # normal std = 0.1 # normal values =
-//   [1, 2, 3]                  # choice (numbers, strings or booleans) relative = true # value =
-//   base value x drawn number ("x nominal") scale = 1.0                         # absolute draws:
-//   value = offset + scale x drawn number offset = 0.0                        #   (numbers, or
-//   arrays with one entry per key) name = "beta_factor"                # the column in runs.csv
-//   (default: the key)
+//   low = 0.7                           # uniform, log_uniform, integer; normal: optional truncation
+//   high = 1.3
+//   mean = 1.0                          # normal
+//   std = 0.1                           # normal
+//   values = [1, 2, 3]                  # choice (numbers, strings or booleans)
+//   relative = true                     # value = base value x drawn number ("x nominal")
+//   scale = 1.0                         # absolute draws: value = offset + scale x drawn number
+//   offset = 0.0                        #   (numbers, or arrays with one entry per key)
+//   name = "beta_factor"                # the column in runs.csv (default: the key)
+// clang-format on
 
 #include <cstdint>
 #include <string>
@@ -33,6 +38,7 @@
 #include <vector>
 
 #include "hydroarc/control/controller_type.hpp"
+#include "hydroarc/sim/scenario.hpp"
 
 namespace hydroarc {
 
@@ -78,7 +84,9 @@ struct CampaignSpec {
   std::string tuned;  ///< as written ("" = defaults)
   long samples = 0;
   std::uint64_t seed = 1;
-  long tune_samples = 16;        ///< M of `hydroarc tune --campaign` (robust tuning)
+  long tune_samples = 16;  ///< M of `hydroarc tune --campaign` (robust tuning)
+  /// runs.csv or runs.h5 (the same values; the journal is CSV either way).
+  OutputFormat format = OutputFormat::kCsv;
   std::vector<std::string> set;  ///< key=value on every base scenario
   std::vector<Draw> draws;
 

@@ -15,6 +15,8 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "hydroarc/sim/closed_loop.hpp"
@@ -112,5 +114,19 @@ class TimeseriesWriter {
 std::unique_ptr<TimeseriesWriter> makeTimeseriesWriter(OutputFormat format,
                                                        const std::filesystem::path& path,
                                                        std::vector<int> columns, int decimation);
+
+/// One column of a table file: float64, int64 or UTF-8 strings, one entry per row.
+struct TableColumn {
+  std::string name;
+  std::variant<std::vector<double>, std::vector<std::int64_t>, std::vector<std::string>> values;
+};
+
+/// Writes a table as an HDF5 file at `path` (which must not exist): one 1-D
+/// dataset per column, named as the column (float64, int64 or variable-length
+/// UTF-8 strings), and the string attributes given (UTF-8) on the file. -0 is
+/// stored as 0, as the CSV prints it. Every column must have the same length.
+/// Throws std::runtime_error naming the path on any failure.
+void writeHdf5Table(const std::filesystem::path& path, const std::vector<TableColumn>& columns,
+                    const std::vector<std::pair<std::string, std::string>>& attributes);
 
 }  // namespace hydroarc
