@@ -225,6 +225,26 @@ std::vector<std::string> tuningFiles(const std::vector<std::string>& configs) {
   return files;
 }
 
+// A profile folder tuned for another control period or declared nominal model
+// would mix gains: OUT/<profile>/profile.toml, if there, must have the same
+// profile keys as the model being tuned (`source` names it in the error).
+void refuseProfileOfAnotherModel(const std::string& out_root, const std::string& profile,
+                                 const hydroarc::NominalModel& nominal, const std::string& source) {
+  namespace fs = std::filesystem;
+  const fs::path existing = fs::path(out_root) / profile / hydroarc::kProfileFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(existing, ec)) return;
+  hydroarc::Scenario old;
+  hydroarc::applyScenarioFile(old, existing.string());
+  if (hydroarc::profileKeys(old.controller.nominal) != hydroarc::profileKeys(nominal)) {
+    throw hydroarc::ConfigError(
+        "--out", "\"" + out_root + "\"",
+        "a folder whose profile '" + profile + "' was tuned for the same control period and " +
+            "declared nominal model as " + source + " (" + existing.string() +
+            " differs): another --out, or remove that folder");
+  }
+}
+
 int tuneCommand(const std::vector<std::string>& names, const std::vector<std::string>& configs,
                 const std::string& out_root, int budget, unsigned threads,
                 const std::vector<std::string>& sets, bool quiet) {
@@ -250,21 +270,7 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
                                         q.source + "\" has it too)");
       }
     }
-    // A profile folder tuned for another declared model would mix gains.
-    const fs::path existing = fs::path(out_root) / p.name / hydroarc::kProfileFile;
-    std::error_code ec;
-    if (fs::is_regular_file(existing, ec)) {
-      hydroarc::Scenario old;
-      hydroarc::applyScenarioFile(old, existing.string());
-      if (hydroarc::profileKeys(old.controller.nominal) !=
-          hydroarc::profileKeys(p.tuning.controller.nominal)) {
-        throw hydroarc::ConfigError(
-            "--out", "\"" + out_root + "\"",
-            "a folder whose profile '" + p.name + "' was tuned for the same control period and " +
-                "declared nominal model as " + file + " (" + existing.string() +
-                " differs): another --out, or remove that folder");
-      }
-    }
+    refuseProfileOfAnotherModel(out_root, p.name, p.tuning.controller.nominal, file);
     profiles.push_back(std::move(p));
   }
   hydroarc::TuningOptions opt;
@@ -396,6 +402,19 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   }
   std::string source = spec_path;
   for (const auto& s : sets) source += " --set " + s;
+  // One set of gains, one profile.toml: every base must declare the same model.
+  const auto keys = hydroarc::profileKeys(plan.base(0, 0).controller.nominal);
+  for (std::size_t s = 1; s < plan.scenarios.size(); ++s) {
+    if (hydroarc::profileKeys(plan.base(s, 0).controller.nominal) != keys) {
+      throw hydroarc::ConfigError(
+          "campaign.base", "\"" + plan.spec.base + "\"",
+          "scenarios that share one control period and declared nominal model for tune "
+          "--campaign (one tuned profile; '" +
+              plan.scenarios[0] + "' and '" + plan.scenarios[s] + "' differ)");
+    }
+  }
+  refuseProfileOfAnotherModel(out_root, plan.spec.name, plan.base(0, 0).controller.nominal,
+                              spec_path);
   hydroarc::TuningOptions opt;
   opt.budget = budget;
   opt.objective = hydroarc::campaignObjective(plan);

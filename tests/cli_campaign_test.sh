@@ -119,6 +119,19 @@ check "tune --campaign: only the asked controller" "[ ! -e '$tmp/robust/s4_box/a
 "$bin" tune --campaign "$spec" --config "$src/configs/tuning.toml" --out "$tmp/robust2" \
   > /dev/null 2>&1
 check "tune --campaign with --config is refused" "[ $? -eq 2 ] && [ ! -e '$tmp/robust2' ]"
+# The profile folder of the campaign's name, tuned for another declared model: refused, untouched.
+cp -r "$tmp/robust" "$tmp/robust3"
+sed -i 's/^valve_gain = .*/valve_gain = 4e-08/' "$tmp/robust3/s4_box/profile.toml"
+before=$(md5sum "$tmp/robust3/s4_box/"* | md5sum)
+"$bin" tune --campaign "$spec" "${short[@]}" --set campaign.tune_samples=2 --controller pid \
+  --budget 3 --quiet --out "$tmp/robust3" > /dev/null 2> "$tmp/robust3.err"
+check "tune --campaign into a profile of another model: exit 2, --out named, files untouched" \
+  "[ $? -eq 2 ] && grep -q \"'--out'\" '$tmp/robust3.err' && [ \"\$(md5sum '$tmp/robust3/s4_box/'* | md5sum)\" = '$before' ]"
+# A suite base whose scenarios declare different models has no one profile.
+printf '[campaign]\nname = "mixed"\nbase = "%s/configs/suite"\ntuned = ""\ncontrollers = ["pid"]\nsamples = 2\n[[draw]]\nkey = "plant.inertia_kgm2"\ndist = "uniform"\nlow = 0.9\nhigh = 1.1\nrelative = true\n' "$src" > "$tmp/mixed.toml"
+"$bin" tune --campaign "$tmp/mixed.toml" --budget 2 --quiet --out "$tmp/robust4" > /dev/null 2> "$tmp/robust4.err"
+check "tune --campaign over scenarios of different declared models: exit 2, campaign.base named" \
+  "[ $? -eq 2 ] && grep -q \"'campaign.base'\" '$tmp/robust4.err' && [ ! -e '$tmp/robust4' ]"
 
 # Bad specs: exit 2, the key named, nothing written.
 bad() {  # NAME KEY ARGS...
