@@ -366,18 +366,8 @@ bool isCampaignDirectoryFile(const std::string& name) {
     const std::size_t n = std::strlen(suffix);
     return name.size() > n && name.compare(name.size() - n, n, suffix) == 0;
   };
-  for (const char* k : kKnown) {
-    if (name == k) return true;
-  }
   if (name[0] != '.' && (ends(".png") || ends(".svg"))) return true;  // figures
-  for (const char* k : kKnown) {
-    const std::string prefix = std::string(".") + k + ".tmp.";
-    if (name.size() > prefix.size() && name.rfind(prefix, 0) == 0 &&
-        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
-      return true;
-    }
-  }
-  return false;
+  return isKnownOrItsTemporary(name, kKnown);
 }
 
 // --------------------------------------------------------------------------- journal
@@ -680,6 +670,12 @@ int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt) {
   runItems(
       plan, opt.threads, [&run] { return run.next(); },
       [&run](std::size_t i, const std::string& row) { run.record(i, row); });
+  return finishCampaign(run, plan, opt, t0,
+                        std::to_string(resolveThreads(opt.threads)) + " threads");
+}
+
+int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
+                   std::chrono::steady_clock::time_point t0, const std::string& workers) {
   if (stopSignal() != 0 && !run.complete()) {
     run.cancelProgress();
     std::fprintf(stderr,
@@ -693,9 +689,9 @@ int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt) {
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf(
       "hydroarc campaign '%s': %ld samples x %zu scenarios x %zu controllers = %zu runs (%zu "
-      "now, %zu from the journal), %u threads, %.1f s; results in %s\n",
+      "now, %zu from the journal), %s, %.1f s; results in %s\n",
       plan.spec.name.c_str(), plan.spec.samples, plan.scenarios.size(), plan.controllers.size(),
-      plan.itemCount(), run.pending().size(), run.reused(), resolveThreads(opt.threads), secs,
+      plan.itemCount(), run.pending().size(), run.reused(), workers.c_str(), secs,
       opt.out_dir.c_str());
   std::fputs(campaignReport(plan, run.results()).c_str(), stdout);
   return 0;

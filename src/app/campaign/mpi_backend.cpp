@@ -104,25 +104,9 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
   }
   local.join();
   if (local_error) std::rethrow_exception(local_error);
-  if (stopSignal() != 0 && !run.complete()) {
-    run.cancelProgress();
-    std::fprintf(stderr,
-                 "hydroarc campaign: stopped by signal %d: %zu of %zu rows are in the journal %s; "
-                 "run the same command with --resume to finish\n",
-                 stopSignal(), run.journal().finished(), plan.itemCount(),
-                 run.journal().path().c_str());
-    return 128 + stopSignal();
-  }
-  run.publish();
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf(
-      "hydroarc campaign '%s': %ld samples x %zu scenarios x %zu controllers = %zu runs (%zu "
-      "now, %zu from the journal), %d ranks x %u threads, %.1f s; results in %s\n",
-      plan.spec.name.c_str(), plan.spec.samples, plan.scenarios.size(), plan.controllers.size(),
-      plan.itemCount(), run.pending().size(), run.reused(), size, resolveThreads(opt.threads), secs,
-      opt.out_dir.c_str());
-  std::fputs(campaignReport(plan, run.results()).c_str(), stdout);
-  return 0;
+  return finishCampaign(run, plan, opt, t0,
+                        std::to_string(size) + " ranks x " +
+                            std::to_string(resolveThreads(opt.threads)) + " threads");
 }
 
 /// Any other rank: worker threads on a local queue, refilled from rank 0.

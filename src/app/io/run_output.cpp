@@ -486,12 +486,16 @@ bool isRunDirectoryFile(const std::string& name) {
       "timeseries.csv",     "timeseries.h5",      "summary.json",
       "config.toml",        "fig2_tracking.png",  "fig2_tracking.svg",
       "fig3_estimates.png", "fig3_estimates.svg", "report.html"};
-  for (const char* k : kKnown) {
+  return isKnownOrItsTemporary(name, kKnown);
+}
+
+bool isKnownOrItsTemporary(const std::string& name, std::span<const char* const> known) {
+  for (const char* k : known) {
     if (name == k) return true;
   }
   // Temporaries left by an atomic writer that was killed: "." + a known name
   // + ".tmp." + digits.
-  for (const char* k : kKnown) {
+  for (const char* k : known) {
     const std::string prefix = std::string(".") + k + ".tmp.";
     if (name.size() > prefix.size() && name.rfind(prefix, 0) == 0 &&
         name.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {

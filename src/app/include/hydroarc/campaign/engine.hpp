@@ -8,6 +8,7 @@
 // aggregates, the resolved spec and summary.json are published as one
 // directory (RunDirectory: the lock, a temporary sibling, one rename).
 
+#include <chrono>
 #include <cstddef>
 #include <filesystem>
 #include <functional>
@@ -172,6 +173,12 @@ class CampaignRun {
 /// done (and published), 128 + signal when stopped (the finished rows are in
 /// the journal; --resume completes it).
 int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt);
+
+/// The end of a campaign begun at t0 on `workers` ("2 threads", "2 ranks x 1
+/// threads"): stopped by a signal, says how to resume and returns 128 +
+/// signal; else publishes the results, prints the end-of-run lines and returns 0.
+int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
+                   std::chrono::steady_clock::time_point t0, const std::string& workers);
 
 /// The end-of-run lines printed on stdout (the aggregate table in short).
 std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& rows);

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -63,6 +64,9 @@ void checkFreeSpace(const std::string& out_dir, std::uintmax_t bytes);
 /// and what `hydroarc plot` writes there. Anything else makes RunDirectory
 /// refuse to replace the directory.
 bool isRunDirectoryFile(const std::string& name);
+/// Whether `name` is one of `known` or the temporary an atomic writer of one
+/// leaves when killed ("." + name + ".tmp." + digits).
+bool isKnownOrItsTemporary(const std::string& name, std::span<const char* const> known);
 
 /// A run directory being written. The constructor takes the lock, checks that
 /// an existing directory holds only run files, and creates the temporary
