@@ -44,39 +44,34 @@ struct DcB3Inputs {
 // Output scales: f2 up to +-1 b2_nominal (the paper's f2 is ~0.1 b2 at 1 rad/s),
 // b2_hat and b3_hat within [0.5, 3] x nominal (also >= the declared minima), f3's
 // remainder (leakage, the flow of the rate error) up to +-1 rad/s of kinematic flow.
-inline RbfNetworkParams<2> defaultDcF2Network() {
-  return {.axes = {RbfAxis{.min = -1.0, .max = 1.0, .centres = 9},
-                   RbfAxis{.min = -std::numbers::pi, .max = std::numbers::pi, .centres = 9}},
+// The four share the output scale (weights O(1)), the rate and the zero start;
+// they differ in their input boxes and weight bounds.
+template <std::size_t D>
+RbfNetworkParams<D> dcNetwork(std::array<RbfAxis, D> axes, double w_min, double w_max) {
+  return {.axes = axes,
           .output_scale = 0.1,
-          .w_min = -10.0,
-          .w_max = 10.0,
+          .w_min = w_min,
+          .w_max = w_max,
           .gamma = 1.0,
           .initial_output = 0.0};
+}
+// Axes: angle [rad], rate [rad/s], x3 = p_L / P_n [-].
+inline constexpr RbfAxis kDcAngleAxis{.min = -1.0, .max = 1.0, .centres = 9};
+inline constexpr RbfAxis kDcRateAxis{
+    .min = -std::numbers::pi, .max = std::numbers::pi, .centres = 9};
+inline constexpr RbfAxis kDcX3Axis{.min = -2.0, .max = 2.0, .centres = 5};
+
+inline RbfNetworkParams<2> defaultDcF2Network() {
+  return dcNetwork<2>({kDcAngleAxis, kDcRateAxis}, -10.0, 10.0);
 }
 inline RbfNetworkParams<1> defaultDcB2Network() {
-  return {.axes = {RbfAxis{.min = -1.0, .max = 1.0, .centres = 9}},
-          .output_scale = 0.1,
-          .w_min = -5.0,
-          .w_max = 20.0,
-          .gamma = 1.0,
-          .initial_output = 0.0};
+  return dcNetwork<1>({kDcAngleAxis}, -5.0, 20.0);
 }
 inline RbfNetworkParams<2> defaultDcF3Network() {
-  return {.axes = {RbfAxis{.min = -std::numbers::pi, .max = std::numbers::pi, .centres = 9},
-                   RbfAxis{.min = -2.0, .max = 2.0, .centres = 5}},
-          .output_scale = 0.1,
-          .w_min = -10.0,
-          .w_max = 10.0,
-          .gamma = 1.0,
-          .initial_output = 0.0};
+  return dcNetwork<2>({kDcRateAxis, kDcX3Axis}, -10.0, 10.0);
 }
 inline RbfNetworkParams<1> defaultDcB3Network() {
-  return {.axes = {RbfAxis{.min = -1.0, .max = 1.0, .centres = 9}},
-          .output_scale = 0.1,
-          .w_min = -5.0,
-          .w_max = 20.0,
-          .gamma = 1.0,
-          .initial_output = 0.0};
+  return dcNetwork<1>({kDcAngleAxis}, -5.0, 20.0);
 }
 
 // Keys nnarc_dc.* (X: type, name, default, range, unit, source, description).
