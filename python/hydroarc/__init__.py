@@ -7,10 +7,18 @@ After `make`, put `build/python` on PYTHONPATH:
     sc.set("controller.adapt", False)
     result = hydroarc.run(sc)          # {'columns': {name: ndarray}, 'summary': {...}}
 
+Campaigns (docs/campaigns.md) as pandas DataFrames with runs.csv's columns:
+
+    runs = hydroarc.campaign("configs/campaigns/s4_box.toml",
+                             set=["campaign.samples=20"])   # in memory, nothing written
+    runs = hydroarc.read_campaign("results/s4_box")         # DIR/runs.csv or runs.h5
+
 The figures and report (hydroarc.plot, hydroarc.report) need only numpy and
-matplotlib, so they also work from the source tree (PYTHONPATH=python) without
-the compiled core.
+matplotlib, and read_campaign only pandas, so they also work from the source
+tree (PYTHONPATH=python) without the compiled core.
 """
+
+from ._campaign import campaign, read_campaign  # noqa: F401  (pandas imported when called)
 
 try:
     from ._core import (  # noqa: F401

@@ -5,8 +5,11 @@ Command line (PYTHONPATH=python, Debian's /usr/bin/python3)::
     python3 -m hydroarc.plot DIR
 
 DIR is a run directory (``hydroarc run --out DIR``: timeseries.csv or .h5,
-summary.json, config.toml) or a comparison directory (comparison.csv). The
-figures and report.html are written into DIR. Exit code 2 if DIR holds neither.
+summary.json, config.toml), a comparison directory (comparison.csv) or a
+campaign directory (``hydroarc campaign --out DIR``: summary.json with a
+"campaign" key and runs.csv or runs.h5; figures in hydroarc.campaign_plot).
+The figures and report.html are written into DIR. Exit code 2 if DIR holds
+none of them.
 """
 
 from __future__ import annotations
@@ -408,16 +411,19 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python3 -m hydroarc.plot",
         description="Figures and report.html for a hydroarc run directory "
-                    "(timeseries.csv) or comparison directory (comparison.csv).")
-    parser.add_argument("dir", type=Path, help="run or comparison directory")
+                    "(timeseries.csv), comparison directory (comparison.csv) or campaign "
+                    "directory (summary.json and runs.csv).")
+    parser.add_argument("dir", type=Path, help="run, comparison or campaign directory")
     parser.add_argument("--no-report", action="store_true", help="figures only")
     args = parser.parse_args(argv)
     d: Path = args.dir
-    run, comp = rundir.is_run_dir(d), rundir.is_comparison_dir(d)
-    if not (run or comp):
+    run, comp, camp = rundir.is_run_dir(d), rundir.is_comparison_dir(d), rundir.is_campaign_dir(d)
+    if not (run or comp or camp):
         why = "does not exist" if not d.exists() else (
             "is not a directory" if not d.is_dir() else
-            f"has neither {rundir.TIMESERIES}, {rundir.TIMESERIES_H5} nor {rundir.COMPARISON}")
+            f"has neither {rundir.TIMESERIES}, {rundir.TIMESERIES_H5}, {rundir.COMPARISON} nor "
+            f"a campaign ({rundir.SUMMARY} with a \"campaign\" key and {rundir.RUNS} or "
+            f"{rundir.RUNS_H5})")
         print(f"hydroarc.plot: error: '{d}' {why}", file=sys.stderr)
         return 2
     from hydroarc import report  # noqa: PLC0415  (report does not need matplotlib)
@@ -428,6 +434,10 @@ def main(argv: list[str] | None = None) -> int:
             written += plot_run(d)
         if comp:
             written += plot_comparison(d)
+        if camp:
+            from hydroarc import campaign_plot  # noqa: PLC0415
+
+            written += campaign_plot.plot_campaign(d)
         if not args.no_report:
             written.append(report.write_report(d))
     except (OSError, ValueError, KeyError) as e:

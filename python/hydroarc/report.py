@@ -1,4 +1,4 @@
-"""Self-contained HTML report of a hydroarc run or comparison directory.
+"""Self-contained HTML report of a hydroarc run, comparison or campaign directory.
 
 ``write_report(DIR)`` writes DIR/report.html: the figures are embedded as
 base64 PNG (the report still works when moved on its own), and the SVG/PNG
@@ -195,18 +195,178 @@ def _comparison_section(d: Path) -> str:
     return "\n".join(parts)
 
 
+# --------------------------------------------------------------------------- campaign
+
+#: aggregate.csv columns shown, with their headings (rates and best as %).
+AGGREGATE_COLUMNS = (
+    ("scenario", "scenario"), ("controller", "controller"), ("n", "n"), ("failed", "failed"),
+    ("diverged", "diverged"), ("unstable", "unstable"), ("chattering", "chattering"),
+    ("failure_rate", "failure rate"), ("chattering_rate", "chattering rate"),
+    ("rms_median", "median RMS [rad]"), ("rms_median_ci", "95 % CI of median"),
+    ("rms_p90", "p90 RMS"), ("rms_p95", "p95 RMS"), ("rms_p95_ci", "95 % CI of p95"),
+    ("rms_p99", "p99 RMS"), ("rms_worst", "worst RMS"), ("max_median", "median max [rad]"),
+    ("max_p95", "p95 max"), ("max_worst", "worst max"), ("best", "best"),
+)
+
+
+def _float(raw: str | None) -> float:
+    try:
+        return float(raw) if raw not in (None, "") else math.nan
+    except ValueError:
+        return math.nan
+
+
+def _aggregate_table(d: Path) -> str:
+    path = d / rundir.AGGREGATE
+    if not path.is_file():
+        return f'<p class="muted">{rundir.AGGREGATE} not found.</p>'
+    _, rows = rundir.read_aggregate(path)
+    # lowest median and p95 RMS of each scenario among the deployable controllers
+    best: set[tuple[int, str]] = set()
+    for col in ("rms_median", "rms_p95"):
+        per: dict[str, tuple[float, int]] = {}
+        for i, r in enumerate(rows):
+            v = _float(r.get(col))
+            if r.get("upper_bound") == "1" or not math.isfinite(v):
+                continue
+            if r["scenario"] not in per or v < per[r["scenario"]][0]:
+                per[r["scenario"]] = (v, i)
+        best |= {(i, col) for _, i in per.values()}
+    head = "".join(f"<th>{_e(h)}</th>" for _, h in AGGREGATE_COLUMNS)
+    body = []
+    for i, r in enumerate(rows):
+        cells = []
+        for col, _ in AGGREGATE_COLUMNS:
+            cls = "num"
+            if col == "controller":
+                text = r.get(col, "") + (" (upper bound)" if r.get("upper_bound") == "1" else "")
+                cls = ""
+            elif col == "scenario":
+                text, cls = r.get(col, ""), ""
+            elif col.endswith("_ci"):
+                lo, hi = _float(r.get(col[:-3] + "_ci_lo")), _float(r.get(col[:-3] + "_ci_hi"))
+                text = f"[{_num(lo)}, {_num(hi)}]"
+            elif col in ("failure_rate", "chattering_rate", "best"):
+                v = _float(r.get(col))
+                text = f"{100 * v:.1f} %" if math.isfinite(v) else "–"
+            else:
+                raw = r.get(col, "")
+                text = raw if col in ("n", "failed", "diverged", "unstable", "chattering") \
+                    else _num(_float(raw))
+            if (i, col) in best:
+                cls += " best"
+            cls = cls.strip()
+            cells.append(f'<td class="{cls}">{_e(text)}</td>' if cls else f"<td>{_e(text)}</td>")
+        warn = _float(r.get("failure_rate")) > 0 or (r.get("failed") not in ("0", "", None))
+        tr = '<tr class="warn">' if warn else "<tr>"
+        body.append(tr + "".join(cells) + "</tr>")
+    return (f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
+            '<p class="muted">Quantiles over the runs that did not fail (type 7; a diverged run '
+            "counts as an infinite error); 95 % intervals: percentile bootstrap. failure rate = "
+            "(diverged + unstable) / (n − failed). best: share of the samples in which the "
+            "controller had the lowest RMS among the deployable controllers. Highlighted: lowest "
+            "median and p95 RMS of each scenario (upper bound excluded). Rows in red: failures. "
+            f'All columns: <a href="{rundir.AGGREGATE}">{rundir.AGGREGATE}</a>.</p>')
+
+
+def _spec_summary(spec: dict[str, Any], summary: dict[str, Any]) -> str:
+    c = spec.get("campaign", {}) if isinstance(spec, dict) else {}
+    items = [
+        ("base", c.get("base")), ("scenarios", ", ".join(map(str, summary.get("scenarios", [])))),
+        ("controllers", ", ".join(map(str, summary.get("controllers", c.get("controllers", []))))),
+        ("tuned gains", c.get("tuned") if c.get("tuned") != "" else "(defaults)"),
+        ("samples", summary.get("samples", c.get("samples"))),
+        ("seed", summary.get("seed", c.get("seed"))),
+        ("set on every base", "; ".join(map(str, c.get("set", []))) or "–"),
+        ("runs", summary.get("items")),
+        ("status counts", ", ".join(f"{k} {v}" for k, v in summary.get("status", {}).items())),
+        ("spec hash", summary.get("spec_hash")), ("program", summary.get("program")),
+    ]
+    rows = "".join(f"<tr><td>{_e(k)}</td><td>{_e(_num(v))}</td></tr>" for k, v in items
+                   if v is not None)
+    parts = [f"<table><tbody>{rows}</tbody></table>"]
+    draws = spec.get("draw", []) if isinstance(spec, dict) else []
+    if draws:
+        drows = []
+        for dr in draws:
+            keys = dr.get("keys") or [dr.get("key")]
+            dist = dr.get("dist", "")
+            if dist == "choice":
+                params = "values " + ", ".join(_num(v) for v in dr.get("values", []))
+            elif dist == "normal":
+                params = f"mean {_num(dr.get('mean'))}, std {_num(dr.get('std'))}"
+                if "low" in dr or "high" in dr:
+                    params += f", in [{_num(dr.get('low'))}, {_num(dr.get('high'))}]"
+            else:
+                params = f"[{_num(dr.get('low'))}, {_num(dr.get('high'))}]"
+            if dr.get("relative"):
+                how = "× the base value"
+            else:
+                sc, off = dr.get("scale", [1.0]), dr.get("offset", [0.0])
+                how = ("offset " + ", ".join(map(_num, off)) + " + scale "
+                       + ", ".join(map(_num, sc)) + " × the number")
+            drows.append(f"<tr><td><code>{_e(dr.get('name', ''))}</code></td>"
+                         f"<td>{_e(', '.join(map(str, keys)))}</td><td>{_e(dist)}</td>"
+                         f"<td>{_e(params)}</td><td>{_e(how)}</td></tr>")
+        parts.append("<h3>Drawn parameters</h3><table><thead><tr><th>column</th><th>keys</th>"
+                     "<th>distribution</th><th>parameters</th><th>value of each key</th></tr>"
+                     f"</thead><tbody>{''.join(drows)}</tbody></table>")
+    return "\n".join(parts)
+
+
+def _campaign_section(d: Path) -> tuple[str, str]:
+    summary = rundir.read_summary(d / rundir.SUMMARY)
+    spec_path = d / rundir.SPEC
+    spec_text = spec_path.read_text(encoding="utf-8") if spec_path.is_file() else None
+    spec = rundir.read_config(spec_path) if spec_text is not None else {}
+    name = str(summary.get("campaign") or d.name)
+    parts = [f"<h2>Campaign <q>{_e(name)}</q></h2>", _spec_summary(spec, summary)]
+    if spec_text is not None:
+        parts.append('<details><summary>Resolved spec (spec.toml)</summary>'
+                     f"<pre>{_e(spec_text)}</pre></details>")
+    parts += ["<h3>Statistics per scenario and controller (aggregate.csv)</h3>", _aggregate_table(d),
+              "<h3>Figures</h3>"]
+    scenarios = [str(s) for s in summary.get("scenarios", [])]
+    draws = [str(dr.get("name")) for dr in spec.get("draw", []) if dr.get("name")]
+    for scen in scenarios:
+        parts.append(_figure(
+            d, rundir.campaign_cdf_stem(scen), f"CDF of the RMS error, scenario '{scen}'",
+            "Empirical CDF per controller (log x) over the runs that did not fail; a diverged run "
+            "is an infinite error, so its curve stops below 1 (the arrow at the right edge gives "
+            "their count); the legend counts diverged, unstable, chattering and failed runs."))
+    for metric in rundir.CAMPAIGN_VS_DRAW_METRICS:
+        for dr in draws:
+            stem = rundir.campaign_vs_draw_stem(metric, dr)
+            png = d / f"{stem}.png"
+            if png.is_file():
+                parts.append(f"<figure>{_img(png, stem)}<figcaption><b>{_e(metric)} against the "
+                             f"drawn <code>{_e(dr)}</code>.</b> One colour per controller, one "
+                             "marker per status (log y); diverged runs on the top edge, failed "
+                             f'runs counted. File: <a href="{_e(png.name)}">PNG</a>.'
+                             "</figcaption></figure>")
+            else:
+                parts.append(f'<p class="muted">{_e(png.name)} not found (make it with '
+                             "<code>hydroarc plot DIR</code>).</p>")
+    return name, "\n".join(parts)
+
+
 def write_report(dir) -> Path:
-    """Writes DIR/report.html for a run and/or comparison directory; returns its path.
+    """Writes DIR/report.html for a run, comparison or campaign directory; returns its path.
 
     Embeds the figures already in DIR (see hydroarc.plot). Raises
-    FileNotFoundError if DIR holds neither timeseries.csv nor comparison.csv.
+    FileNotFoundError if DIR holds neither timeseries.csv, comparison.csv nor a campaign.
     """
     d = Path(dir)
-    run, comp = rundir.is_run_dir(d), rundir.is_comparison_dir(d)
-    if not (run or comp):
+    run, comp, camp = rundir.is_run_dir(d), rundir.is_comparison_dir(d), rundir.is_campaign_dir(d)
+    if not (run or comp or camp):
         raise FileNotFoundError(
-            f"{d}: neither {rundir.TIMESERIES}, {rundir.TIMESERIES_H5} nor {rundir.COMPARISON}")
+            f"{d}: neither {rundir.TIMESERIES}, {rundir.TIMESERIES_H5}, {rundir.COMPARISON} "
+            f"nor a campaign ({rundir.SUMMARY} and {rundir.RUNS} or {rundir.RUNS_H5})")
     sections, title = [], "hydroarc report"
+    if camp:
+        name, sec = _campaign_section(d)
+        title = f"hydroarc campaign — {name}"
+        sections.append(sec)
     if run:
         scenario, sec = _run_section(d)
         title = f"hydroarc run — {scenario}"

@@ -353,10 +353,11 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
     throw ConfigError(key, "\"" + text + "\"", "no such key (run 'hydroarc keys' for the list)");
   }
   // The value is read as it would be in the file, so the same rules apply.
-  // Strings and choices may be written without quotes on the command line.
+  // Strings and choices may be written without quotes on the command line;
+  // quoted, either TOML form ("basic" or 'literal', as toml++ writes strings).
   std::string doc = "v = " + text;
   if ((spec->type == ParamType::kString || spec->type == ParamType::kChoice) &&
-      (text.empty() || text.front() != '"')) {
+      (text.empty() || (text.front() != '"' && text.front() != '\''))) {
     std::ostringstream os;
     os << "v = " << toml::value<std::string>(text);
     doc = os.str();

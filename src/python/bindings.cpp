@@ -1,17 +1,25 @@
-// Python bindings (pybind11): scenarios, runs as numpy arrays, and a controller
-// and a plant to step in a Python loop. Errors in a scenario raise
-// hydroarc.ConfigError with .key, .value and .allowed.
+// Python bindings (pybind11): scenarios, runs as numpy arrays, a controller
+// and a plant to step in a Python loop, and campaigns (the engine of
+// `hydroarc campaign`; hydroarc.campaign builds the DataFrame in Python).
+// Errors in a scenario or a campaign spec raise hydroarc.ConfigError with
+// .key, .value and .allowed.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
+#include "hydroarc/campaign/draw.hpp"
+#include "hydroarc/campaign/engine.hpp"
+#include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/control/controller_type.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
@@ -124,6 +132,128 @@ Measurement measurementFrom(const py::dict& d) {
   m.p_load_Pa = numberAt(d, "p_load_Pa");
   if (d.contains("p_supply_Pa")) m.p_supply_Pa = numberAt(d, "p_supply_Pa");
   return m;
+}
+
+// The program line of a campaign's journal and summary.json: the CLI's
+// (versionLine in apps/hydroarc_main.cpp), so a campaign started by one is
+// resumed by the other when both come from the same build.
+std::string programLine() {
+  std::string v = std::string("hydroarc ") + kVersion;
+  if (*kCommit != '\0') v += std::string(" (commit ") + kCommit + ")";
+  return v;
+}
+
+// Ctrl-C while the GIL is released: Python only records the signal. Each item
+// taken checks it (with the GIL, on the main thread; microseconds against a
+// run's tenth of a second); once raised, no more items are taken, the items in
+// flight finish, and the KeyboardInterrupt is raised again after the run.
+class SignalCheck {
+ public:
+  bool stop() {
+    if (stopped_.load()) return true;
+    py::gil_scoped_acquire gil;
+    if (stopped_.load()) return true;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Fetch(&type_, &value_, &trace_);
+      stopped_ = true;
+    }
+    return stopped_.load();
+  }
+  bool stopped() const { return stopped_.load(); }
+  /// With the GIL held: raises the recorded exception (if any).
+  void rethrow() {
+    if (!stopped_.load()) return;
+    PyErr_Restore(type_, value_, trace_);
+    type_ = value_ = trace_ = nullptr;
+    throw py::error_already_set();
+  }
+
+ private:
+  std::atomic<bool> stopped_{false};
+  PyObject* type_ = nullptr;
+  PyObject* value_ = nullptr;
+  PyObject* trace_ = nullptr;
+};
+
+// hydroarc.campaign's engine: the spec loaded and checked as by `hydroarc
+// campaign` (loadCampaignSpec with the --set overrides, planCampaign), then
+// either the CLI's directory run (lock, journal, resume, one published
+// directory) or, without `out`, the items in memory on `threads` threads.
+// Returns {"header", "rows" (the row lines of runs.csv, in item order, or
+// None when out is given: read DIR/runs.csv), "spec_toml", "published"}.
+py::dict campaignRun(const std::string& spec_path, const std::optional<std::string>& out,
+                     unsigned threads, const std::vector<std::string>& sets, bool resume,
+                     bool quiet) {
+  std::optional<CampaignPlan> plan_store;
+  {
+    py::gil_scoped_release release;  // the bases load and validate in C++ only
+    plan_store.emplace(planCampaign(loadCampaignSpec(spec_path, sets)));
+  }
+  const CampaignPlan& plan = *plan_store;
+  py::dict result;
+  result["header"] = runsCsvHeader(plan);
+  result["spec_toml"] = plan.spec_toml;
+  SignalCheck signal;
+  if (out) {
+    CampaignOptions opt;
+    opt.out_dir = *out;
+    opt.threads = threads;
+    opt.resume = resume;
+    opt.quiet = quiet;
+    opt.program = programLine();
+    std::optional<CampaignRun> run;
+    {
+      py::gil_scoped_release release;
+      run.emplace(plan, opt);
+      if (!run->alreadyPublished()) {
+        runItems(
+            plan, threads,
+            [&]() -> std::optional<std::size_t> {
+              if (signal.stop()) return std::nullopt;
+              return run->next();
+            },
+            [&](std::size_t i, const std::string& row) { run->record(i, row); });
+        if (signal.stopped() && !run->complete()) {
+          run->cancelProgress();
+        } else {
+          run->publish();
+        }
+      }
+    }
+    if (signal.stopped() && !run->alreadyPublished() && !run->complete()) {
+      py::print("hydroarc.campaign: interrupted:", run->journal().finished(), "of",
+                plan.itemCount(), "rows are in the journal", run->journal().path().string(),
+                "; the same call with resume=True finishes it",
+                py::arg("file") = py::module_::import("sys").attr("stderr"));
+      signal.rethrow();
+    }
+    if (!quiet && !run->alreadyPublished()) {
+      py::print(campaignReport(plan, run->results()), py::arg("end") = "");
+    }
+    result["rows"] = py::none();
+    result["published"] = true;
+    return result;
+  }
+  std::vector<std::string> rows(plan.itemCount());
+  {
+    py::gil_scoped_release release;
+    std::atomic<std::size_t> next{0};
+    runItems(
+        plan, threads,
+        [&]() -> std::optional<std::size_t> {
+          if (signal.stop()) return std::nullopt;
+          const std::size_t i = next.fetch_add(1);
+          if (i >= rows.size()) return std::nullopt;
+          return i;
+        },
+        [&](std::size_t i, const std::string& row) { rows[i] = row; });  // one writer per i
+  }
+  signal.rethrow();  // interrupted: nothing kept
+  py::list lines;
+  for (const std::string& r : rows) lines.append(py::str(r));
+  result["rows"] = lines;
+  result["published"] = false;
+  return result;
 }
 
 }  // namespace
@@ -290,6 +420,12 @@ PYBIND11_MODULE(_core, mod) {
       .def_property_readonly("time", &PlantSimulator::time)
       .def_property_readonly("true_rate",
                              [](const PlantSimulator& p) { return p.state().omega_rad_s; });
+
+  mod.def("_campaign", &campaignRun, py::arg("spec"), py::arg("out"), py::arg("threads"),
+          py::arg("set"), py::arg("resume"), py::arg("quiet"),
+          "Engine of hydroarc.campaign (use that): runs a campaign spec; returns the runs.csv "
+          "header, the row lines (in memory) or None (published in out), and the resolved spec");
+  mod.attr("_program") = programLine();
 
   mod.attr("STATUS_SATURATED") = static_cast<unsigned>(kStatusSaturated);
   mod.attr("STATUS_SAFE_STATE") = static_cast<unsigned>(kStatusSafeState);
