@@ -678,8 +678,9 @@ int main(int argc, char** argv) {
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
       "plot",
-      "figures and report.html of a run or comparison directory (python3 -m hydroarc.plot)");
-  plot->add_option("dir", plot_dir, "run or comparison directory")->required();
+      "figures and report.html of a run, comparison or campaign directory (python3 -m "
+      "hydroarc.plot)");
+  plot->add_option("dir", plot_dir, "run, comparison or campaign directory")->required();
 
   bool markdown = false;
   CLI::App* keys =

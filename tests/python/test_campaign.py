@@ -471,3 +471,40 @@ def test_hydroarc_plot_of_a_real_campaign(tmp_path):
     assert n_failed > 0
     html = (out / "report.html").read_text(encoding="utf-8")
     assert "pytest_failing" in html and f"failed {n_failed}" in html
+
+
+def test_ctrl_c_keeps_the_journal_and_resume_finishes_it(tmp_path):
+    """SIGINT (Ctrl-C) in mid-campaign: KeyboardInterrupt, the finished rows in
+    the journal, nothing published; resume=True gives the uninterrupted rows."""
+    import signal  # noqa: PLC0415
+    import time  # noqa: PLC0415
+
+    hydroarc = core()
+    pytest.importorskip("pandas")
+    spec = write_spec(tmp_path, FAILING_SPEC)
+    sets = ["campaign.samples=60", "draw.0.low=0.005"]  # 60 runs, none failed
+    out = tmp_path / "c"
+    journal = tmp_path / ".c.journal.csv"
+    child = subprocess.Popen(
+        [sys.executable, "-c",
+         "import sys, hydroarc; hydroarc.campaign(sys.argv[1], sys.argv[2], threads=1, "
+         "set=sys.argv[3:])", str(spec), str(out), *sets],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        for _ in range(6000):  # until two rows are journaled (at most a minute)
+            if journal.is_file() and journal.read_text().count("\n") >= 3:
+                break
+            time.sleep(0.01)
+        child.send_signal(signal.SIGINT)
+        _, err = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert child.returncode != 0
+    assert "KeyboardInterrupt" in err and "resume=True" in err, err
+    assert not out.exists()  # nothing published
+    done = journal.read_text().count("\n") - 1
+    assert 2 <= done < 60
+    df = hydroarc.campaign(spec, out, set=sets, resume=True)
+    assert not journal.exists()
+    assert_frames_identical(df, hydroarc.campaign(spec, set=sets, threads=2))
