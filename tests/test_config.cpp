@@ -98,6 +98,15 @@ TEST(Config, OverridesUseTheSameValidation) {
   EXPECT_EQ(sc.controller.nnarc.robust_gain, RobustGainMode::kNonlinear);
   applyOverride(sc, "scenario.name=my run");
   EXPECT_EQ(sc.name, "my run");
+  // Quoted, either TOML string form (a campaign's choice values come as 'literal').
+  applyOverride(sc, "reference.type='chirp'");
+  EXPECT_EQ(sc.reference.type, ReferenceType::kChirp);
+  applyOverride(sc, "reference.type=\"sine\"");
+  EXPECT_EQ(sc.reference.type, ReferenceType::kSine);
+  applyOverride(sc, "scenario.name=it's");  // unquoted: the raw text
+  EXPECT_EQ(sc.name, "it's");
+  expectOverrideError("scenario.name='it''s'", "scenario.name");  // quoted, but not TOML
+  expectOverrideError("reference.type='septic'", "reference.type");
   expectOverrideError("plant.inertia_kgm2=-1", "plant.inertia_kgm2");
   expectOverrideError("plant.inertia_kgm2=abc", "plant.inertia_kgm2");
   expectOverrideError("plant.inertia_kgm2=nan", "plant.inertia_kgm2");
