@@ -508,3 +508,28 @@ def test_ctrl_c_keeps_the_journal_and_resume_finishes_it(tmp_path):
     df = hydroarc.campaign(spec, out, set=sets, resume=True)
     assert not journal.exists()
     assert_frames_identical(df, hydroarc.campaign(spec, set=sets, threads=2))
+
+
+def test_pure_python_and_pandas_only_when_asked(tmp_path):
+    """From the source tree (no compiled core): plotting a campaign never imports
+    pandas; read_campaign works and imports it then."""
+    pytest.importorskip("pandas")
+    d = synthetic_campaign(tmp_path / "c")
+    code = (
+        "import sys, hydroarc\n"
+        "from hydroarc import plot\n"
+        "assert plot.main([sys.argv[1], '--no-report']) == 0\n"
+        "assert 'pandas' not in sys.modules, 'pandas imported by import hydroarc or plot'\n"
+        "assert 'hydroarc._core' not in sys.modules\n"
+        "df = hydroarc.read_campaign(sys.argv[1])\n"
+        "assert 'pandas' in sys.modules and len(df) == 12\n"
+        "try:\n"
+        "    hydroarc.campaign(sys.argv[1] + '/spec.toml')\n"
+        "except ImportError as e:\n"
+        "    assert 'compiled core' in str(e)\n"
+        "else:\n"
+        "    raise AssertionError('campaign ran without the core')\n")
+    env = dict(os.environ, PYTHONPATH=str(REPO / "python"))
+    r = subprocess.run([sys.executable, "-c", code, str(d)], capture_output=True, text=True,
+                       env=env)
+    assert r.returncode == 0, r.stderr

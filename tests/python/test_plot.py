@@ -335,7 +335,8 @@ def test_bad_directory_exit_code_2(tmp_path):
     empty.mkdir()
     res = run_cli(str(empty))
     assert res.returncode == 2
-    assert "neither timeseries.csv, timeseries.h5 nor comparison.csv" in res.stderr
+    assert ("neither timeseries.csv, timeseries.h5, comparison.csv nor a campaign"
+            in res.stderr)
     assert "Traceback" not in res.stderr
     assert list(empty.iterdir()) == []
     res = run_cli(str(tmp_path / "missing"))
