@@ -505,6 +505,8 @@ def test_ctrl_c_keeps_the_journal_and_resume_finishes_it(tmp_path):
     assert not out.exists()  # nothing published
     done = journal.read_text().count("\n") - 1
     assert 2 <= done < 60
+    with pytest.raises(hydroarc.ConfigError, match="resume"):  # as the CLI: resume or delete
+        hydroarc.campaign(spec, out, set=sets)
     df = hydroarc.campaign(spec, out, set=sets, resume=True)
     assert not journal.exists()
     assert_frames_identical(df, hydroarc.campaign(spec, set=sets, threads=2))
