@@ -28,7 +28,7 @@ from hydroarc import rundir
 from hydroarc.plot import _STYLE, METRIC_AXES, _new_figure, _save_both, save_figure
 
 #: Size of a CDF figure: 1080 x 660 pixels.
-CDF_FIGSIZE_IN = (9.0, 5.5)
+CDF_FIGSIZE_IN = (10.5, 5.5)
 #: Width of a metric-vs-draw figure, and the height of each scenario's row.
 SCATTER_WIDTH_IN = 9.0
 SCATTER_ROW_IN = 3.6
@@ -124,7 +124,7 @@ def cdf_figure(runs: rundir.CampaignRuns, scenario: str, title: str = "") -> Fig
         ax.set_ylabel("fraction of runs (not failed) with RMS ≤ x")
         ttl = "Empirical CDF of the RMS error per controller"
         ax.set_title(f"{ttl} — {title or 'campaign'}, scenario '{scenario}'", loc="left")
-        ax.legend(loc="upper left", fontsize=7.5)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7.5, title="controller")
     return fig
 
 
