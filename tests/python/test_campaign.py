@@ -20,6 +20,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
+
 REPO = Path(__file__).resolve().parents[2]
 if not os.environ.get("PYTHONPATH"):
     sys.path.insert(0, str(REPO / "python"))
@@ -94,14 +96,6 @@ high = 0.04
 """
 
 
-def binary() -> Path:
-    env = os.environ.get("HYDROARC_BIN")
-    p = Path(env) if env else REPO / "build" / "hydroarc"
-    if not p.is_file():
-        if env:
-            pytest.fail(f"HYDROARC_BIN={env}: no such file")
-        pytest.skip(f"{p} not built")
-    return p
 
 
 def core():
@@ -118,7 +112,7 @@ def write_spec(tmp_path: Path, text: str = SPEC, name: str = "small.toml") -> Pa
 
 
 def cli_campaign(spec: Path, out: Path, *extra: str) -> subprocess.CompletedProcess:
-    return subprocess.run([str(binary()), "campaign", str(spec), "--out", str(out), "--quiet",
+    return subprocess.run([str(hydroarc_bin()), "campaign", str(spec), "--out", str(out), "--quiet",
                            "--threads", "2", *extra], capture_output=True, text=True)
 
 
@@ -247,7 +241,7 @@ def test_resume_of_a_published_and_plotted_campaign(tmp_path):
     out = tmp_path / "c"
     df = hydroarc.campaign(spec, out, set=["campaign.samples=2"])
     # plotted by the CLI's `plot` (figures and report.html join the directory)
-    r = subprocess.run([str(binary()), "plot", str(out)], capture_output=True, text=True)
+    r = subprocess.run([str(hydroarc_bin()), "plot", str(out)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert (out / "report.html").is_file()
     # --resume of the published campaign still recognises it (nothing to run)...
@@ -257,7 +251,7 @@ def test_resume_of_a_published_and_plotted_campaign(tmp_path):
     assert_frames_identical(df, hydroarc.campaign(spec, out, set=["campaign.samples=2"],
                                                   resume=True))
     # ... and re-plotting works.
-    r = subprocess.run([str(binary()), "plot", str(out)], capture_output=True, text=True)
+    r = subprocess.run([str(hydroarc_bin()), "plot", str(out)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     # Without --resume an existing directory is replaced as `hydroarc campaign` replaces it.
     df3 = hydroarc.campaign(spec, out, set=["campaign.samples=2"])
@@ -461,7 +455,7 @@ def test_hydroarc_plot_of_a_real_campaign(tmp_path):
     out = tmp_path / "c"
     r = cli_campaign(spec, out, "--set", "campaign.samples=4")
     assert r.returncode == 0, r.stderr
-    r = subprocess.run([str(binary()), "plot", str(out)], capture_output=True, text=True)
+    r = subprocess.run([str(hydroarc_bin()), "plot", str(out)], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     for name in ("campaign_cdf_s4_mismatch.png", "campaign_cdf_s4_mismatch.svg",
                  "campaign_rms_error_rad_vs_inertia.png", "report.html"):

@@ -13,12 +13,13 @@ from __future__ import annotations
 import csv
 import json
 import math
-import os
 import subprocess
 from pathlib import Path
 
 import numpy as np
 import pytest
+
+from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -67,14 +68,6 @@ high = 0.03
 """
 
 
-def hydroarc_bin() -> Path:
-    env = os.environ.get("HYDROARC_BIN")
-    p = Path(env) if env else REPO / "build" / "hydroarc"
-    if not p.is_file():
-        if env:
-            pytest.fail(f"HYDROARC_BIN={env}: no such file")
-        pytest.skip(f"{p} not built")
-    return p
 
 
 @pytest.fixture(scope="module")

@@ -17,6 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
+
 REPO = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(REPO / "python"))
 
@@ -28,14 +30,6 @@ UNITS = {"t": "s", "theta_ref": "rad", "theta": "rad", "omega": "rad/s", "p_load
          "u": "V", "u_applied": "V", "status": "", "tau_d": "N m"}
 
 
-def hydroarc_bin() -> Path:
-    env = os.environ.get("HYDROARC_BIN")
-    p = Path(env) if env else REPO / "build" / "hydroarc"
-    if not p.is_file():
-        if env:
-            pytest.fail(f"HYDROARC_BIN={env}: no such file")
-        pytest.skip(f"{p} not built")
-    return p
 
 
 def run(out: Path, *sets: str) -> None:

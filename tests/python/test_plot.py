@@ -27,6 +27,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
+
 REPO = Path(__file__).resolve().parents[2]
 PYDIR = REPO / "python"
 sys.path.insert(0, str(PYDIR))
@@ -50,19 +52,6 @@ PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 # --------------------------------------------------------------------------- helpers
 
 
-def hydroarc_bin() -> Path:
-    env = os.environ.get("HYDROARC_BIN")
-    if env:
-        p = Path(env)
-        if not p.is_absolute() and not p.exists():
-            p = REPO / p
-        if not p.is_file():
-            pytest.fail(f"HYDROARC_BIN={env}: no such file")
-        return p
-    p = REPO / "build" / "hydroarc"
-    if not p.is_file():
-        pytest.skip(f"{p} not built (cmake --build build), and HYDROARC_BIN not set")
-    return p
 
 
 def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:

@@ -1,0 +1,27 @@
+"""What the Python tests share: the source tree and the CLI they run."""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+
+
+def hydroarc_bin() -> Path:
+    """The CLI under test: $HYDROARC_BIN (CTest sets it; a relative path is
+    taken from the source tree if not found here), else build/hydroarc (the
+    test is skipped if that was not built)."""
+    env = os.environ.get("HYDROARC_BIN")
+    if env:
+        p = Path(env)
+        if not p.is_absolute() and not p.exists():
+            p = REPO / p
+        if not p.is_file():
+            pytest.fail(f"HYDROARC_BIN={env}: no such file")
+        return p
+    p = REPO / "build" / "hydroarc"
+    if not p.is_file():
+        pytest.skip(f"{p} not built (cmake --build build), and HYDROARC_BIN not set")
+    return p
