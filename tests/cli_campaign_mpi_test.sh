@@ -66,4 +66,31 @@ timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 -
   --out "$tmp/cut" > "$tmp/resume.out" 2>&1
 check "mpirun --resume: exit 0" "[ $? -eq 0 ]"
 check "mpirun --resume: runs.csv == uninterrupted" "cmp -s '$tmp/cut/runs.csv' '$tmp/whole/runs.csv'"
+
+# A rank killed outright (SIGKILL, as a lost node): mpirun ends the job, the rows in the
+# journal stay (a torn last line is dropped), --resume gives the uninterrupted runs.csv.
+"${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --out "$tmp/killed" \
+  > "$tmp/killed.out" 2>&1 &
+pid=$!
+journal="$tmp/.killed.journal.csv"
+for _ in $(seq 1 600); do
+  [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge 12 ] && break
+  sleep 0.02
+done
+victim=""
+for p in $(pgrep -f "campaign $spec.*--out $tmp/killed"); do
+  if tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then
+    victim=$p
+  fi
+done
+check "killed rank: rank 1 found" "[ -n '$victim' ]"
+[ -n "$victim" ] && kill -KILL "$victim"
+wait $pid
+check "killed rank: the job ended unpublished" "[ ! -e '$tmp/killed' ]"
+check "killed rank: the journal holds rows" "[ \$(wc -l < '$journal') -ge 12 ]"
+timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --resume \
+  --out "$tmp/killed" > "$tmp/killed_resume.out" 2>&1
+check "killed rank, --resume: exit 0" "[ $? -eq 0 ]"
+check "killed rank, --resume: runs.csv == uninterrupted" \
+  "cmp -s '$tmp/killed/runs.csv' '$tmp/whole/runs.csv'"
 exit $fail
