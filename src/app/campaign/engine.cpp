@@ -311,9 +311,10 @@ std::string renderRow(const CampaignPlan& plan, const RunRow& r) {
 RunRow parseRow(const CampaignPlan& plan, std::string_view line) {
   const std::vector<std::string> f = splitCsv(line);
   const std::size_t nd = plan.spec.draws.size();
-  if (f.size() != 3 + nd + 1 + kMetricFields + 1) {
+  const std::size_t fields = 3 + nd + 1 + kMetricFields + 1;  // ..., status, metrics, message
+  if (f.size() != fields) {
     throw std::runtime_error("a row of " + std::to_string(f.size()) + " fields, not " +
-                             std::to_string(3 + nd + 2 + kMetricFields));
+                             std::to_string(fields));
   }
   RunRow r;
   r.sample = parseLong(f[0]);

@@ -15,6 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -152,7 +153,11 @@ class CampaignRun {
   /// Writes runs.csv (or runs.h5), aggregate.csv, aggregate.md, spec.toml and summary.json
   /// into the temporary directory, publishes it and removes the journal.
   void publish();
-  const Journal& journal() const { return *journal_; }
+  /// The journal (none when alreadyPublished(): std::logic_error).
+  const Journal& journal() const {
+    if (!journal_) throw std::logic_error("campaign: no journal (already published)");
+    return *journal_;
+  }
   /// Rows of the finished campaign (after publish), in item order.
   const std::vector<RunRow>& results() const { return results_; }
 
