@@ -15,6 +15,10 @@ NnarcController::NnarcController(const NominalModel& nominal, const NnarcGains& 
   b2_init_ = RbfNetwork<1>(p_.b2);
   f3_init_ = RbfNetwork<2>(p_.f3);
   b3_init_ = RbfNetwork<1>(p_.b3);
+  f2_slots_ = factors_.add(f2_init_);
+  b2_slots_ = factors_.add(b2_init_);
+  f3_slots_ = factors_.add(f3_init_);
+  b3_slots_ = factors_.add(b3_init_);
   f2_ = f2_init_;
   b2_ = b2_init_;
   f3_ = f3_init_;
@@ -27,6 +31,7 @@ void NnarcController::doReset(const Measurement& m0) noexcept {
   b2_ = b2_init_;
   f3_ = f3_init_;
   b3_ = b3_init_;
+  factors_.clear();
   sig_ = NnarcSignals{};
 }
 
@@ -49,8 +54,8 @@ NnarcController::Alpha2 NnarcController::alpha2(double x1, double x2hat,
   const double ds_dx2 = 1.0;
   const double ds_dt = -r.ddtheta_rad_s2 - lam * r.dtheta_rad_s;
 
-  const RbfOutput<2> f2o = f2_.evaluate({x1, x2hat});
-  const RbfOutput<1> b2o = b2_.evaluate({x1});
+  const RbfOutput<2> f2o = factors_.evaluate(f2_, f2_slots_, {x1, x2hat});
+  const RbfOutput<1> b2o = factors_.evaluate(b2_, b2_slots_, {x1});
   // b2_hat never goes below its declared positive bound: we divide by it.
   const bool b2_clamped = !(b2o.value > nominal().b2_min);
   const double b2h = b2_clamped ? nominal().b2_min : b2o.value;
@@ -113,8 +118,8 @@ double NnarcController::doStep(const Measurement& m, const ReferenceSample& r,
   const double da2 = a2.d_x1 * x2h + a2.d_x2hat * est.domega_hat + a2.d_t;
 
   // Step 2: flow command q (eq. 31, cross term b2_hat s_hat as in the design notes).
-  const RbfOutput<2> f3o = f3_.evaluate({x2h, x3});
-  const RbfOutput<1> b3o = b3_.evaluate({x1});
+  const RbfOutput<2> f3o = factors_.evaluate(f3_, f3_slots_, {x2h, x3});
+  const RbfOutput<1> b3o = factors_.evaluate(b3_, b3_slots_, {x1});
   const double b3h = (b3o.value > nom.b3_min) ? b3o.value : nom.b3_min;
   const double a3a = (da2 - f3o.value - a2.b2_hat * a2.s_hat) / b3h;
   double k3 = p_.k3s1 + p_.k3s2;

@@ -32,6 +32,10 @@ NnarcDcController::NnarcDcController(const NominalModel& nominal, const NnarcDcG
   b2_init_ = RbfNetwork<1>(p_.b2);
   f3_init_ = RbfNetwork<2>(p_.f3);
   b3_init_ = RbfNetwork<1>(p_.b3);
+  f2_slots_ = factors_.add(f2_init_);
+  b2_slots_ = factors_.add(b2_init_);
+  f3_slots_ = factors_.add(f3_init_);
+  b3_slots_ = factors_.add(b3_init_);
   doReset(Measurement{});
 }
 
@@ -45,6 +49,7 @@ void NnarcDcController::doReset(const Measurement& /*m0*/) noexcept {
   b2_ = b2_init_;
   f3_ = f3_init_;
   b3_ = b3_init_;
+  factors_.clear();
   sig_f2_ = sig_b2_ = sig_f3_ = sig_b3_ = 0.0;
   sig_ = NnarcDcSignals{};
 }
@@ -71,8 +76,8 @@ NnarcDcController::Alpha2 NnarcDcController::alpha2(double z1, double z2hat, dou
 
   // Desired compensation: the networks see the reference, so their outputs
   // move with time only (d/dt through dtheta_d, ddtheta_d).
-  const RbfOutput<2> f2o = f2_.evaluate({r.theta_rad, r.dtheta_rad_s});
-  const RbfOutput<1> b2o = b2_.evaluate({r.theta_rad});
+  const RbfOutput<2> f2o = factors_.evaluate(f2_, f2_slots_, {r.theta_rad, r.dtheta_rad_s});
+  const RbfOutput<1> b2o = factors_.evaluate(b2_, b2_slots_, {r.theta_rad});
   const double f2h = nom.b2_nominal * f2o.value;
   const double df2_dt =
       nom.b2_nominal * (f2o.grad[0] * r.dtheta_rad_s + f2o.grad[1] * r.ddtheta_rad_s2);
@@ -147,8 +152,8 @@ double NnarcDcController::doStep(const Measurement& m, const ReferenceSample& r,
 
   // Step 2 (eq. 31 with the kinematic flow fed forward on the reference rate):
   //   dz3/dt = f3r + b3 q' - d(alpha2)/dt,  f3r = f3 + b3 A K_theta dtheta_d.
-  const RbfOutput<2> f3o = f3_.evaluate({r.dtheta_rad_s, x3});
-  const RbfOutput<1> b3o = b3_.evaluate({r.theta_rad});
+  const RbfOutput<2> f3o = factors_.evaluate(f3_, f3_slots_, {r.dtheta_rad_s, x3});
+  const RbfOutput<1> b3o = factors_.evaluate(b3_, b3_slots_, {r.theta_rad});
   const double f3h = c_f3 * f3o.value;
   const double b3_raw = nom.b3_nominal * (1.0 + b3o.value);
   const double b3h = (b3_raw > nom.b3_min) ? b3_raw : nom.b3_min;

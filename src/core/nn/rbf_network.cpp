@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -23,6 +24,42 @@ Eigen::VectorXd unitInterpolationWeights(int n, double step, double sigma) {
 
 }  // namespace
 
+void RbfAxisGrid::factors(double x, RbfAxisFactors& f) const noexcept {
+  for (int i = 0; i < centres; ++i) {
+    const auto ki = static_cast<std::size_t>(i);
+    const double e = x - c[ki];
+    f.g[ki] = std::exp(-0.5 * e * e * inv_sigma2);
+    f.dg[ki] = -e * inv_sigma2 * f.g[ki];
+  }
+}
+
+bool RbfAxisGrid::sameAs(const RbfAxisGrid& other) const noexcept {
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  if (centres != other.centres || bits(inv_sigma2) != bits(other.inv_sigma2)) return false;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (bits(c[i]) != bits(other.c[i])) return false;
+  return true;
+}
+
+int RbfFactorCache::addGrid(const RbfAxisGrid& grid) {
+  for (int k = 0; k < used_; ++k)
+    if (slots_[static_cast<std::size_t>(k)].grid.sameAs(grid)) return k;
+  if (used_ == kMaxSlots) throw std::length_error("RbfFactorCache: more than 8 distinct grids");
+  slots_[static_cast<std::size_t>(used_)].grid = grid;
+  return used_++;
+}
+
+const RbfAxisFactors& RbfFactorCache::factors(int slot, double x) noexcept {
+  Slot& s = slots_[static_cast<std::size_t>(slot)];
+  const auto x_bits = std::bit_cast<std::uint64_t>(x);
+  if (!s.valid || s.x_bits != x_bits) {
+    s.grid.factors(x, s.f);
+    s.x_bits = x_bits;
+    s.valid = true;
+  }
+  return s.f;
+}
+
 template <int D>
 RbfNetwork<D>::RbfNetwork(const RbfNetworkParams<D>& params) : p_(params) {
   // The same checks as the scenario's (controller.<net>.*), with the inputs unnamed.
@@ -35,8 +72,9 @@ RbfNetwork<D>::RbfNetwork(const RbfNetworkParams<D>& params) : p_(params) {
     lo_[k] = a.min;
     step_[k] = (a.max - a.min) / static_cast<double>(a.centres - 1);
     sigma_[k] = p_.width_factor * step_[k];
-    inv_sigma2_[k] = 1.0 / (sigma_[k] * sigma_[k]);
-    for (int i = 0; i < a.centres; ++i) centres_[k][static_cast<std::size_t>(i)] = centre(d, i);
+    grid_[k].centres = a.centres;
+    grid_[k].inv_sigma2 = 1.0 / (sigma_[k] * sigma_[k]);
+    for (int i = 0; i < a.centres; ++i) grid_[k].c[static_cast<std::size_t>(i)] = centre(d, i);
     neurons_ *= a.centres;
   }
   fitConstant(p_.initial_output);
@@ -49,19 +87,25 @@ double RbfNetwork<D>::centre(int axis, int i) const {
 }
 
 template <int D>
-RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<double, D>& x) {
+RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<double, D>& x) noexcept {
   // Per-axis factors g_d(i) and their x_d-derivatives dg_d(i); only the first
   // n_d of each are written and read (not zeroed: this runs at every sample).
-  std::array<std::array<double, kMaxCentresPerAxis>, D> g;
-  std::array<std::array<double, kMaxCentresPerAxis>, D> dg;
+  std::array<RbfAxisFactors, D> f;
+  std::array<const RbfAxisFactors*, D> fp;
   for (std::size_t d = 0; d < static_cast<std::size_t>(D); ++d) {
-    const double inv_s2 = inv_sigma2_[d];
-    for (int i = 0; i < n_[d]; ++i) {
-      const auto ki = static_cast<std::size_t>(i);
-      const double e = x[d] - centres_[d][ki];
-      g[d][ki] = std::exp(-0.5 * e * e * inv_s2);
-      dg[d][ki] = -e * inv_s2 * g[d][ki];
-    }
+    grid_[d].factors(x[d], f[d]);
+    fp[d] = &f[d];
+  }
+  return evaluate(fp);
+}
+
+template <int D>
+RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<const RbfAxisFactors*, D>& f) noexcept {
+  std::array<const double*, D> g;
+  std::array<const double*, D> dg;
+  for (std::size_t d = 0; d < static_cast<std::size_t>(D); ++d) {
+    g[d] = f[d]->g.data();
+    dg[d] = f[d]->dg.data();
   }
   RbfOutput<D> out;
   if constexpr (D == 1) {
@@ -90,8 +134,8 @@ RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<double, D>& x) {
     }
     std::array<double, kMaxCentresPerAxis> row;
     std::array<double, kMaxCentresPerAxis> drow;
-    const double* g0 = g[0].data();
-    const double* dg0 = dg[0].data();
+    const double* g0 = g[0];
+    const double* dg0 = dg[0];
     int i1 = 0;
     for (; i1 + 1 < n1; i1 += 2) {  // two rows at a time: independent sums
       const double* wa = w_.data() + static_cast<std::ptrdiff_t>(n0) * i1;

@@ -75,6 +75,11 @@ class NnarcController : public Controller {
   RbfNetwork<1> b2_init_;
   RbfNetwork<2> f3_init_;
   RbfNetwork<1> b3_init_;
+  // The networks' Gaussian factors, computed once where two of them have the
+  // same grid on the same input, and the slots of their axes.
+  RbfFactorCache factors_;
+  std::array<int, 2> f2_slots_{}, f3_slots_{};
+  std::array<int, 1> b2_slots_{}, b3_slots_{};
   NnarcSignals sig_{};
 };
 

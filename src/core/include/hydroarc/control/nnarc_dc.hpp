@@ -83,6 +83,11 @@ class NnarcDcController : public Controller {
   RbfNetwork<1> b2_init_;
   RbfNetwork<2> f3_init_;
   RbfNetwork<1> b3_init_;
+  // The networks' Gaussian factors, computed once where two of them have the
+  // same grid on the same input, and the slots of their axes.
+  RbfFactorCache factors_;
+  std::array<int, 2> f2_slots_{}, f3_slots_{};
+  std::array<int, 1> b2_slots_{}, b3_slots_{};
   // The adaptation signals of the last step (sensitivity x Lyapunov signal).
   double sig_f2_ = 0.0, sig_b2_ = 0.0, sig_f3_ = 0.0, sig_b3_ = 0.0;
   NnarcDcSignals sig_{};

@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string>
 #include <string_view>
 
@@ -137,6 +138,28 @@ struct RbfOutput {
   std::array<double, D> grad{};
 };
 
+/// The Gaussian factors of one grid axis at one input value x:
+/// g_i = exp(-(x - c_i)^2 / (2 sigma^2)) and dg_i = d g_i / dx (the first
+/// `centres` entries of each are set).
+struct RbfAxisFactors {
+  std::array<double, kMaxCentresPerAxis> g;
+  std::array<double, kMaxCentresPerAxis> dg;
+};
+
+/// One axis of a network's grid as evaluate() uses it: the centres c_i and
+/// 1/sigma^2, formed once at construction.
+struct RbfAxisGrid {
+  int centres = 0;
+  std::array<double, kMaxCentresPerAxis> c{};  ///< c_i; the entries past `centres` are 0
+  double inv_sigma2 = 0.0;
+
+  /// The factors at x (`centres` exponentials).
+  void factors(double x, RbfAxisFactors& f) const noexcept;
+  /// Same number of centres, same centres and same width, bit for bit: then
+  /// the factors at any x are the same bits.
+  bool sameAs(const RbfAxisGrid& other) const noexcept;
+};
+
 template <int D>
 class RbfNetwork {
   static_assert(D == 1 || D == 2, "RbfNetwork supports 1 or 2 inputs");
@@ -150,7 +173,10 @@ class RbfNetwork {
   explicit RbfNetwork(const RbfNetworkParams<D>& params);
 
   /// Evaluates output and gradient at x; keeps phi(x) for adapt().
-  RbfOutput<D> evaluate(const std::array<double, D>& x);
+  RbfOutput<D> evaluate(const std::array<double, D>& x) noexcept;
+  /// The same with the factors of each axis given: f[d] = grid(d)'s factors
+  /// at x_d (computed here or shared with another network, RbfFactorCache).
+  RbfOutput<D> evaluate(const std::array<const RbfAxisFactors*, D>& f) noexcept;
 
   /// One Euler step of dW/dt = Proj(gamma * phi * signal) with the phi of the
   /// last evaluate(). A weight is committed only if finite, then kept in
@@ -168,6 +194,7 @@ class RbfNetwork {
   double weight(int j) const { return w_[static_cast<std::size_t>(j)]; }
   void setWeight(int j, double w) { w_[static_cast<std::size_t>(j)] = w; }
   double phi(int j) const { return phi_[static_cast<std::size_t>(j)]; }
+  const RbfAxisGrid& grid(int axis) const { return grid_[static_cast<std::size_t>(axis)]; }
 
  private:
   RbfNetworkParams<D> p_{};
@@ -177,8 +204,7 @@ class RbfNetwork {
   std::array<double, D> sigma_{};
   /// Formed once from the above (centre(d, i) and 1/sigma_d^2): the same bits
   /// evaluate() used to form at every call.
-  std::array<std::array<double, kMaxCentresPerAxis>, D> centres_{};
-  std::array<double, D> inv_sigma2_{};
+  std::array<RbfAxisGrid, D> grid_{};
   int neurons_ = 0;
   std::array<double, kMaxNeurons> w_{};
   std::array<double, kMaxNeurons> phi_{};
@@ -186,5 +212,55 @@ class RbfNetwork {
 
 extern template class RbfNetwork<1>;
 extern template class RbfNetwork<2>;
+
+/// Gaussian factors shared by the networks of one controller. Each distinct
+/// axis grid (RbfAxisGrid::sameAs) has one slot, which keeps its factors at
+/// the last input value they were computed for; a network axis whose slot
+/// already holds its input (the same bits) reads them instead of computing
+/// its exponentials again. The factors are a function of grid and input
+/// alone, so every output has the bits of the network's own evaluate(x). In
+/// the paper's configuration of nnarc, f2, b2 and b3 have the same grid on
+/// x1 and f2 and f3 on x2_hat: 23 exponentials per sample instead of 50.
+class RbfFactorCache {
+ public:
+  static constexpr int kMaxSlots = 8;
+
+  /// The slots of net's axes, a new one for a grid not seen before (set-up,
+  /// before the real-time steps). Throws std::length_error past kMaxSlots grids.
+  template <int D>
+  std::array<int, D> add(const RbfNetwork<D>& net) {
+    std::array<int, D> slots{};
+    for (int d = 0; d < D; ++d) slots[static_cast<std::size_t>(d)] = addGrid(net.grid(d));
+    return slots;
+  }
+
+  /// net.evaluate(x), with the factors of axis d from slot slots[d]
+  /// (add(net)'s slots).
+  template <int D>
+  RbfOutput<D> evaluate(RbfNetwork<D>& net, const std::array<int, std::size_t{D}>& slots,
+                        const std::array<double, std::size_t{D}>& x) noexcept {
+    std::array<const RbfAxisFactors*, D> f{};
+    for (std::size_t d = 0; d < static_cast<std::size_t>(D); ++d) f[d] = &factors(slots[d], x[d]);
+    return net.evaluate(f);
+  }
+
+  /// Forgets the stored factors (the next evaluations compute them).
+  void clear() noexcept {
+    for (Slot& s : slots_) s.valid = false;
+  }
+
+ private:
+  struct Slot {
+    RbfAxisGrid grid{};
+    bool valid = false;
+    std::uint64_t x_bits = 0;  ///< the input the factors are for
+    RbfAxisFactors f{};
+  };
+  int addGrid(const RbfAxisGrid& grid);
+  const RbfAxisFactors& factors(int slot, double x) noexcept;
+
+  std::array<Slot, kMaxSlots> slots_{};
+  int used_ = 0;
+};
 
 }  // namespace hydroarc
