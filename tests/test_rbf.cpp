@@ -257,3 +257,93 @@ TEST(Rbf, EvaluateAndAdaptHaveTheBitsOfTheLoopsTheyReplaced) {
     EXPECT_EQ(differingSteps(p2), 0);
   }
 }
+
+namespace {
+
+template <int D>
+bool sameOutput(const RbfOutput<D>& a, const RbfOutput<D>& b) {
+  bool same = sameBits(a.value, b.value);
+  for (std::size_t d = 0; d < static_cast<std::size_t>(D); ++d)
+    same = same && sameBits(a.grad[d], b.grad[d]);
+  return same;
+}
+
+template <int D>
+bool samePhi(const RbfNetwork<D>& net, const LegacyRbf<D>& ref) {
+  bool same = true;
+  for (int j = 0; j < net.neurons(); ++j)
+    same = same && sameBits(net.phi(j), ref.phi[static_cast<std::size_t>(j)]);
+  return same;
+}
+
+template <int D>
+RbfNetworkParams<D> gridded(const std::array<RbfAxis, D>& axes, double width_factor) {
+  RbfNetworkParams<D> p;
+  p.axes = axes;
+  p.width_factor = width_factor;
+  p.output_scale = 30.0;
+  return p;
+}
+
+}  // namespace
+
+// Networks evaluated through one RbfFactorCache, as nnarc and nnarc_dc do,
+// against the loops of the networks evaluated one by one (LegacyRbf, above):
+// the paper's four grids (f2 and f3 share their x2 grid, f2, b2 and b3 their
+// x1 grid), a fifth network whose x1 grid differs from theirs in the width
+// alone (and only in its last bit), inputs that move, repeat, are -0 and +0,
+// NaN and infinite.
+TEST(Rbf, SharedFactorsHaveTheBitsOfEachNetworksOwnEvaluation) {
+  const RbfAxis x1{-1.0, 1.0, 9}, x2{-3.1415926535897931, 3.1415926535897931, 9}, x3{-2.0, 2.0, 5};
+  const double narrower = std::nextafter(1.0, 0.0);
+  std::array<RbfNetwork<2>, 2> nets2{RbfNetwork<2>(gridded<2>({x1, x2}, 1.0)),    // f2
+                                     RbfNetwork<2>(gridded<2>({x2, x3}, 1.0))};   // f3
+  std::array<RbfNetwork<1>, 3> nets1{RbfNetwork<1>(gridded<1>({x1}, 1.0)),        // b2
+                                     RbfNetwork<1>(gridded<1>({x1}, 1.0)),        // b3
+                                     RbfNetwork<1>(gridded<1>({x1}, narrower))};  // not shared
+  for (auto& n : nets2)
+    for (int j = 0; j < n.neurons(); ++j) n.setWeight(j, 0.4 * std::sin(0.9 * j + 1.0));
+  for (auto& n : nets1)
+    for (int j = 0; j < n.neurons(); ++j) n.setWeight(j, 0.3 * std::cos(1.3 * j));
+
+  RbfFactorCache cache;
+  const std::array<int, 2> f2 = cache.add(nets2[0]), f3 = cache.add(nets2[1]);
+  const std::array<int, 1> b2 = cache.add(nets1[0]), b3 = cache.add(nets1[1]),
+                           other = cache.add(nets1[2]);
+  // The grids were recognised as the same, and the narrower one as another.
+  EXPECT_EQ(f3[0], f2[1]);
+  EXPECT_EQ(b2[0], f2[0]);
+  EXPECT_EQ(b3[0], f2[0]);
+  EXPECT_NE(other[0], f2[0]);
+  EXPECT_NE(f3[1], f2[0]);
+  EXPECT_NE(f3[1], f2[1]);
+
+  std::vector<LegacyRbf<2>> ref2{LegacyRbf<2>(nets2[0]), LegacyRbf<2>(nets2[1])};
+  std::vector<LegacyRbf<1>> ref1{LegacyRbf<1>(nets1[0]), LegacyRbf<1>(nets1[1]),
+                                 LegacyRbf<1>(nets1[2])};
+  long differing = 0;
+  for (int k = 0; k < 2000; ++k) {
+    double a = 1.3 * std::sin(0.011 * k), b = 3.5 * std::cos(0.007 * k), c = 0.0;
+    if (k % 5 == 0) a = (k % 10 == 0) ? 0.0 : -0.0;  // the centre at 0, both zeros
+    if (k == 700) a = std::nan("");
+    if (k == 900) b = -std::numeric_limits<double>::infinity();
+    if (k % 3 == 1) c = -1.9 + 0.001 * k;  // otherwise x3 repeats from sample to sample
+    bool same = true;
+    // The order of nnarc's step: f2(x1, x2), b2(x1), f3(x2, x3), b3(x1), then
+    // the network that shares nothing.
+    same = same && sameOutput(cache.evaluate(nets2[0], f2, {a, b}), ref2[0].evaluate({a, b}));
+    same = same && sameOutput(cache.evaluate(nets1[0], b2, {a}), ref1[0].evaluate({a}));
+    same = same && sameOutput(cache.evaluate(nets2[1], f3, {b, c}), ref2[1].evaluate({b, c}));
+    same = same && sameOutput(cache.evaluate(nets1[1], b3, {a}), ref1[1].evaluate({a}));
+    same = same && sameOutput(cache.evaluate(nets1[2], other, {a}), ref1[2].evaluate({a}));
+    // A network on a shared grid with another input than the others' (b3 on x2's
+    // value, clipped into its box).
+    const double b_in = std::clamp(b, -1.0, 1.0);
+    same = same && sameOutput(cache.evaluate(nets1[1], b3, {b_in}), ref1[1].evaluate({b_in}));
+    same = same && samePhi(nets2[0], ref2[0]) && samePhi(nets2[1], ref2[1]) &&
+           samePhi(nets1[0], ref1[0]) && samePhi(nets1[1], ref1[1]) && samePhi(nets1[2], ref1[2]);
+    if (!same) ++differing;
+    if (k == 1000) cache.clear();
+  }
+  EXPECT_EQ(differing, 0);
+}
