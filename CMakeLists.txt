@@ -8,6 +8,8 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
+include(cmake/HydroarcNoFma.cmake)  # the reference bits need a target without FMA
+
 option(HYDROARC_BUILD_TESTS "Build the test suite" ON)
 option(HYDROARC_WARNINGS_AS_ERRORS "Treat warnings as errors" ON)
 
