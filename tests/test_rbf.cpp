@@ -236,7 +236,10 @@ long differingSteps(const RbfNetworkParams<D>& p) {
 
 }  // namespace
 
-TEST(Rbf, EvaluateAndAdaptHaveTheBitsOfTheLoopsTheyReplaced) {
+namespace {
+
+// differingSteps on 1-D and 2-D networks: 0 everywhere.
+void expectTheLegacyBits() {
   RbfNetworkParams<1> p1;
   p1.axes = {RbfAxis{-1.0, 1.0, 9}};
   p1.w_min = 0.0;
@@ -256,6 +259,28 @@ TEST(Rbf, EvaluateAndAdaptHaveTheBitsOfTheLoopsTheyReplaced) {
     p2.gamma = 20.0;
     EXPECT_EQ(differingSteps(p2), 0);
   }
+}
+
+}  // namespace
+
+TEST(Rbf, EvaluateAndAdaptHaveTheBitsOfTheLoopsTheyReplaced) {
+  expectTheLegacyBits();
+}
+
+// adapt()'s loop compiled for the baseline x86-64 and for AVX2 (run when the
+// CPU has it): each against the legacy loops.
+TEST(Rbf, BaselineAndAvx2AdaptLoopsHaveTheLegacyBits) {
+  const RbfLoops chosen = rbfLoops();
+  ASSERT_TRUE(setRbfLoops(RbfLoops::kBaseline));
+  EXPECT_EQ(rbfLoops(), RbfLoops::kBaseline);
+  expectTheLegacyBits();
+  const bool avx2 = setRbfLoops(RbfLoops::kAvx2);
+  if (avx2) {
+    EXPECT_EQ(rbfLoops(), RbfLoops::kAvx2);
+    expectTheLegacyBits();
+  }
+  setRbfLoops(chosen);
+  if (!avx2) GTEST_SKIP() << "no AVX2 here: the baseline loop alone was checked";
 }
 
 namespace {

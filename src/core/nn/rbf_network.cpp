@@ -2,10 +2,18 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+// adapt()'s loop has an AVX2 version on x86-64 with GCC or clang (see adaptBaseline).
+#if (defined(__x86_64__) || defined(__i386__)) && defined(__GNUC__) && !defined(__AVX2__)
+#define HYDROARC_RBF_AVX2 1
+#else
+#define HYDROARC_RBF_AVX2 0
+#endif
 
 namespace hydroarc {
 namespace {
@@ -22,7 +30,64 @@ Eigen::VectorXd unitInterpolationWeights(int n, double step, double sigma) {
   return g.ldlt().solve(Eigen::VectorXd::Ones(n));
 }
 
+// One Euler step of the projected law on n weights (adapt()): projectRate,
+// the finite check and std::clamp (= min(max(next, lo), hi)) written as
+// selects, so that the loop has no branch and is vectorised: the same
+// operations on every weight, the same bits.
+[[gnu::always_inline]] inline void adaptLoop(double* w, const double* phi, int n, double gamma,
+                                             double signal, double dt, double lo,
+                                             double hi) noexcept {
+  for (int j = 0; j < n; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    const double wk = w[k];
+    const double raw = gamma * phi[k] * signal;
+    const bool blocked = (wk >= hi && raw > 0.0) || (wk <= lo && raw < 0.0);
+    const double rate = blocked ? 0.0 : raw;
+    const double next = wk + dt * rate;
+    const double above_lo = (next < lo) ? lo : next;
+    const double clamped = (hi < above_lo) ? hi : above_lo;
+    // PX4-style: commit only a finite value (|next| <= max is false for NaN and inf).
+    w[k] = (std::fabs(next) <= std::numeric_limits<double>::max()) ? clamped : wk;
+  }
+}
+
+// The loop compiled for the baseline target (x86-64: SSE2, two weights per
+// instruction) and, on x86-64, for AVX2 (four; no FMA: -mavx2 does not enable
+// it, so nothing is contracted and each lane does the baseline's operations).
+void adaptBaseline(double* w, const double* phi, int n, double gamma, double signal, double dt,
+                   double lo, double hi) noexcept {
+  adaptLoop(w, phi, n, gamma, signal, dt, lo, hi);
+}
+
+#if HYDROARC_RBF_AVX2
+[[gnu::target("avx2")]] void adaptAvx2(double* w, const double* phi, int n, double gamma,
+                                       double signal, double dt, double lo, double hi) noexcept {
+  adaptLoop(w, phi, n, gamma, signal, dt, lo, hi);
+}
+
+bool cpuHasAvx2() noexcept {
+  __builtin_cpu_init();  // may run before the library's other initialisers
+  return __builtin_cpu_supports("avx2") != 0;
+}
+#else
+bool cpuHasAvx2() noexcept {
+  return false;
+}
+#endif
+
+std::atomic<RbfLoops> g_loops{cpuHasAvx2() ? RbfLoops::kAvx2 : RbfLoops::kBaseline};
+
 }  // namespace
+
+RbfLoops rbfLoops() noexcept {
+  return g_loops.load(std::memory_order_relaxed);
+}
+
+bool setRbfLoops(RbfLoops loops) noexcept {
+  if (loops == RbfLoops::kAvx2 && !cpuHasAvx2()) return false;
+  g_loops.store(loops, std::memory_order_relaxed);
+  return true;
+}
 
 void RbfAxisGrid::factors(double x, RbfAxisFactors& f) const noexcept {
   for (int i = 0; i < centres; ++i) {
@@ -177,23 +242,14 @@ RbfOutput<D> RbfNetwork<D>::evaluate(const std::array<const RbfAxisFactors*, D>&
 }
 
 template <int D>
-void RbfNetwork<D>::adapt(double signal, double dt) {
-  // projectRate, the finite check and std::clamp (= min(max(next, lo), hi))
-  // written as selects, so that the loop has no branch and is vectorised: the
-  // same operations on every weight, the same bits.
-  const double gamma = p_.gamma, lo = p_.w_min, hi = p_.w_max;
-  for (int j = 0; j < neurons_; ++j) {
-    const auto k = static_cast<std::size_t>(j);
-    const double w = w_[k];
-    const double raw = gamma * phi_[k] * signal;
-    const bool blocked = (w >= hi && raw > 0.0) || (w <= lo && raw < 0.0);
-    const double rate = blocked ? 0.0 : raw;
-    const double next = w + dt * rate;
-    const double above_lo = (next < lo) ? lo : next;
-    const double clamped = (hi < above_lo) ? hi : above_lo;
-    // PX4-style: commit only a finite value (|next| <= max is false for NaN and inf).
-    w_[k] = (std::fabs(next) <= std::numeric_limits<double>::max()) ? clamped : w;
+void RbfNetwork<D>::adapt(double signal, double dt) noexcept {
+#if HYDROARC_RBF_AVX2
+  if (g_loops.load(std::memory_order_relaxed) == RbfLoops::kAvx2) {
+    adaptAvx2(w_.data(), phi_.data(), neurons_, p_.gamma, signal, dt, p_.w_min, p_.w_max);
+    return;
   }
+#endif
+  adaptBaseline(w_.data(), phi_.data(), neurons_, p_.gamma, signal, dt, p_.w_min, p_.w_max);
 }
 
 template <int D>

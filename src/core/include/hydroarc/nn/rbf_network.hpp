@@ -131,6 +131,17 @@ inline double projectRate(double w, double rate, double w_min, double w_max) {
   return rate;
 }
 
+/// The compiled versions of adapt()'s loop over the weights: the baseline
+/// one (x86-64: SSE2, two weights per instruction) and, on x86-64, an AVX2 one
+/// (four), run when the CPU has AVX2. Neither uses FMA, and both do the scalar
+/// loop's operations, in its order, on every weight: the same bits (tested).
+enum class RbfLoops { kBaseline, kAvx2 };
+/// The version every network's adapt() runs.
+RbfLoops rbfLoops() noexcept;
+/// Selects it (for tests; no allocation, no lock). kAvx2 is refused (false)
+/// where the CPU or the build has no AVX2 version.
+bool setRbfLoops(RbfLoops loops) noexcept;
+
 /// Value and input gradient of the network output at the last evaluated point.
 template <int D>
 struct RbfOutput {
@@ -181,7 +192,7 @@ class RbfNetwork {
   /// One Euler step of dW/dt = Proj(gamma * phi * signal) with the phi of the
   /// last evaluate(). A weight is committed only if finite, then kept in
   /// [w_min, w_max] (the discrete step could overshoot the bound).
-  void adapt(double signal, double dt);
+  void adapt(double signal, double dt) noexcept;
 
   /// Sets every weight to make the output the constant `value` at the centres.
   void fitConstant(double value);
