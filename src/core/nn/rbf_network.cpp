@@ -75,6 +75,7 @@ bool cpuHasAvx2() noexcept {
 }
 #endif
 
+static_assert(std::atomic<RbfLoops>::is_always_lock_free, "adapt() reads it at every sample");
 std::atomic<RbfLoops> g_loops{cpuHasAvx2() ? RbfLoops::kAvx2 : RbfLoops::kBaseline};
 
 }  // namespace
