@@ -99,6 +99,13 @@ add_test(NAME install.consumers
           bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR}
           ${PROJECT_SOURCE_DIR})
 
+# The configure-time FMA guard (cmake/HydroarcNoFma.cmake): fails with -mfma,
+# naming the flag and HYDROARC_ALLOW_FMA, and configures with the option on.
+add_test(NAME cmake.fma_guard
+  COMMAND ${CMAKE_COMMAND} -E env CMAKE=${CMAKE_COMMAND}
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/fma_guard_test.sh ${PROJECT_SOURCE_DIR}
+          ${CMAKE_CXX_COMPILER})
+
 # The example C program: runs the controller against the plant through the C API.
 add_test(NAME capi.c_loop_example COMMAND c_loop)
 set_tests_properties(capi.c_loop_example PROPERTIES PASS_REGULAR_EXPRESSION "bad commands 0")
