@@ -14,6 +14,11 @@
 set -euo pipefail
 old=$(readlink -f "$1"); new=$(readlink -f "$2")
 work=${3:-$(mktemp -d)}
+# Outputs of an earlier check would be compared as if fresh: refuse them.
+if [ -n "$(ls -A "$work" 2>/dev/null)" ]; then
+  echo "behaviour-check: '$work' is not empty (an earlier check's outputs?): give an empty or new folder" >&2
+  exit 2
+fi
 cd "$(dirname "$0")/.."
 produce() {
   local bin=$1 out=$2
