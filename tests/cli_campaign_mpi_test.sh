@@ -54,10 +54,7 @@ long=(--set simulation.duration_s=1.0 --set simulation.window_start_s=0.5 --set 
   > "$tmp/cut.out" 2>&1 &
 pid=$!
 journal="$tmp/.cut.journal.csv"
-for _ in $(seq 1 600); do
-  [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge 12 ] && break
-  sleep 0.02
-done
+wait_for_lines "$journal" 12
 kill -TERM $pid
 wait $pid
 check "mpirun stopped: nothing published" "[ ! -e '$tmp/cut' ]"
@@ -73,10 +70,7 @@ check "mpirun --resume: runs.csv == uninterrupted" "cmp -s '$tmp/cut/runs.csv' '
   > "$tmp/killed.out" 2>&1 &
 pid=$!
 journal="$tmp/.killed.journal.csv"
-for _ in $(seq 1 600); do
-  [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge 12 ] && break
-  sleep 0.02
-done
+wait_for_lines "$journal" 12
 victim=""
 for p in $(pgrep -f "campaign $spec.*--out $tmp/killed"); do
   if tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then

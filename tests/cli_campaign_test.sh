@@ -69,10 +69,7 @@ check "uninterrupted campaign exits 0" "[ $? -eq 0 ]"
 "$bin" campaign "$spec" "${long[@]}" --quiet --out "$tmp/cut" > /dev/null 2> "$tmp/cut.err" &
 pid=$!
 journal="$tmp/.cut.journal.csv"
-for _ in $(seq 1 400); do
-  [ -f "$journal" ] && [ "$(wc -l < "$journal")" -ge 12 ] && break
-  sleep 0.02
-done
+wait_for_lines "$journal" 12 400
 kill -TERM $pid
 wait $pid
 rc=$?
