@@ -148,6 +148,15 @@ check "file too large: names timeseries.csv and the reason" \
   "grep -q \"timeseries.csv': File too large\" '$tmp/err'"
 check "file too large: no temporary left, previous contents intact" \
   "no_temps '$out' && diff -r '$tmp/sig_before' '$out' > /dev/null"
+# The same in HDF5: libhdf5 is left with a file it could not close; exit 1, not a crash
+# in its exit handler (SIGSEGV, 139, before H5dont_atexit).
+(ulimit -f 200; "$bin" run --out "$out" "${short[@]}" --set output.format=hdf5 > /dev/null 2> "$tmp/err")
+rc=$?
+check "HDF5, file too large: exit 1" "[ $rc -eq 1 ]"
+check "HDF5, file too large: names timeseries.h5 and the reason" \
+  "grep -q \"timeseries.h5': File too large\" '$tmp/err'"
+check "HDF5, file too large: no temporary left, previous contents intact" \
+  "no_temps '$out' && diff -r '$tmp/sig_before' '$out' > /dev/null"
 
 # --- a symlinked --out: the link stays a link, the run lands in its target
 mkdir -p "$tmp/real_target"

@@ -250,6 +250,10 @@ TEST(CampaignSpec, ErrorsNameTheKey) {
           .key(),
       "draw.0.std");
   EXPECT_EQ(specError(specText(u + "colour = 3\n")).key(), "draw.0.colour");
+  // runs.h5 names a dataset by the column: . and .. are not names.
+  EXPECT_EQ(specError(specText(u + "name = \".\"\n")).key(), "draw.0.name");
+  EXPECT_EQ(specError(specText(u + "name = \"..\"\n")).key(), "draw.0.name");
+  EXPECT_EQ(specError(specText(u + "name = \"status\"\n")).key(), "draw.0.name");
   EXPECT_EQ(specError(specText(u + "mean = 3\n")).key(), "draw.0.mean");  // not a uniform's
   EXPECT_EQ(specError(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"gamma\"\n")).key(),
             "draw.0.dist");

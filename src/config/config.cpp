@@ -366,7 +366,12 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
   try {
     t = toml::parse(std::string_view(doc), std::string_view("--set"));
   } catch (const toml::parse_error&) {
-    throw ConfigError(key, "\"" + text + "\"", spec->allowed);
+    const bool text_key = spec->type == ParamType::kString || spec->type == ParamType::kChoice;
+    throw ConfigError(key, "\"" + text + "\"",
+                      text_key ? spec->allowed +
+                                     ", written unquoted (the raw text) or as a TOML string "
+                                     "(\"...\" or '...')"
+                               : spec->allowed);
   }
   const toml::node* n = t.get("v");
   if (n == nullptr || n->is_table() || n->is_array()) {

@@ -614,10 +614,10 @@ void CampaignRun::publish() {
   }
   json += "}\n}\n";
   if (plan_.spec.format == OutputFormat::kHdf5) {
-    writeHdf5Table(dir_->tempDir() / "runs.h5", runsTable(plan_, results_),
-                   {{"columns", runsCsvHeader(plan_)},
-                    {"spec_toml", plan_.spec_toml},
-                    {"summary_json", json}});
+    dir_->writeFile("runs.h5",
+                    renderHdf5Table(runsTable(plan_, results_), {{"columns", runsCsvHeader(plan_)},
+                                                                 {"spec_toml", plan_.spec_toml},
+                                                                 {"summary_json", json}}));
   } else {
     dir_->writeFile("runs.csv", runs);
   }

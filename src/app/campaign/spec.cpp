@@ -336,10 +336,11 @@ Draw parseDraw(const toml::table& t, std::size_t index) {
   } else {
     for (const auto& k : d.keys) d.name += (d.name.empty() ? "" : "+") + k;
   }
-  if (!validName(d.name) || isFixedColumn(d.name)) {
+  // A column of runs.csv and a dataset of runs.h5 (which refuses . and ..).
+  if (!validName(d.name) || isFixedColumn(d.name) || d.name == "." || d.name == "..") {
     throw ConfigError(p + "name", tomlQuoted(d.name),
                       "letters, digits and _ . + - (a column of runs.csv, not a fixed column's "
-                      "name)");
+                      "name, not . or ..)");
   }
   return d;
 }

@@ -193,6 +193,17 @@ class H5Id {
   herr_t (*close_)(hid_t) = nullptr;
 };
 
+/// Before the first HDF5 call of the process: no clean-up of libhdf5 at exit.
+/// Every file is closed explicitly; a file whose close failed (a full disk)
+/// stays half-closed in the library, and its exit handler would crash on it
+/// (SIGSEGV in H5F__close_cb) after the error was reported. Ignored if the
+/// library was already in use (e.g. h5py in the same process).
+void h5Start() {
+  static std::once_flag once;
+  std::call_once(once, [] { (void)H5dont_atexit(); });
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions
+}
+
 [[noreturn]] void h5Fail(const std::string& what, const fs::path& path) {
   const int err = errno;
   throw std::runtime_error(what + " '" + path.string() +
@@ -229,13 +240,17 @@ class Hdf5Writer final : public TimeseriesWriter {
  public:
   Hdf5Writer(fs::path path, std::vector<int> columns)
       : path_(std::move(path)), columns_(std::move(columns)) {
-    H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions below
+    h5Start();  // errors become exceptions below
     errno = 0;
     file_ = H5Id(H5Fcreate(path_.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
     if (!file_.ok()) fail("cannot create");
     H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
     const hsize_t chunk = kBlock;
-    if (!dcpl.ok() || H5Pset_chunk(dcpl.get(), 1, &chunk) < 0) fail("cannot create");
+    // No object times: the same run gives the same bytes (no clock in results).
+    if (!dcpl.ok() || H5Pset_chunk(dcpl.get(), 1, &chunk) < 0 ||
+        H5Pset_obj_track_times(dcpl.get(), 0) < 0) {
+      fail("cannot create");
+    }
     std::string header;
     for (const int c : columns_) {
       const hsize_t zero = 0;
@@ -632,31 +647,40 @@ std::unique_ptr<TimeseriesWriter> makeTimeseriesWriter(OutputFormat format, cons
   return std::make_unique<AsyncWriter>(std::move(inner), decimation);
 }
 
-void writeHdf5Table(const fs::path& path, const std::vector<TableColumn>& columns,
-                    const std::vector<std::pair<std::string, std::string>>& attributes) {
-  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors become exceptions
+std::string renderHdf5Table(const std::vector<TableColumn>& columns,
+                            const std::vector<std::pair<std::string, std::string>>& attributes) {
+  h5Start();  // errors become exceptions
   const auto rows = [](const TableColumn& c) {
     return std::visit([](const auto& v) { return v.size(); }, c.values);
   };
   const std::size_t n = columns.empty() ? 0 : rows(columns.front());
   for (const TableColumn& c : columns) {
-    if (rows(c) != n) throw std::logic_error("writeHdf5Table: columns of different lengths");
+    if (rows(c) != n) throw std::logic_error("renderHdf5Table: columns of different lengths");
   }
+  // The file is built in memory (the core driver, no backing store): libhdf5
+  // does no file I/O, so a full disk is an ordinary write error of the caller,
+  // never a half-closed HDF5 file.
+  const fs::path name("table.h5 (in memory)");
+  H5Id fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.ok() || H5Pset_fapl_core(fapl.get(), std::size_t{1} << 20, 0) < 0)
+    h5Fail("cannot create", name);
   errno = 0;
-  H5Id file(H5Fcreate(path.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-  if (!file.ok()) h5Fail("cannot create", path);
+  H5Id file(H5Fcreate(name.c_str(), H5F_ACC_EXCL, H5P_DEFAULT, fapl.get()), H5Fclose);
+  if (!file.ok()) h5Fail("cannot create", name);
   const hsize_t len = n;
   H5Id space(H5Screate_simple(1, &len, nullptr), H5Sclose);
-  if (!space.ok()) h5Fail("cannot create", path);
+  H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  // No object times: the same table gives the same bytes (no clock in results).
+  if (!space.ok() || !dcpl.ok() || H5Pset_obj_track_times(dcpl.get(), 0) < 0)
+    h5Fail("cannot create", name);
   for (const TableColumn& c : columns) {
     const auto dataset = [&](hid_t file_type, hid_t mem_type, const void* data) {
       H5Id ds(H5Dcreate2(file.get(), c.name.c_str(), file_type, space.get(), H5P_DEFAULT,
-                         H5P_DEFAULT, H5P_DEFAULT),
+                         dcpl.get(), H5P_DEFAULT),
               H5Dclose);
-      errno = 0;
       if (!ds.ok() ||
           (n > 0 && H5Dwrite(ds.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0)) {
-        h5Fail("cannot write dataset '" + c.name + "' to", path);
+        h5Fail("cannot write dataset '" + c.name + "' to", name);
       }
     };
     if (const auto* reals = std::get_if<std::vector<double>>(&c.values)) {
@@ -672,15 +696,21 @@ void writeHdf5Table(const fs::path& path, const std::vector<TableColumn>& column
       std::vector<const char*> p;
       p.reserve(texts.size());
       for (const std::string& t : texts) p.push_back(t.c_str());
-      const H5Id type = h5Utf8Type(path);
+      const H5Id type = h5Utf8Type(name);
       dataset(type.get(), type.get(), p.data());
     }
   }
-  for (const auto& [name, text] : attributes) {
-    h5StringAttribute(file.get(), name.c_str(), text, path);
+  for (const auto& [attr, text] : attributes) {
+    h5StringAttribute(file.get(), attr.c_str(), text, name);
   }
-  errno = 0;
-  if (!file.reset()) h5Fail("cannot write", path);
+  if (H5Fflush(file.get(), H5F_SCOPE_GLOBAL) < 0) h5Fail("cannot write", name);
+  const ssize_t size = H5Fget_file_image(file.get(), nullptr, 0);
+  if (size <= 0) h5Fail("cannot write", name);
+  std::string image(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(file.get(), image.data(), image.size()) != size)
+    h5Fail("cannot write", name);
+  if (!file.reset()) h5Fail("cannot write", name);
+  return image;
 }
 
 }  // namespace hydroarc

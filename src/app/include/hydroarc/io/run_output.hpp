@@ -125,12 +125,13 @@ struct TableColumn {
   std::variant<std::vector<double>, std::vector<std::int64_t>, std::vector<std::string>> values;
 };
 
-/// Writes a table as an HDF5 file at `path` (which must not exist): one 1-D
-/// dataset per column, named as the column (float64, int64 or variable-length
-/// UTF-8 strings), and the string attributes given (UTF-8) on the file. -0 is
-/// stored as 0, as the CSV prints it. Every column must have the same length.
-/// Throws std::runtime_error naming the path on any failure.
-void writeHdf5Table(const std::filesystem::path& path, const std::vector<TableColumn>& columns,
-                    const std::vector<std::pair<std::string, std::string>>& attributes);
+/// A table as the bytes of an HDF5 file (built in memory; write them with
+/// RunDirectory::writeFile): one 1-D dataset per column, named as the column
+/// (float64, int64 or variable-length UTF-8 strings), and the string attributes
+/// given (UTF-8) on the file. -0 is stored as 0, as the CSV prints it; no object
+/// times are stored, so the same table gives the same bytes. Every column must
+/// have the same length. Throws std::runtime_error on a libhdf5 failure.
+std::string renderHdf5Table(const std::vector<TableColumn>& columns,
+                            const std::vector<std::pair<std::string, std::string>>& attributes);
 
 }  // namespace hydroarc
