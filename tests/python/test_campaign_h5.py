@@ -76,25 +76,31 @@ def campaign(tmp_path_factory):
     spec = base / "spec.toml"
     spec.write_text(SPEC.format(base=REPO / "configs" / "paper.toml"))
     outs = {}
-    for fmt in ("csv", "hdf5"):
+    for fmt in ("csv", "hdf5", "hdf5_again"):
         out = base / fmt
         subprocess.run([str(hydroarc_bin()), "campaign", str(spec), "--out", str(out), "--quiet",
-                        "--threads", "2", "--set", f"campaign.format={fmt}"],
+                        "--threads", "2", "--set", f"campaign.format={fmt.split('_')[0]}"],
                        check=True, capture_output=True, timeout=300)
         outs[fmt] = out
-    return outs["csv"], outs["hdf5"]
+    return outs["csv"], outs["hdf5"], outs["hdf5_again"]
 
 
 def test_each_format_writes_only_its_runs_file(campaign):
-    c, h = campaign
+    c, h, _ = campaign
     assert (c / "runs.csv").is_file() and not (c / "runs.h5").exists()
     assert (h / "runs.h5").is_file() and not (h / "runs.csv").exists()
     # The aggregates do not depend on the format.
     assert (c / "aggregate.csv").read_bytes() == (h / "aggregate.csv").read_bytes()
 
 
+def test_the_same_campaign_gives_the_same_runs_h5_bytes(campaign):
+    _, h, again = campaign
+    # No clock in the file: HDF5 stores object times unless told not to.
+    assert (h / "runs.h5").read_bytes() == (again / "runs.h5").read_bytes()
+
+
 def test_runs_h5_holds_the_values_of_runs_csv(campaign):
-    c, h = campaign
+    c, h, _ = campaign
     with open(c / "runs.csv", newline="") as f:
         reader = csv.reader(f)
         header = next(reader)
