@@ -67,13 +67,6 @@ constexpr int kExitBadInput = 2;
 // Where `hydroarc tune` finds its tuning scenarios when no --config is given.
 constexpr const char* kTuningDir = "configs/tuning";
 
-// "hydroarc 0.1.0 (commit abc1234)"; without the parenthesis outside a git checkout.
-std::string versionLine() {
-  std::string v = std::string("hydroarc ") + hydroarc::kVersion;
-  if (*hydroarc::kCommit != '\0') v += std::string(" (commit ") + hydroarc::kCommit + ")";
-  return v;
-}
-
 // The leading comment of a written config.toml: what produced it.
 std::string provenanceComment() {
   std::string c = std::string("# hydroarc ") + hydroarc::kVersion;
@@ -519,7 +512,7 @@ int campaignCommand(const CampaignArgs& a) {
   opt.threads = a.threads;
   opt.resume = a.resume;
   opt.quiet = a.quiet;
-  opt.program = versionLine();
+  opt.program = hydroarc::programLine();
   const auto make_plan = [&a] {
     return hydroarc::planCampaign(hydroarc::loadCampaignSpec(a.spec, a.sets));
   };
@@ -616,7 +609,7 @@ int keysCommand(bool markdown) {
 int main(int argc, char** argv) {
   CLI::App app{"hydroarc: observer-based NN adaptive robust control of a hydraulic swing cylinder"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", versionLine());
+  app.set_version_flag("--version", hydroarc::programLine());
 
   std::string config;
   std::string out_dir;

@@ -134,21 +134,22 @@ Measurement measurementFrom(const py::dict& d) {
   return m;
 }
 
-// The program line of a campaign's journal and summary.json: the CLI's
-// (versionLine in apps/hydroarc_main.cpp), so a campaign started by one is
-// resumed by the other when both come from the same build.
-std::string programLine() {
-  std::string v = std::string("hydroarc ") + kVersion;
-  if (*kCommit != '\0') v += std::string(" (commit ") + kCommit + ")";
-  return v;
-}
-
 // Ctrl-C while the GIL is released: Python only records the signal. Each item
 // taken checks it (with the GIL, on the main thread; microseconds against a
 // run's tenth of a second); once raised, no more items are taken, the items in
 // flight finish, and the KeyboardInterrupt is raised again after the run.
 class SignalCheck {
  public:
+  SignalCheck() = default;
+  SignalCheck(const SignalCheck&) = delete;
+  SignalCheck& operator=(const SignalCheck&) = delete;
+  /// With the GIL held (it is a local of a bound function): a recorded
+  /// exception that was not raised is released.
+  ~SignalCheck() {
+    Py_XDECREF(type_);
+    Py_XDECREF(value_);
+    Py_XDECREF(trace_);
+  }
   bool stop() {
     if (stopped_.load()) return true;
     py::gil_scoped_acquire gil;
@@ -229,6 +230,11 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
     }
     if (!quiet && !run->alreadyPublished()) {
       py::print(campaignReport(plan, run->results()), py::arg("end") = "");
+    }
+    if (signal.stopped()) {  // Ctrl-C after the last run: published, then raised
+      py::print("hydroarc.campaign: interrupted after the last run; the campaign is published in",
+                *out, py::arg("file") = py::module_::import("sys").attr("stderr"));
+      signal.rethrow();
     }
     result["rows"] = py::none();
     result["published"] = true;
