@@ -28,6 +28,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -218,6 +219,19 @@ std::vector<std::string> tuningFiles(const std::vector<std::string>& configs) {
   return files;
 }
 
+// The end-of-tuning table, one line per controller, each line after `indent`.
+void printTuningTable(const char* indent, std::span<const hydroarc::TuningResult> results) {
+  std::printf("%s%-22s %12s %12s %12s %6s\n", indent, "controller", "J start", "J tuned",
+              "rms tuned", "sims");
+  for (const auto& r : results) {
+    std::printf("%s%-22s %12.3e %12.3e %12.3e %6d\n", indent,
+                (std::string(hydroarc::controllerName(r.type)) +
+                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
+                    .c_str(),
+                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
+  }
+}
+
 // A profile folder tuned for another control period or declared nominal model
 // would mix gains: OUT/<profile>/profile.toml, if there, must have the same
 // profile keys as the model being tuned (`source` names it in the error).
@@ -314,16 +328,7 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
     std::printf("  profile %s (%s, scenario '%s'): w_h %.4g rad/s, w_c %.4g rad/s\n",
                 profiles[k].name.c_str(), profiles[k].source.c_str(),
                 profiles[k].tuning.name.c_str(), sc.w_h, sc.w_c);
-    std::printf("    %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
-                "sims");
-    for (std::size_t j = 0; j < types.size(); ++j) {
-      const auto& r = results[k * types.size() + j];
-      std::printf("    %-22s %12.3e %12.3e %12.3e %6d\n",
-                  (std::string(hydroarc::controllerName(r.type)) +
-                   (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
-                      .c_str(),
-                  r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
-    }
+    printTuningTable("    ", std::span(results).subspan(k * types.size(), types.size()));
   }
   return 0;
 }
@@ -441,15 +446,7 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
       plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
       hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
       out_root.c_str(), profile.c_str());
-  std::printf("  %-22s %12s %12s %12s %6s\n", "controller", "J start", "J tuned", "rms tuned",
-              "sims");
-  for (const auto& r : results) {
-    std::printf("  %-22s %12.3e %12.3e %12.3e %6d\n",
-                (std::string(hydroarc::controllerName(r.type)) +
-                 (hydroarc::isUpperBound(r.type) ? " (upper bound)" : ""))
-                    .c_str(),
-                r.start_cost, r.best_cost, r.best_summary.rms_error_rad, r.simulations);
-  }
+  printTuningTable("  ", results);
   return 0;
 }
 

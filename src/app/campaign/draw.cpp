@@ -27,17 +27,6 @@ double unitInterval(SplitMix64& g) {
   return static_cast<double>(g.next() >> 11) * 0x1.0p-53;  // [0, 1)
 }
 
-std::string fnv1a(const std::string& s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 double baseNumber(const Scenario& sc, const std::string& key) {
   return std::strtod(keyValue(sc, key).c_str(), nullptr);
 }
@@ -164,6 +153,17 @@ void checkDraw(const CampaignPlan& plan, std::size_t di) {
 }
 
 }  // namespace
+
+std::string fnv1a(std::string_view s) {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001b3ULL;
+  }
+  char buf[17];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
 
 std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t sample, std::uint64_t stream) {
   return mix64(mix64(mix64(seed) ^ sample) ^ (stream + 0x632be59bd9b4e019ULL));

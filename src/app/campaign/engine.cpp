@@ -51,17 +51,6 @@ std::array<double, kMetricFields> metricValues(const RunSummary& s) {
           s.window_end_s};
 }
 
-std::string checksum(std::string_view s) {
-  std::uint64_t h = 0xcbf29ce484222325ULL;
-  for (unsigned char c : s) {
-    h ^= c;
-    h *= 0x100000001b3ULL;
-  }
-  char buf[17];
-  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
-  return buf;
-}
-
 /// A CSV field: quoted when it holds a separator, a quote or a line break
 /// (line breaks become blanks first: one row is one line).
 std::string csvField(std::string s) {
@@ -430,7 +419,7 @@ Journal::Journal(const fs::path& final_dir, const CampaignPlan& plan, bool resum
         const std::string_view l = lines[i];
         const std::size_t comma = l.rfind(',');
         bool good = comma != std::string_view::npos && l.size() - comma == 17 &&
-                    checksum(l.substr(0, comma)) == l.substr(comma + 1);
+                    fnv1a(l.substr(0, comma)) == l.substr(comma + 1);
         if (good) {
           try {
             const RunRow r = parseRow(plan, l.substr(0, comma));
@@ -469,7 +458,7 @@ Journal::~Journal() {
 void Journal::append(std::size_t index, const std::string& row) {
   std::lock_guard<std::mutex> lock(*mu_);
   if (!rows_[index].empty()) return;
-  const std::string line = row + "," + checksum(row) + "\n";
+  const std::string line = row + "," + fnv1a(row) + "\n";
   // One write per row: a kill leaves at most a torn last line.
   const char* p = line.data();
   std::size_t n = line.size();

@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "hydroarc/campaign/spec.hpp"
@@ -71,6 +72,10 @@ std::string drawnText(const Draw& d, const DrawnValue& v);
 /// the drawn scenario is invalid (the item is then recorded as failed).
 Scenario sampleScenario(const CampaignPlan& plan, long sample, std::size_t scenario,
                         std::size_t controller);
+
+/// FNV-1a (64 bit) of s as 16 hex digits: the plan's hash and the journal's
+/// row checksums.
+std::string fnv1a(std::string_view s);
 
 /// The counter-based generator's seed for (seed, sample, stream): exposed for tests.
 std::uint64_t streamSeed(std::uint64_t seed, std::uint64_t sample, std::uint64_t stream);
