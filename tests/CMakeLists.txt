@@ -17,6 +17,8 @@ add_executable(hydroarc_tests
   test_progress.cpp
   test_outputs.cpp
   test_plant_simulator.cpp
+  test_guard.cpp
+  test_golden.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})
@@ -61,6 +63,14 @@ target_link_libraries(hydroarc_long_tests PRIVATE hydroarc::app GTest::gtest GTe
 target_compile_options(hydroarc_long_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_long_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(hydroarc_long_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS long TIMEOUT 1200)
+
+# The golden paper run again with glibc's non-FMA variants of exp and sin (as on
+# a CPU without FMA/AVX2): the tolerance path of Golden.* (test_golden.cpp).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_test(NAME golden.paper_without_fma
+    COMMAND ${CMAKE_COMMAND} -E env GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA
+            $<TARGET_FILE:hydroarc_tests> --gtest_filter=Golden.*)
+endif()
 
 # hydroarc tune and compare end to end (short runs).
 add_test(NAME cli.tune_and_compare

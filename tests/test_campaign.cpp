@@ -527,3 +527,39 @@ TEST(CampaignTuning, CandidatesRunWithThePriorsTheTunedFileRecords) {
 
 }  // namespace
 }  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// Two draws of one sample take numbers from two streams: with the same
+// distribution they are uncorrelated (|r| within 5 sigma = 5/sqrt(n)) and never
+// equal, and each is uniform on its own (its mean within 5 sigma).
+TEST(CampaignDraws, DrawsOfOneSampleAreIndependent) {
+  const std::string draws =
+      "[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.5\nhigh = 1.5\n"
+      "relative = true\n[[draw]]\nkey = \"plant.viscous_Nms_per_rad\"\ndist = \"uniform\"\n"
+      "low = 0.5\nhigh = 1.5\nrelative = true\n";
+  const long n = 4000;
+  const CampaignPlan p = plan(specText(draws, n));
+  double sx = 0, sy = 0, sxx = 0, syy = 0, sxy = 0;
+  long equal = 0;
+  for (long i = 0; i < n; ++i) {
+    const std::vector<DrawnValue> v = drawSample(p, i);
+    ASSERT_EQ(v.size(), 2u);
+    const double x = v[0].number, y = v[1].number;
+    equal += x == y ? 1 : 0;
+    sx += x, sy += y, sxx += x * x, syy += y * y, sxy += x * y;
+  }
+  const double dn = static_cast<double>(n);
+  const double cov = sxy / dn - (sx / dn) * (sy / dn);
+  const double r =
+      cov / std::sqrt((sxx / dn - sx * sx / (dn * dn)) * (syy / dn - sy * sy / (dn * dn)));
+  EXPECT_EQ(equal, 0);
+  EXPECT_LT(std::fabs(r), 5.0 / std::sqrt(dn));
+  const double sigma_mean = 1.0 / std::sqrt(12.0 * dn);
+  EXPECT_NEAR(sx / dn, 1.0, 5.0 * sigma_mean);
+  EXPECT_NEAR(sy / dn, 1.0, 5.0 * sigma_mean);
+}
+
+}  // namespace
+}  // namespace hydroarc

@@ -242,3 +242,75 @@ TEST(Config, EveryKeyRoundTripsThroughTheResolvedToml) {
     }
   }
 }
+
+namespace {
+// The key of validate()'s ConfigError for sc, or "" when sc is accepted.
+std::string refusedKey(const Scenario& sc) {
+  try {
+    validate(sc);
+  } catch (const ConfigError& e) {
+    return e.key();
+  }
+  return "";
+}
+}  // namespace
+
+// Each relation between keys refused on its own, at its boundary: the bound
+// itself accepted (where the relation allows it), the next value past it
+// refused, naming its key.
+TEST(Config, EachRelationIsRefusedJustPastItsBound) {
+  const Scenario base{};
+  ASSERT_EQ(refusedKey(base), "");
+  const double T = base.controlPeriod();
+  {  // the plant step divides the period: within 1e-9 of the ratio, not 5e-9
+    Scenario sc = base;
+    sc.simulation.plant_step_s = T / 10.0 * (1.0 + 5e-10);
+    EXPECT_EQ(refusedKey(sc), "");
+    sc.simulation.plant_step_s = T / 10.0 * (1.0 + 5e-9);
+    EXPECT_EQ(refusedKey(sc), "simulation.plant_step_s");
+  }
+  {  // at least one control period of simulated time
+    Scenario sc = base;
+    sc.simulation.window_start_s = 0.0;
+    sc.simulation.duration_s = T;
+    EXPECT_EQ(refusedKey(sc), "");
+    sc.simulation.duration_s = std::nextafter(T, 0.0);
+    EXPECT_EQ(refusedKey(sc), "simulation.duration_s");
+  }
+  {  // the window holds the last sample, (n - 1) T
+    Scenario sc = base;
+    const double last = (std::round(sc.simulation.duration_s / T) - 1.0) * T;
+    sc.simulation.window_start_s = last;
+    EXPECT_EQ(refusedKey(sc), "");
+    sc.simulation.window_start_s = std::nextafter(last, 1e9);
+    EXPECT_EQ(refusedKey(sc), "simulation.window_start_s");
+  }
+  for (const double sign : {1.0, -1.0}) {  // |p_L(0)| < P_s
+    Scenario sc = base;
+    sc.initial.p_load_Pa = sign * std::nextafter(sc.plant.supply_pressure_Pa, 0.0);
+    EXPECT_EQ(refusedKey(sc), "");
+    sc.initial.p_load_Pa = sign * sc.plant.supply_pressure_Pa;
+    EXPECT_EQ(refusedKey(sc), "plant.initial_pressure_Pa");
+  }
+  {  // noise resolved: cutoff x step <= 0.5, checked only when the noise is on
+    Scenario sc = base;
+    sc.disturbance.noise_cutoff_rad_s = 4.0;
+    sc.disturbance.noise_step_s = 0.125;  // 0.5 exactly
+    sc.disturbance.noise_std_Nm = 1.0;
+    EXPECT_EQ(refusedKey(sc), "");
+    sc.disturbance.noise_step_s = std::nextafter(0.125, 1.0);
+    EXPECT_EQ(refusedKey(sc), "disturbance.noise_step_s");
+    sc.disturbance.noise_std_Nm = 0.0;
+    EXPECT_EQ(refusedKey(sc), "");
+  }
+  {  // arc's divisors above the declared lower bounds
+    Scenario sc = base;
+    sc.controller.arc.b2.max = sc.controller.nominal.b2_min;
+    EXPECT_EQ(refusedKey(sc), "arc.b2.max");
+    sc = base;
+    sc.controller.arc.b3.initial = std::nextafter(sc.controller.nominal.b3_min, 0.0);
+    EXPECT_EQ(refusedKey(sc), "arc.b3.initial");
+    sc.controller.arc.b3.initial = sc.controller.nominal.b3_min;
+    EXPECT_EQ(refusedKey(sc), "");
+  }
+}

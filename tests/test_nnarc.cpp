@@ -127,3 +127,44 @@ TEST(Nnarc, KinematicFeedForwardAddsTheNominalFlow) {
     }
   }
 }
+
+// Each composite signal of a step equals the sum of its documented terms
+// (eqs. 14, 19, 31), with every term non-negligible on some sample, so that a
+// term dropped from the law shows:
+//   s_hat = (x2_hat - dtheta_d) + lambda z1,  z3 = x3 - alpha2,
+//   dalpha2_c = d_x1 x2_hat + d_x2hat dx2_hat + d_t,
+//   b3_hat alpha3a = dalpha2_c - f3_hat - b2_hat s_hat,  q = alpha3a - (k3/b3_min) z3.
+TEST(Nnarc, CompositeSignalsAreTheSumsOfTheirTerms) {
+  const NominalModel nom{};
+  NnarcController c(nom);
+  const double T = nom.period_s;
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  double biggest[5] = {0, 0, 0, 0, 0};  // each term's largest share of its sum
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * T;
+    const ReferenceSample r = sineRef(t);
+    const Measurement m{t, r.theta_rad + 2e-3 * std::sin(30 * t), 1e6 * std::sin(2 * t)};
+    c.step(m, r);
+    if (k < 50) continue;  // the observer has converged (~5 eps)
+    const NnarcSignals& s = c.signals();
+    const double x2h = s.rate.omega_hat, lam = c.gains().lambda;
+    const double x3 = m.p_load_Pa / nom.pressure_scale_Pa;
+    ASSERT_EQ(s.z1, m.theta_rad - r.theta_rad);
+    ASSERT_DOUBLE_EQ(s.s_hat, (x2h - r.dtheta_rad_s) + lam * s.z1);
+    ASSERT_DOUBLE_EQ(s.z3, x3 - s.alpha2);
+    const double d1 = s.dalpha2_dx1 * x2h, d2 = s.dalpha2_dx2 * s.rate.domega_hat;
+    const double d3 = s.dalpha2_dt;
+    const double mag = std::fabs(d1) + std::fabs(d2) + std::fabs(d3);
+    ASSERT_NEAR(s.dalpha2, d1 + d2 + d3, 1e-13 * mag) << "k = " << k;
+    const double c1 = s.dalpha2, c2 = -s.f3_hat, c3 = -s.b2_hat * s.s_hat;
+    ASSERT_NEAR(s.alpha3a * s.b3_hat, c1 + c2 + c3,
+                1e-12 * (std::fabs(c1) + std::fabs(c2) + std::fabs(c3)));
+    ASSERT_NEAR(s.q, s.alpha3a - (s.k3 / nom.b3_min) * s.z3,
+                1e-13 * (std::fabs(s.alpha3a) + std::fabs(s.k3 / nom.b3_min * s.z3)));
+    const double shares[5] = {std::fabs(d1) / mag, std::fabs(d2) / mag, std::fabs(d3) / mag,
+                              std::fabs(c2) / (std::fabs(c1) + std::fabs(c2) + std::fabs(c3)),
+                              std::fabs(c3) / (std::fabs(c1) + std::fabs(c2) + std::fabs(c3))};
+    for (int i = 0; i < 5; ++i) biggest[i] = std::max(biggest[i], shares[i]);
+  }
+  for (int i = 0; i < 5; ++i) EXPECT_GT(biggest[i], 0.05) << "term " << i << " never matters";
+}

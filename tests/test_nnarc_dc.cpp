@@ -229,3 +229,53 @@ TEST(NnarcDc, CouplingScalesOnlyTheCrossTerm) {
                 1e-12 * std::fabs(sa.q) + 1e-18);
   }
 }
+
+// d(alpha2)/dt as the step forms it is the sum of its documented terms, with
+// the partials of alpha2() at the step's own states and pre-step weights and
+// dz2_hat from an observer fed the same errors:
+//   dalpha2 = d_t + d_z1 z2_hat + d_z2hat dz2_hat + d_int clip(z1) + dalpha2_w,
+// and alpha3a, q follow eq. 31 with the kinematic flow on the reference rate.
+// Every term is non-negligible on some sample, so a dropped term shows.
+TEST(NnarcDc, DAlpha2IsTheSumOfItsDocumentedTerms) {
+  NnarcDcParams p;
+  p.f2.gamma = 0.5;
+  p.b2.gamma = 0.5;
+  p.nominal.u_max_V = 100.0;  // no saturation: every step adapts
+  NnarcDcController c(p);
+  c.reset(Measurement{});
+  perturbWeights(c);
+  const double T = p.nominal.period_s;
+  HighGainObserver obs(p.nominal.observer, T);
+  double biggest[5] = {0, 0, 0, 0, 0};
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * T;
+    const ReferenceSample r = sineRef(t);
+    const Measurement m{t, r.theta_rad + 2e-3 * std::sin(30 * t) + 1e-3,
+                        2e6 + 1e5 * std::sin(5 * t)};
+    const double z1 = m.theta_rad - r.theta_rad;
+    if (k == 0) obs.reset(z1);
+    const RateEstimate e = obs.step(z1, T);
+    NnarcDcController before = c;
+    c.step(m, r);
+    const NnarcDcSignals& s = c.signals();
+    const auto a = before.alpha2(s.z1, s.z2_hat, s.integral, r);
+    ASSERT_EQ(a.value, s.alpha2) << "k = " << k;
+    ASSERT_EQ(s.z2_hat, e.omega_hat) << "k = " << k;
+    const double zl = std::clamp(z1, -p.learn_error_rad, p.learn_error_rad);
+    const double terms[5] = {a.d_t, a.d_z1 * s.z2_hat, a.d_z2hat * e.domega_hat, a.d_int * zl,
+                             s.dalpha2_weights};
+    double sum = 0.0, mag = 0.0;
+    for (double x : terms) sum += x, mag += std::fabs(x);
+    ASSERT_NEAR(s.dalpha2, sum, 1e-13 * mag) << "k = " << k;
+    if (k > 50)
+      for (int i = 0; i < 5; ++i) biggest[i] = std::max(biggest[i], std::fabs(terms[i]) / mag);
+    const double cross = p.coupling * s.b2_hat * s.s;
+    ASSERT_NEAR(s.alpha3a * s.b3_hat, s.dalpha2 - s.f3_hat - cross,
+                1e-12 * (std::fabs(s.dalpha2) + std::fabs(s.f3_hat) + std::fabs(cross)));
+    ASSERT_DOUBLE_EQ(s.q_kinematic, p.nominal.displacement_m3_per_rad * r.dtheta_rad_s);
+    ASSERT_NEAR(s.q, s.q_kinematic + s.alpha3a - (p.k3 / p.nominal.b3_nominal) * s.z3,
+                1e-12 * (std::fabs(s.q_kinematic) + std::fabs(s.alpha3a) +
+                         std::fabs(p.k3 / p.nominal.b3_nominal * s.z3)));
+  }
+  for (int i = 0; i < 5; ++i) EXPECT_GT(biggest[i], 1e-3) << "term " << i << " never matters";
+}

@@ -70,3 +70,53 @@ TEST(HighGainObserver, RejectsBadParameters) {
   EXPECT_THROW(HighGainObserver(HighGainObserverParams{1e-3, 2.0, 1.0}, 0.0),
                std::invalid_argument);
 }
+
+// The irregular-interval path (step(y, dt): RK4 substeps on the linearly
+// interpolated input) against the exact first-order-hold discretisation of the
+// same observer built for that interval. Non-default h1, h2 (poles -1/eps and
+// -2/eps) so that gains swapped or mis-scaled change the answer.
+TEST(HighGainObserver, IrregularIntervalFollowsTheExactDiscretisation) {
+  const double eps = 1e-3, T = 1e-4;
+  const HighGainObserverParams p{eps, 3.0, 2.0};
+  for (const double dt : {0.4 * T, 1.5 * T, 3.0 * T}) {
+    HighGainObserver irregular(p, T), exact(p, dt);
+    irregular.reset(0.0);
+    exact.reset(0.0);
+    RateEstimate a{}, b{};
+    double worst = 0.0, scale = 0.0, worst_theta = 0.0;
+    for (long k = 0; k < static_cast<long>(0.05 / dt); ++k) {
+      const double t = static_cast<double>(k) * dt;
+      const double y = std::sin(20.0 * t) + 0.3 * t * t;
+      a = irregular.step(y, dt);
+      b = exact.step(y);
+      worst = std::max(worst, std::fabs(a.omega_hat - b.omega_hat));
+      scale = std::max(scale, std::fabs(b.omega_hat));
+      worst_theta = std::max(worst_theta, std::fabs(a.theta_hat - b.theta_hat));
+    }
+    // Measured: at most 3e-5 of the rate's scale, 6e-7 rad, 8e-5 relative on
+    // dx2_hat (RK4 with one substep of z = 2 dt / eps); a gain swapped or
+    // mis-scaled gives errors of order one.
+    EXPECT_LT(worst, 1e-4 * scale) << "dt = " << dt;
+    EXPECT_LT(worst_theta, 2e-6) << "dt = " << dt;
+    EXPECT_NEAR(a.domega_hat, b.domega_hat, 3e-4 * std::fabs(b.domega_hat)) << "dt = " << dt;
+  }
+}
+
+// On a ramp of acceleration a, the continuous observer's steady lag is
+// x2 - x2_hat = a h1 eps / h2 and y - x1_hat = a eps^2 / h2, whatever the
+// sampling: intervals alternating between 0.6 T and 1.4 T (the irregular path
+// on every sample) give them to within the linear interpolation of t^2.
+TEST(HighGainObserver, IrregularIntervalsKeepTheAnalyticRampLag) {
+  const double eps = 1e-3, T = 1e-4, a = 2.0, h1 = 3.0, h2 = 2.0;
+  HighGainObserver obs(HighGainObserverParams{eps, h1, h2}, T);
+  obs.reset(0.0);
+  double t = 0.0;
+  RateEstimate e{};
+  for (long k = 0; t < 0.03; ++k) {
+    t += (k % 2 == 0) ? 0.6 * T : 1.4 * T;
+    e = obs.step(0.5 * a * t * t, (k % 2 == 0) ? 0.6 * T : 1.4 * T);
+  }
+  EXPECT_NEAR(a * t - e.omega_hat, a * h1 * eps / h2, 1e-3 * a * h1 * eps / h2);
+  EXPECT_NEAR(0.5 * a * t * t - e.theta_hat, a * eps * eps / h2, 1e-2 * a * eps * eps / h2);
+  EXPECT_NEAR(e.domega_hat, a, 1e-2 * a);  // (h2/eps^2)(y - x1_hat) = y''
+}

@@ -277,3 +277,33 @@ TEST(Outputs, AnErrorPastTheBoundIsDiverged) {
   EXPECT_EQ(divergence(s), "");
   EXPECT_NE(renderSummaryJson(s, RunInfo{}).find("\"status\": \"ok\""), std::string::npos);
 }
+
+// The summary of six hand-made samples against values computed by hand, the
+// window starting exactly on a sample (t = 0.5 s): that sample is in it.
+TEST(Outputs, SummaryOfAFewSamplesMatchesTheHandComputedValues) {
+  SummaryAccumulator acc(0.5);
+  const double err[] = {9.0, 5.0, 1.0, -2.0, 3.0, -1.0};  // theta - theta_ref [rad]
+  const double u[] = {0.5, -1.5, 1.0, 0.0, -0.5, 2.0};    // [V]
+  for (int k = 0; k < 6; ++k) {
+    const double t = 0.25 * k;  // exact in binary
+    acc.add(SummarySample{.t = t,
+                          .theta_ref = 0.125,
+                          .theta = 0.125 + err[k],
+                          .omega = 0.0,
+                          .p_load = 0.0,
+                          .u = u[k],
+                          .status = (k == 1 || k == 5) ? kStatusSaturated : kStatusOk});
+  }
+  const RunSummary s = acc.finish();
+  EXPECT_EQ(s.samples, 6);
+  EXPECT_EQ(s.window_start_s, 0.5);
+  EXPECT_EQ(s.window_end_s, 1.25);
+  // In the window: errors 1, -2, 3, -1.
+  EXPECT_DOUBLE_EQ(s.rms_error_rad, std::sqrt((1.0 + 4.0 + 9.0 + 1.0) / 4.0));
+  EXPECT_EQ(s.max_error_rad, 3.0);
+  // |1 - 0| + |0 - (-0.5)| + |-0.5 - 2| over 1.25 - 0.5 s (pairs inside the window).
+  EXPECT_DOUBLE_EQ(s.u_total_variation_V_per_s, (1.0 + 0.5 + 2.5) / 0.75);
+  EXPECT_EQ(s.max_abs_u_V, 2.0);                      // the whole run
+  EXPECT_DOUBLE_EQ(s.saturated_fraction, 2.0 / 6.0);  // the whole run
+  EXPECT_EQ(s.non_finite_values, 0);
+}
