@@ -171,3 +171,42 @@ TEST(Arc, RejectsInconsistentParameters) {
   p.lambda = 0.0;
   EXPECT_THROW(ArcController{p}, std::invalid_argument);
 }
+
+// Step 2 with every estimate non-zero (the leakage theta5 and the disturbance
+// theta3 start away from 0; adaptation off, so they stay there), against the
+// header's equations: b3 alpha3a = dalpha2_c + theta5 x3 - theta1 s,
+// q = A K_theta x2_hat + alpha3a - (k3/b3_min) z3, and the estimates
+// f2_hat = -theta2 x2_hat + theta3, f3_hat = -theta4 A K_theta x2_hat - theta5 x3.
+TEST(Arc, StepTwoAndTheEstimatesFollowTheHeadersEquations) {
+  ArcParams p;
+  p.adapt = false;
+  p.leakage.initial = 3000.0;
+  p.disturbance.initial = 500.0;
+  ArcController c(p);
+  const double T = p.nominal.period_s;
+  c.reset(Measurement{0.0, 0.0, 0.0});
+  double leak_share = 0.0;
+  for (int k = 0; k < 400; ++k) {
+    const double t = k * T;
+    const ReferenceSample r = test::sineRef(t);
+    const Measurement m{t, r.theta_rad + 1e-3 * std::sin(40 * t), 3e6 + 1e6 * std::sin(9 * t)};
+    c.step(m, r);
+    const ArcSignals& s = c.signals();
+    const std::array<double, 5>& th = c.theta();
+    ASSERT_EQ(th[4], 3000.0);
+    const double x3 = m.p_load_Pa / p.nominal.pressure_scale_Pa;
+    const double x2h = s.rate.omega_hat, akt = p.nominal.displacement_m3_per_rad;
+    const double terms[3] = {s.dalpha2, th[4] * x3, -th[0] * s.s_hat};
+    const double mag = std::fabs(terms[0]) + std::fabs(terms[1]) + std::fabs(terms[2]);
+    ASSERT_NEAR(th[3] * s.alpha3a, terms[0] + terms[1] + terms[2], 1e-12 * mag) << k;
+    leak_share = std::max(leak_share, std::fabs(terms[1]) / mag);
+    const double fb = (p.k3 / p.nominal.b3_min) * s.z3;
+    ASSERT_NEAR(s.q, akt * x2h + s.alpha3a - fb,
+                1e-12 * (std::fabs(akt * x2h) + std::fabs(s.alpha3a) + std::fabs(fb)));
+    const ControllerEstimates e = c.estimates();
+    ASSERT_DOUBLE_EQ(e.f2_hat, -th[1] * x2h + th[2]);
+    ASSERT_DOUBLE_EQ(e.f3_hat, -th[3] * akt * x2h - th[4] * (s.z3 + s.alpha2));
+    ASSERT_NEAR(s.z3 + s.alpha2, x3, 1e-15 * std::fabs(x3) + 1e-15);
+  }
+  EXPECT_GT(leak_share, 0.01);  // the leakage term matters on some samples
+}

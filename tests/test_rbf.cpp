@@ -372,3 +372,20 @@ TEST(Rbf, SharedFactorsHaveTheBitsOfEachNetworksOwnEvaluation) {
   }
   EXPECT_EQ(differing, 0);
 }
+
+// The factor cache holds kMaxSlots distinct grids (the four networks use at
+// most five); one more is refused at set-up, not written past the array.
+TEST(Rbf, FactorCacheRefusesAGridBeyondItsSlots) {
+  RbfFactorCache cache;
+  for (int k = 0; k < RbfFactorCache::kMaxSlots; ++k) {
+    RbfNetworkParams<1> p = line3();
+    p.axes[0].max = 1.0 + k;  // a distinct grid each
+    EXPECT_EQ(cache.add(RbfNetwork<1>(p))[0], k);
+  }
+  RbfNetworkParams<1> same = line3();
+  same.axes[0].max = 1.0;
+  EXPECT_EQ(cache.add(RbfNetwork<1>(same))[0], 0);  // a known grid shares its slot
+  RbfNetworkParams<1> extra = line3();
+  extra.axes[0].max = 100.0;
+  EXPECT_THROW(cache.add(RbfNetwork<1>(extra)), std::length_error);
+}
