@@ -49,7 +49,11 @@ HERE = Path(__file__).resolve().parent
 
 # Layers and the files whose code is mutated (headers with inline code included
 # where the layer's equations live there).
+# A file belongs to the first layer whose patterns match it (the servo plant's
+# files are a layer of their own, so that the model layer's mutants stay the ones
+# scored before it existed).
 LAYERS = {
+    "servo": ["src/model/servo_plant*.cpp", "src/model/include/hydroarc/model/servo/*.hpp"],
     "core": ["src/core/control/*.cpp", "src/core/estimation/*.cpp", "src/core/nn/*.cpp"],
     "model": ["src/model/*.cpp", "src/model/*/*.cpp",
               "src/model/include/hydroarc/model/swing_cylinder.hpp"],
@@ -58,7 +62,7 @@ LAYERS = {
     "campaign": ["src/app/campaign/*.cpp"],
 }
 # Mutants per layer (at least 80 in all; a mutant costs ~1-6 min here).
-QUOTA = {"core": 30, "model": 16, "sim": 16, "config": 10, "campaign": 16}
+QUOTA = {"servo": 20, "core": 30, "model": 16, "sim": 16, "config": 10, "campaign": 16}
 
 # ------------------------------------------------------------------ operators
 
@@ -240,11 +244,12 @@ NUMERIC_OPS = {"arith_swap", "drop_term", "mul_div", "reuse_stream"}
 
 
 def enumerate_mutants(src_root: Path, layers=None) -> list[Mutant]:
-    out = []
+    out, claimed = [], set()
     for layer, globs in LAYERS.items():
+        files = sorted({p for g in globs for p in src_root.glob(g)} - claimed)
+        claimed |= set(files)
         if layers and layer not in layers:
             continue
-        files = sorted({p for g in globs for p in src_root.glob(g)})
         for path in files:
             rel = str(path.relative_to(src_root))
             lines = path.read_text().split("\n")
