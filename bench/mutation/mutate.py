@@ -37,6 +37,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -202,8 +203,8 @@ def op_reuse_stream(m):
             yield x.end(0), close, "0", ""
     for x in XOR_SALT.finditer(m):
         yield x.start(0), x.end(0), "", ""
-    for x in STREAM_MIX.finditer(m):  # the stream index no longer mixed in
-        yield x.start(0), x.end(0), "", ""
+    for x in STREAM_MIX.finditer(m):  # the stream index no longer mixed in (x 0 keeps it used)
+        yield x.start(1), x.end(1), "0 * " + x.group(1), ""
 
 
 OPERATORS = {
@@ -291,7 +292,7 @@ PINNED = [
     ("src/core/control/measurement_guard.cpp", "dt > p_.max_interval_factor", "skip_check", ""),
     ("src/sim/metrics.cpp", "if (x.t >= s_.window_start_s)", "rel_twin", ""),
     ("src/sim/scenario.cpp", "noise_cutoff_rad_s * d.noise_step_s <= 0.5", "const_factor", ""),
-    ("src/app/campaign/draw.cpp", "return mix64(mix64(mix64(seed) ^ sample)", "reuse_stream", "sample));"),
+    ("src/app/campaign/draw.cpp", "return mix64(mix64(mix64(seed) ^ sample)", "reuse_stream", "0 * stream"),
     ("src/model/swing_cylinder.cpp", "p_.ram_area_m2 * p_.displacement_per_rad_m * x.omega_rad_s +", "arith_swap", ""),
     ("src/core/control/arc.cpp", "const double a3a = (da2 + theta_[4] * x3", "arith_swap", "(da2 - theta_[4]"),
     ("src/sim/include/hydroarc/sim/rk4.hpp", "return x + (h / 6.0) * (k1 + 2.0 * k2", "const_factor", "20.0 * k2"),
@@ -334,6 +335,7 @@ class Workspace:
     def __init__(self, out: Path, commit: str, tests_from: str | None):
         self.out, self.commit, self.tests_from = out, commit, tests_from
         self.tree, self.build = out / "tree", out / "build"
+        self.suite = "full"
 
     def fingerprint(self) -> str:
         tests = self.tests_from or self.commit
@@ -342,23 +344,47 @@ class Workspace:
             sh(["git", "rev-parse", f"{self.commit}^{{commit}}"], cwd=ROOT).stdout.strip()
         return f"{c[:12]}+tests:{t[:12]}"
 
+    def sync(self, paths: str = "") -> None:
+        """Make the tree the snapshot (commit, tests/ from tests_from): files that
+        differ are written anew (their mtime makes the build recompile them), files
+        the snapshot lacks are removed. Also undoes a mutant left by a run stopped
+        mid-way (SIGKILL, power)."""
+        ref = self.out / "pristine"
+        shutil.rmtree(ref, ignore_errors=True)
+        ref.mkdir(parents=True)
+        subprocess.run(f"git archive {self.commit} {paths} | tar -x -C {ref}", shell=True,
+                       cwd=ROOT, check=True)
+        if self.tests_from and not paths:
+            shutil.rmtree(ref / "tests")
+            subprocess.run(f"git archive {self.tests_from} tests | tar -x -C {ref}", shell=True,
+                           cwd=ROOT, check=True)
+        self.tree.mkdir(parents=True, exist_ok=True)
+        want = {f.relative_to(ref) for f in ref.rglob("*") if f.is_file()}
+        for rel in sorted(want):
+            mine, theirs = self.tree / rel, (ref / rel).read_bytes()
+            if not mine.exists() or mine.read_bytes() != theirs:
+                mine.parent.mkdir(parents=True, exist_ok=True)
+                mine.write_bytes(theirs)
+                os.chmod(mine, (ref / rel).stat().st_mode)
+        scope = self.tree / paths if paths else self.tree
+        for f in [f for f in scope.rglob("*") if f.is_file()]:
+            if f.relative_to(self.tree) not in want:
+                f.unlink()
+        shutil.rmtree(ref)
+
     def prepare(self):
         stamp = self.out / "snapshot.txt"
         if stamp.exists() and stamp.read_text().strip() == self.fingerprint():
+            self.sync("src")
             return
-        shutil.rmtree(self.tree, ignore_errors=True)
-        shutil.rmtree(self.build, ignore_errors=True)
-        self.tree.mkdir(parents=True)
-        subprocess.run(f"git archive {self.commit} | tar -x -C {self.tree}", shell=True,
-                       cwd=ROOT, check=True)
-        if self.tests_from:
-            shutil.rmtree(self.tree / "tests")
-            subprocess.run(f"git archive {self.tests_from} tests | tar -x -C {self.tree}",
-                           shell=True, cwd=ROOT, check=True)
+        self.sync()
         r = sh(["cmake", "-S", str(self.tree), "-B", str(self.build), "-DCMAKE_BUILD_TYPE=Release",
-                "-DPython3_EXECUTABLE=/usr/bin/python3"])
+                "-DPython3_EXECUTABLE=/usr/bin/python3",
+                # a mutant that leaves a variable unused is still a mutant
+                "-DHYDROARC_WARNINGS_AS_ERRORS=OFF"])
         if r.returncode:
             sys.exit("mutate: configure failed:\n" + r.stdout[-3000:])
+        (self.out / "budget.json").unlink(missing_ok=True)  # another suite: measured again
         stamp.write_text(self.fingerprint() + "\n")
 
     def compile(self, timeout=1800) -> tuple[bool, str]:
@@ -396,6 +422,8 @@ def run_suite(ws: Workspace, budget: dict[str, float]) -> tuple[str, str, float]
         why = _gtest(ws, b, 3.0 * budget.get(b.name, 60.0) + 60.0, env)
         if why:
             return "killed", why, time.monotonic() - t0
+    if ws.suite == "unit":
+        return "survived", "", time.monotonic() - t0
     limit = 3.0 * budget.get("ctest", 600.0) + 60.0
     try:
         r = sh(["ctest", "--test-dir", str(ws.build), "-j", str(os.cpu_count() or 2), "-R", "^[a-z]",
@@ -407,7 +435,7 @@ def run_suite(ws: Workspace, budget: dict[str, float]) -> tuple[str, str, float]
                            r.stdout)
         why = fails[0][0] if fails else f"ctest exit {r.returncode}"
         return "killed", why, time.monotonic() - t0
-    for b in [b for b in bins if b.name == "hydroarc_long_tests"]:
+    for b in [b for b in bins if b.name == "hydroarc_long_tests" and ws.suite == "full"]:
         why = _gtest(ws, b, 3.0 * budget.get(b.name, 120.0) + 60.0, env)
         if why:
             return "killed", why, time.monotonic() - t0
@@ -447,16 +475,24 @@ def load_journal(out: Path) -> list[dict]:
     return rows
 
 
+def _terminate(signum, frame):
+    raise KeyboardInterrupt(f"signal {signum}")  # so that the mutant is undone (finally)
+
+
 def cmd_run(args):
+    signal.signal(signal.SIGTERM, _terminate)
+    signal.signal(signal.SIGHUP, _terminate)
     out = Path(args.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
     ws = Workspace(out, args.commit, args.tests_from)
     ws.prepare()
-    fp = ws.fingerprint()
+    ws.suite = args.suite
+    fp = ws.fingerprint() + ("" if args.suite == "full" else "-" + args.suite)
     mutants = select(enumerate_mutants(ws.tree, args.layer))
     if args.only:
         mutants = [m for m in mutants if m.id in args.only]
-    done = {r["id"] for r in load_journal(out) if r.get("fingerprint") == fp}
+    done = {r["id"] for r in load_journal(out)
+            if r.get("fingerprint") == fp and r["status"] != "stillborn"}
     if args.carry_killed:
         # A mutant killed by an earlier suite stays killed by a suite that only
         # added tests (check with git diff that none was removed or weakened).
@@ -506,6 +542,10 @@ def cmd_run(args):
     cmd_report(args)
 
 
+UNIT_BINARIES = ("hydroarc_tests", "hydroarc_baseline_tests", "hydroarc_campaign_tests",
+                 "hydroarc_alloc_tests")
+
+
 def equivalents() -> dict[str, str]:
     p = HERE / "equivalent.toml"
     if not p.exists():
@@ -523,7 +563,8 @@ def cmd_report(args):
     fps = sorted({r["fingerprint"] for r in rows.values()})
     lines.append("Snapshot and test tree: " + ", ".join(fps))
     lines += ["", "| layer | mutants | stillborn | killed | survived | equivalent | score | "
-              "score without equivalent |", "|---|---|---|---|---|---|---|---|"]
+              "score without equivalent | killed by the C++ test binaries |",
+              "|---|---|---|---|---|---|---|---|---|"]
     total = {"n": 0, "s": 0, "k": 0, "v": 0, "e": 0}
     for layer in list(QUOTA) + ["all"]:
         rs = [r for r in rows.values() if layer == "all" or r["layer"] == layer]
@@ -536,8 +577,9 @@ def cmd_report(args):
         e = sum(r["status"] == "survived" and r["id"] in eq for r in rs)
         score = k / (k + v) if k + v else float("nan")
         score_eq = k / (k + v - e) if k + v - e else float("nan")
+        unit = sum(r["status"] == "killed" and r["killer"].startswith(UNIT_BINARIES) for r in rs)
         lines.append(f"| {layer} | {n} | {s} | {k} | {v} | {e} | {100 * score:.0f} % | "
-                     f"{100 * score_eq:.0f} % |")
+                     f"{100 * score_eq:.0f} % | {unit} ({100 * unit / (k + v) if k + v else 0:.0f} %) |")
     t = sum(r["build_s"] + r["tests_s"] for r in rows.values())
     lines += ["", f"CPU-bound wall time of the mutants: {t / 60:.0f} min "
               f"(build {sum(r['build_s'] for r in rows.values()) / 60:.0f} min).", "",
@@ -578,6 +620,10 @@ def main():
         p.add_argument("--tests-from", default=None,
                        help="take tests/ from this commit instead (e.g. the suite before a change)")
         p.add_argument("--only", nargs="*", help="mutant ids to run")
+        p.add_argument("--suite", choices=["full", "no-long", "unit"], default="full",
+                       help="full: every CTest test; no-long: without the hour-long run "
+                            "(~70 s a surviving mutant); unit: the four C++ test binaries only "
+                            "(seconds): cheaper runs, lower bounds on the score")
         p.add_argument("--carry-killed", default=None,
                        help="a DIR of an earlier run whose killed mutants count as killed here")
     args = ap.parse_args()
