@@ -149,3 +149,23 @@ TEST(Plant, SemiStrictTermsMatchDesignNotes) {
   EXPECT_NEAR(s.d2, 30.0 / 0.022, 1e-9);
   EXPECT_NEAR(s.f3, -s.b3 * 0.00481 * 0.01042 * 0.5, 1e-6);
 }
+
+// Eq. 10's terms with every coefficient non-zero (leakage, arm effects off),
+// by hand: f3 = -(4 beta_e / (V_t S_c)) (A K_theta x2 + C_m S_c x3), and the
+// same x3 from p_L in the derivative: dp_L/dt = S_c (f3 + b3 Q_L).
+TEST(Plant, SemiStrictTermsWithLeakageByHand) {
+  SwingCylinderParams p;
+  p.leakage_m3_per_sPa = 2e-12;
+  const SwingCylinder plant(p);
+  const double sc = 5e6, w = 0.5, pl = 1e6;
+  const auto s = plant.semiStrictTerms(PlantState{0.1, w, pl, 0.0}, 30.0, sc);
+  const double b3 = 4.0 * 7e8 / (7.104e-6 * sc);
+  const double kinematic = 0.00481 * 0.01042 * w;  // A K_theta x2 [m^3/s]
+  const double leakage = 2e-12 * sc * (pl / sc);   // C_m S_c x3 [m^3/s]
+  ASSERT_GT(leakage, 0.01 * kinematic);            // the leakage term matters here
+  EXPECT_NEAR(s.b3, b3, 1e-12 * b3);
+  EXPECT_NEAR(s.f3, -b3 * (kinematic + leakage), 1e-12 * b3 * (kinematic + leakage));
+  // The plant's own pressure equation with the valve closed: dp_L/dt = S_c f3.
+  const PlantState d = plant.derivative(PlantState{0.1, w, pl, 0.0}, 0.0, 30.0);
+  EXPECT_NEAR(d.p_load_Pa, sc * s.f3, 1e-9 * std::fabs(sc * s.f3));
+}
