@@ -493,20 +493,26 @@ def cmd_run(args):
         mutants = [m for m in mutants if m.id in args.only]
     done = {r["id"] for r in load_journal(out)
             if r.get("fingerprint") == fp and r["status"] != "stillborn"}
-    if args.carry_killed:
-        # A mutant killed by an earlier suite stays killed by a suite that only
-        # added tests (check with git diff that none was removed or weakened).
-        carried = 0
-        for r in load_journal(Path(args.carry_killed).resolve()):
-            if r["status"] == "killed" and r["id"] not in done and \
-                    any(m.id == r["id"] for m in mutants):
-                row = dict(r, fingerprint=fp, carried_from=r["fingerprint"])
-                with open(out / "journal.jsonl", "a") as f:
-                    f.write(json.dumps(row) + "\n")
-                done.add(r["id"])
-                carried += 1
-        print(f"mutate: {carried} killed mutants carried from {args.carry_killed}")
     todo = [m for m in mutants if m.id not in done]
+    carry = Path(args.carry_killed).resolve() if args.carry_killed else None
+
+    def carried(mu: Mutant) -> dict | None:
+        # A mutant killed by an earlier suite stays killed by a suite that only
+        # added tests (check with git diff that none was removed or weakened). The
+        # earlier run's journal is read again before every mutant, so the two runs
+        # can go on side by side.
+        if carry is None:
+            return None
+        hits = [r for r in load_journal(carry) if r["id"] == mu.id and r["status"] == "killed"]
+        return hits[-1] if hits else None
+
+    if carry is not None:
+        # The earlier run's survivors and stillborn first, the mutants it has not
+        # judged yet last, from the end of its order.
+        judged = {r["id"]: r["status"] for r in load_journal(carry)}
+        todo = ([m for m in todo if judged.get(m.id) in ("survived", "stillborn")] +
+                [m for m in todo if judged.get(m.id) == "killed"] +
+                [m for m in reversed(todo) if m.id not in judged])
     print(f"mutate: {len(mutants)} mutants, {len(todo)} to run ({fp})", flush=True)
     ok, log = ws.compile()
     if not ok:
@@ -514,6 +520,14 @@ def cmd_run(args):
     budget = measure_budget(ws)
     t_all = time.monotonic()
     for i, mu in enumerate(todo, 1):
+        old = carried(mu)
+        if old is not None:
+            row = dict(old, fingerprint=fp, carried_from=old["fingerprint"])
+            with open(out / "journal.jsonl", "a") as f:
+                f.write(json.dumps(row) + "\n")
+            print(f"[{i}/{len(todo)}] {mu.id} {mu.layer:8} {mu.op:13} killed    (carried) "
+                  f"{old['killer']}", flush=True)
+            continue
         path = ws.tree / mu.file
         text = path.read_text()
         lines = text.split("\n")
