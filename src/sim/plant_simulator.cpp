@@ -1,6 +1,7 @@
 #include "hydroarc/sim/plant_simulator.hpp"
 
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/rk4.hpp"
 
 namespace hydroarc {
 namespace {
@@ -16,11 +17,19 @@ double rk4Sum(double x, double w, double k1, double k2, double k3, double k4) {
   return x + w * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+// What the sensors, the logs and the metrics see of the two-chamber plant.
+PlantState projectServo(const ServoVector& x) {
+  using namespace servo_index;
+  return PlantState{x(kTheta), x(kOmega), x(kPa) - x(kPb), x(kSpool)};
+}
+
 }  // namespace
 
 PlantSimulator::PlantSimulator(const Scenario& sc)
     : sc_(sc),
       plant_(sc.plant),
+      servo_(sc.plant, sc.servo),
+      two_chamber_(sc.servo.twoChamber()),
       sensors_(sc.sensors),
       disturbance_(sc.disturbance),
       delay_(sc.simulation.computation_delay_samples),
@@ -32,6 +41,10 @@ void PlantSimulator::reset() {
   k_ = 0;
   x_ = sc_.initial;
   if (sc_.plant.valve_time_constant_s <= 0.0) x_.spool_V = 0.0;  // no spool state without a lag
+  if (two_chamber_) {
+    xs_ = servo_.initialState(x_.theta_rad, x_.omega_rad_s, x_.p_load_Pa, sc_.initial.spool_V);
+    x_ = projectServo(xs_);
+  }
   sensors_ = SensorModel(sc_.sensors);
   disturbance_ = DisturbanceGenerator(sc_.disturbance);
   delay_ = CommandDelay(sc_.simulation.computation_delay_samples);
@@ -54,6 +67,12 @@ double PlantSimulator::advance(double u_V) {
   const auto f = [&](double t, const PlantState& x) {
     return plant_.derivative(x, u, disturbance_.torque(t));
   };
+  if (two_chamber_) {
+    advanceServo(u, t0, h);
+    ++k_;
+    sample();
+    return u;
+  }
   // Zero-order hold of the applied command, RK4 at the plant step: rk4Step
   // (sim/rk4.hpp) written out on the state's four scalars, the same operations
   // in the same order (the same bits, tested), without packing a 4-vector
@@ -76,6 +95,16 @@ double PlantSimulator::advance(double u_V) {
   ++k_;
   sample();
   return u;
+}
+
+void PlantSimulator::advanceServo(double u, double t0, double h) {
+  const auto f = [&](double t, const ServoVector& x) {
+    return servo_.derivative(x, u, disturbance_.torque(t));
+  };
+  for (long i = 0; i < substeps_; ++i) {
+    xs_ = rk4Step(f, t0 + static_cast<double>(i) * h, xs_, h);
+  }
+  x_ = projectServo(xs_);
 }
 
 }  // namespace hydroarc

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <vector>
 
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/sim/rk4.hpp"
@@ -30,6 +31,28 @@ double largestStableStep(const PlantModes& m) {
   return lo;
 }
 
+// The two-chamber plant: every mode inside RK4's region at the step, or a
+// refusal naming the keys of the fastest mode that is not.
+void checkServoStep(const std::vector<NamedMode>& modes, double h) {
+  const NamedMode* worst = nullptr;
+  for (const NamedMode& m : modes) {
+    if (rk4Stable(h * m.lambda)) continue;
+    if (worst == nullptr || std::abs(m.lambda) > std::abs(worst->lambda)) worst = &m;
+  }
+  if (worst == nullptr) return;
+  double h_max = 1.0;
+  for (const NamedMode& m : modes) {
+    h_max = std::min(h_max, largestStableStep(PlantModes{m.lambda, 0.0}));
+  }
+  throw ConfigError(
+      "simulation.plant_step_s", formatDouble(h),
+      "<= " + formatDouble(h_max) +
+          " s, RK4's stability limit for this two-chamber plant: its fastest "
+          "unstable mode, " +
+          worst->name + " (|lambda| = " + formatDouble(std::round(std::abs(worst->lambda))) +
+          " 1/s), is set by " + worst->keys + "; a smaller step, or softer values of those keys");
+}
+
 }  // namespace
 
 void validate(const Scenario& sc) {
@@ -54,7 +77,11 @@ void validate(const Scenario& sc) {
   }
   // A step beyond RK4's stability for this plant's fastest mode gives a
   // wrong run, not an error: refuse it, with the bound.
-  const PlantModes modes = plantModes(sc.plant);
+  if (sc.servo.twoChamber()) {
+    checkServoRelations(sc.plant, sc.servo, sc.initial.theta_rad);
+    checkServoStep(servoPlantModes(sc.plant, sc.servo), s.plant_step_s);
+  }
+  const PlantModes modes = sc.servo.twoChamber() ? PlantModes{} : plantModes(sc.plant);
   const bool stable = rk4Stable(s.plant_step_s * modes.hydraulic) &&
                       rk4Stable(std::complex<double>(s.plant_step_s * modes.spool, 0.0));
   if (!stable) {

@@ -8,6 +8,7 @@
 
 #include "hydroarc/interface/types.hpp"
 #include "hydroarc/model/sensors.hpp"
+#include "hydroarc/model/servo/servo_plant.hpp"
 #include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/sim/scenario.hpp"
@@ -22,7 +23,10 @@ class PlantSimulator {
   /// What the sensors report at the current sample (taken once per sample).
   const Measurement& measure() const { return meas_; }
   ReferenceSample reference() const { return sc_.reference.sample(time()); }
+  /// With plant.model = two_chamber: theta, w, p_A - p_B and the spool.
   PlantState state() const { return x_; }
+  /// The two-chamber plant's full state (zero with the load-pressure plant).
+  const ServoVector& servoState() const { return xs_; }
   /// Disturbance torque at the current sample [N m] (logging only).
   double disturbanceTorque() const { return tau_; }
   /// True terms of eq. 10 at the current sample (logging only).
@@ -34,10 +38,14 @@ class PlantSimulator {
   void reset();
 
  private:
-  void sample();  // sensors and disturbance at the current time
+  void sample();                                     // sensors and disturbance at the current time
+  void advanceServo(double u, double t0, double h);  // plant.model = two_chamber
 
   Scenario sc_;
   SwingCylinder plant_;
+  ServoPlant servo_;
+  bool two_chamber_ = false;
+  ServoVector xs_ = ServoVector::Zero();
   SensorModel sensors_;
   DisturbanceGenerator disturbance_;
   CommandDelay delay_;

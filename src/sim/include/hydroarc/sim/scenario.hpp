@@ -18,6 +18,7 @@
 #include "hydroarc/control/nominal_model.hpp"
 #include "hydroarc/control/pid_params.hpp"
 #include "hydroarc/model/sensors.hpp"
+#include "hydroarc/model/servo/servo_plant.hpp"
 #include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/params/param.hpp"
@@ -81,6 +82,7 @@ struct Scenario {
   Reference reference{};  ///< reference.type selects sine (paper) or another shape
   SeaDisturbance disturbance{};
   SwingCylinderParams plant{};
+  ServoPlantParams servo{};  ///< plant.model and the two-chamber keys (off by default)
   PlantState initial{};
   SensorParams sensors{};  ///< between plant and controller; ideal by default
   ControllerConfig controller{};

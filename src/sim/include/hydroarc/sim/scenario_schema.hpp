@@ -184,6 +184,8 @@ void Scenario::visitParams(V& v) {
   // plant
   v.block(
       "plant.", [](auto& s) -> auto& { return s.plant; });
+  v.block(
+      "plant.", [](auto& s) -> auto& { return s.servo; });
   v.field(
       P{"plant.initial_angle_rad", anyValue(), "rad", "notes", "initial joint angle"},
       [](auto& s) -> auto& { return s.initial.theta_rad; });

@@ -1,0 +1,146 @@
+#pragma once
+// The two-chamber servo plant (plant.model = "two_chamber"): the swing
+// cylinder's mechanics (swing_cylinder.hpp: inertia, viscous b, the arm's
+// underwater effects, the disturbance) driven by two compressible chambers at
+// absolute pressure through a four-edge servo-valve, with LuGre seal friction
+// and end stops. Components: chamber.hpp, oil.hpp, orifice.hpp,
+// servo_valve.hpp, lugre_friction.hpp, end_stop.hpp; equations and sources in
+// docs/plant.md. The paper's load-pressure plant (the default) does not use
+// any of this.
+//   I(theta) dw/dt = K_T A (p_A - p_B) - b w - K_T F_f + tau_stop + tau_arm + tau_d,
+//   P_s = P_r + plant.supply_pressure_Pa (the pump's pressure rise).
+
+#include <Eigen/Core>
+#include <array>
+#include <complex>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "hydroarc/model/servo/chamber.hpp"
+#include "hydroarc/model/servo/end_stop.hpp"
+#include "hydroarc/model/servo/lugre_friction.hpp"
+#include "hydroarc/model/servo/oil.hpp"
+#include "hydroarc/model/servo/servo_valve.hpp"
+#include "hydroarc/model/swing_cylinder.hpp"
+#include "hydroarc/params/param.hpp"
+
+namespace hydroarc {
+
+/// Which plant a scenario simulates (key plant.model).
+enum class PlantModelType { kLoadPressure, kTwoChamber };
+
+template <>
+struct ChoiceNames<PlantModelType> {
+  static constexpr std::array<std::pair<PlantModelType, std::string_view>, 2> values = {{
+      {PlantModelType::kLoadPressure, "load_pressure"},
+      {PlantModelType::kTwoChamber, "two_chamber"},
+  }};
+};
+
+// Keys plant.* of the two-chamber model (X: type, name, default, range, unit, source, description).
+#define HYDROARC_SERVO_PLANT(X)                                                                 \
+  X(PlantModelType, model, PlantModelType::kLoadPressure, anyValue(), "", "ours",               \
+    "load_pressure (the paper's eqs. 3-7, p_L as the state) or two_chamber (p_A, p_B absolute " \
+    "through a four-edge servo-valve: plant.chambers, .valve, .friction, .stops, .oil)")        \
+  X(double, return_pressure_Pa, 2e5, above(0.0, 1e8), "Pa abs", "ours",                         \
+    "two_chamber: return (tank) pressure P_r, absolute: ambient sea pressure plus the "         \
+    "compensator's bias; supply P_s = P_r + plant.supply_pressure_Pa")
+
+struct ServoPlantParams {
+  HYDROARC_PARAMS(ServoPlantParams, HYDROARC_SERVO_PLANT)
+  servo::ChamberParams chambers{};
+  servo::ServoValveParams valve{};
+  servo::LugreParams friction{};
+  servo::EndStopParams stops{};
+  servo::OilParams oil{};
+
+  template <class V>
+  static void visitMore(V& v) {
+    v.block(
+        "chambers.", [](auto& s) -> auto& { return s.chambers; });
+    v.block(
+        "valve.", [](auto& s) -> auto& { return s.valve; });
+    v.block(
+        "friction.", [](auto& s) -> auto& { return s.friction; });
+    v.block(
+        "stops.", [](auto& s) -> auto& { return s.stops; });
+    v.block(
+        "oil.", [](auto& s) -> auto& { return s.oil; });
+  }
+  bool twoChamber() const { return model == PlantModelType::kTwoChamber; }
+};
+
+/// State of the two-chamber plant:
+/// [theta rad, w rad/s, p_A Pa abs, p_B Pa abs, x_v V, dx_v/dt V/s, z m].
+using ServoVector = Eigen::Matrix<double, 7, 1>;
+namespace servo_index {
+inline constexpr int kTheta = 0, kOmega = 1, kPa = 2, kPb = 3, kSpool = 4, kSpoolRate = 5,
+                     kBristle = 6;
+}
+
+/// Everything derivative() forms on its way, for tests and logging.
+struct ServoTerms {
+  double volume_a_m3 = 0.0, volume_b_m3 = 0.0;
+  double beta_a_Pa = 0.0, beta_b_Pa = 0.0;
+  servo::ValveFlows valve{};
+  double internal_leak_m3_s = 0.0;                                ///< A -> B
+  double external_leak_a_m3_s = 0.0, external_leak_b_m3_s = 0.0;  ///< to the return
+  double friction_N = 0.0;
+  double stop_torque_Nm = 0.0;
+};
+
+class ServoPlant {
+ public:
+  ServoPlant(const SwingCylinderParams& cylinder, const ServoPlantParams& servo);
+
+  const SwingCylinderParams& cylinder() const { return mech_.params(); }
+  const ServoPlantParams& params() const { return s_; }
+  double supplyPressure() const { return ps_; }
+  double returnPressure() const { return s_.return_pressure_Pa; }
+  /// 0: the spool follows the command; 1: first-order lag; 2: second order.
+  int spoolOrder() const { return spool_order_; }
+
+  /// The state at rest with load pressure p_L split symmetrically about the
+  /// mid pressure (P_s + P_r)/2, and the spool at spool_V.
+  ServoVector initialState(double theta_rad, double omega_rad_s, double p_load_Pa,
+                           double spool_V) const;
+
+  /// Right-hand side for the held command u_V [V] (saturated here) and
+  /// disturbance torque tau_d [N m]; terms, when given, receives the parts.
+  ServoVector derivative(const ServoVector& x, double u_V, double tau_d_Nm,
+                         ServoTerms* terms = nullptr) const;
+
+ private:
+  SwingCylinder mech_;  // inertia, arm effects
+  ServoPlantParams s_;
+  servo::MeteringEdges edges_;
+  double ps_ = 0.0;   // P_s [Pa abs]
+  double akt_ = 0.0;  // A K_theta [m^3/rad]
+  double kta_ = 0.0;  // K_T A [N m/Pa]
+  int spool_order_ = 0;
+};
+
+/// One linearised mode of the plant with the keys that set it, for the
+/// stable-step check.
+struct NamedMode {
+  std::string name;
+  std::complex<double> lambda;  ///< [1/s]
+  std::string keys;
+};
+
+/// The two-chamber plant's fast modes, each an upper bound over its operating
+/// range (docs/plant.md): hydraulic (at the stops' worst volumes, full valve
+/// opening), laminar orifice (each chamber's pressure with the edges' slope at
+/// zero drop), bristle (sigma_0 v_max / F_c0 at the no-load speed, and the
+/// pre-sliding oscillation), end stops, spool, pressure floor.
+std::vector<NamedMode> servoPlantModes(const SwingCylinderParams& cyl, const ServoPlantParams& s);
+
+/// Relations of the two-chamber keys: both chambers above their minimum volume
+/// between the stops, stops around the initial angle, overlaps inside the
+/// stroke, vapour < return, one spool model. Throws ConfigError naming the keys.
+void checkServoRelations(const SwingCylinderParams& cyl, const ServoPlantParams& s,
+                         double initial_angle_rad);
+
+}  // namespace hydroarc
