@@ -17,6 +17,7 @@ add_executable(hydroarc_tests
   test_progress.cpp
   test_outputs.cpp
   test_plant_simulator.cpp
+  test_servo_plant.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})

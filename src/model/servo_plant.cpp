@@ -16,7 +16,8 @@ ServoPlant::ServoPlant(const SwingCylinderParams& cylinder, const ServoPlantPara
   edges_.k = std::sqrt(2.0) * cylinder.valve_gain;
   edges_.p_cr = v.critical_drop_Pa;
   // Q_n = 2 paths (P->A->T, P->B->T) x g (P_s - P_r)/2 at null between blocked ports.
-  edges_.leak_g = v.null_leakage_m3_s / cylinder.supply_pressure_Pa;
+  edges_.leak_g =
+      v.null_leakage_m3_s > 0.0 ? v.null_leakage_m3_s / cylinder.supply_pressure_Pa : 0.0;
   edges_.stroke = v.stroke_V > 0.0 ? v.stroke_V : cylinder.u_max_V;
   edges_.bias = v.null_bias_V;
   edges_.o_pa = v.overlap_pa_V;

@@ -1,9 +1,11 @@
 #pragma once
 // The oil of the two-chamber plant: entrained air and the pressure floor.
 // Effective bulk modulus of oil with a free-air volume fraction eps_0 at the
-// reference pressure p_0 (polytropic air, index n; Merritt 1967 sec. 2.2,
-// Jelali & Kroll 2003 eq. 3.9): with a = eps_0/(1 - eps_0), r = (p_0/p)^(1/n),
-//   beta_air(p) = beta_oil (1 + a r) / (1 + a r beta_oil / (n p)),
+// reference pressure p_0 (Merritt 1967 sec. 2.2; Jelali & Kroll 2003 sec.
+// 3.1): liquid of constant modulus beta_oil, V_l = V_l0 exp(-(p - p_0)/beta_oil),
+// and polytropic air, V_g = V_g0 (p_0/p)^(1/n); beta = -V dp/dV of the mixture,
+// with a = eps_0/(1 - eps_0), r = (p_0/p)^(1/n), e = exp(-(p - p_0)/beta_oil):
+//   beta_air(p) = (e + a r) / (e/beta_oil + a r/(n p)),
 // which is beta_oil exactly when eps_0 = 0. Wall compliance of a hose in
 // series (Merritt eq. 2-16), weighted by the hose's share of the chamber
 // volume: 1/beta = 1/beta_air(p) + (V_hose/V)/beta_hose.
@@ -50,7 +52,8 @@ inline double airBulkModulus(const OilParams& o, double beta_oil_Pa, double p_Pa
   const double p = std::max(p_Pa, 1.0);
   const double a = o.air_fraction / (1.0 - o.air_fraction);
   const double r = std::pow(o.air_reference_pressure_Pa / p, 1.0 / o.air_polytropic_index);
-  return beta_oil_Pa * (1.0 + a * r) / (1.0 + a * r * beta_oil_Pa / (o.air_polytropic_index * p));
+  const double e = std::exp(-(p - o.air_reference_pressure_Pa) / beta_oil_Pa);
+  return (e + a * r) / (e / beta_oil_Pa + a * r / (o.air_polytropic_index * p));
 }
 
 /// s((p - p_v)/w): 0 at and below the floor, 1 from p_v + w up (1 when w = 0).
