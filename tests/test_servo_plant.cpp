@@ -699,3 +699,70 @@ TEST(ServoSimulator, RunsTheTwoChamberPlantAndShowsPLAsPaMinusPb) {
   EXPECT_EQ(sim.measure().p_load_Pa, x(kPa) - x(kPb));  // ideal sensors
   EXPECT_GT(x(kTheta), 0.0);
 }
+
+// ---------------------------------------------------------------- sensors
+
+TEST(ServoSensors, AbsentChamberSensorsReadNaNAndChangeNothingElse) {
+  Scenario lp;  // the paper's plant
+  PlantSimulator a(lp);
+  EXPECT_TRUE(std::isnan(a.measure().p_A_Pa));
+  EXPECT_TRUE(std::isnan(a.measure().p_B_Pa));
+  Scenario tc = twoChamberScenario();
+  PlantSimulator b(tc);
+  b.advance(0.2);
+  EXPECT_TRUE(std::isnan(b.measure().p_A_Pa));
+  EXPECT_TRUE(std::isnan(b.measure().p_B_Pa));
+  // Turning them on leaves theta and p_L's readings as they were.
+  tc.sensors.chamber_a.enabled = tc.sensors.chamber_b.enabled = true;
+  tc.sensors.chamber_a.noise_std_Pa = 1e4;
+  PlantSimulator c(tc);
+  c.advance(0.2);
+  EXPECT_EQ(c.measure().theta_rad, b.measure().theta_rad);
+  EXPECT_EQ(c.measure().p_load_Pa, b.measure().p_load_Pa);
+}
+
+TEST(ServoSensors, OffsetResolutionAndOwnNoiseStreams) {
+  Scenario sc = twoChamberScenario();
+  sc.sensors.chamber_a.enabled = sc.sensors.chamber_b.enabled = true;
+  sc.sensors.chamber_a.offset_Pa = 2e4;
+  sc.sensors.chamber_b.resolution_Pa = 1e3;
+  validate(sc);
+  PlantSimulator sim(sc);
+  for (int k = 0; k < 10; ++k) sim.advance(0.4);
+  const ServoVector x = sim.servoState();
+  EXPECT_EQ(sim.measure().p_A_Pa, x(kPa) + 2e4);
+  EXPECT_EQ(sim.measure().p_B_Pa, 1e3 * std::round(x(kPb) / 1e3));
+  EXPECT_LE(std::fabs(sim.measure().p_B_Pa - x(kPb)), 500.0);
+  // Noise: mean 0 and the stated std over 4000 samples (5 sigma bounds), and
+  // B's stream is its own: A's seed does not change B's readings.
+  sc.sensors.chamber_a = sc.sensors.chamber_b = ChamberSensorParams{};
+  sc.sensors.chamber_a.enabled = sc.sensors.chamber_b.enabled = true;
+  sc.sensors.chamber_a.noise_std_Pa = sc.sensors.chamber_b.noise_std_Pa = 5e3;
+  Scenario other = sc;
+  other.sensors.chamber_a.noise_seed = 77;
+  PlantSimulator s1(sc), s2(other);
+  double sum = 0.0, sum2 = 0.0, corr = 0.0;
+  const int n = 4000;
+  for (int k = 0; k < n; ++k) {
+    const double ea = s1.measure().p_A_Pa - s1.servoState()(kPa);
+    const double eb = s1.measure().p_B_Pa - s1.servoState()(kPb);
+    sum += ea;
+    sum2 += ea * ea;
+    corr += ea * eb;
+    EXPECT_EQ(s1.measure().p_B_Pa, s2.measure().p_B_Pa);
+    if (k < 3) {
+      EXPECT_NE(s1.measure().p_A_Pa, s2.measure().p_A_Pa);
+    }
+    s1.advance(0.0);
+    s2.advance(0.0);
+  }
+  EXPECT_LT(std::fabs(sum / n), 5.0 * 5e3 / std::sqrt(n));
+  EXPECT_NEAR(std::sqrt(sum2 / n), 5e3, 5.0 * 5e3 / std::sqrt(2.0 * n));
+  EXPECT_LT(std::fabs(corr / n), 5.0 * 5e3 * 5e3 / std::sqrt(n));  // A and B independent
+}
+
+TEST(ServoSensors, RefusedOnTheLoadPressurePlant) {
+  Scenario sc;
+  sc.sensors.chamber_b.enabled = true;
+  EXPECT_EQ(refusedKey(sc), "sensors.chamber_b.enabled");
+}

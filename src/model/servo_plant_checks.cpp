@@ -124,6 +124,15 @@ std::vector<NamedMode> servoPlantModes(const SwingCylinderParams& c, const Servo
   return modes;
 }
 
+void checkChamberSensors(const ServoPlantParams& s, const ChamberSensorParams& a,
+                         const ChamberSensorParams& b) {
+  if (s.twoChamber()) return;
+  const char* allowed =
+      "false unless plant.model = \"two_chamber\" (a chamber sensor needs chambers)";
+  if (a.enabled) throw ConfigError("sensors.chamber_a.enabled", "true", allowed);
+  if (b.enabled) throw ConfigError("sensors.chamber_b.enabled", "true", allowed);
+}
+
 void checkServoRelations(const SwingCylinderParams& c, const ServoPlantParams& s,
                          double initial_angle_rad) {
   const servo::EndStopParams& st = s.stops;

@@ -31,6 +31,8 @@ PlantSimulator::PlantSimulator(const Scenario& sc)
       servo_(sc.plant, sc.servo),
       two_chamber_(sc.servo.twoChamber()),
       sensors_(sc.sensors),
+      sensor_a_(sc.sensors.chamber_a, kChamberAStream),
+      sensor_b_(sc.sensors.chamber_b, kChamberBStream),
       disturbance_(sc.disturbance),
       delay_(sc.simulation.computation_delay_samples),
       substeps_(substepsPerSample(sc)) {
@@ -46,6 +48,8 @@ void PlantSimulator::reset() {
     x_ = projectServo(xs_);
   }
   sensors_ = SensorModel(sc_.sensors);
+  sensor_a_ = ChamberPressureSensor(sc_.sensors.chamber_a, kChamberAStream);
+  sensor_b_ = ChamberPressureSensor(sc_.sensors.chamber_b, kChamberBStream);
   disturbance_ = DisturbanceGenerator(sc_.disturbance);
   delay_ = CommandDelay(sc_.simulation.computation_delay_samples);
   sample();
@@ -53,6 +57,11 @@ void PlantSimulator::reset() {
 
 void PlantSimulator::sample() {
   meas_ = sensors_.measure(time(), x_);
+  if (two_chamber_) {
+    using namespace servo_index;
+    meas_.p_A_Pa = sensor_a_.read(xs_(kPa));
+    meas_.p_B_Pa = sensor_b_.read(xs_(kPb));
+  }
   tau_ = disturbance_.torque(time());
 }
 

@@ -77,6 +77,7 @@ void validate(const Scenario& sc) {
   }
   // A step beyond RK4's stability for this plant's fastest mode gives a
   // wrong run, not an error: refuse it, with the bound.
+  checkChamberSensors(sc.servo, sc.sensors.chamber_a, sc.sensors.chamber_b);
   if (sc.servo.twoChamber()) {
     checkServoRelations(sc.plant, sc.servo, sc.initial.theta_rad);
     checkServoStep(servoPlantModes(sc.plant, sc.servo), s.plant_step_s);

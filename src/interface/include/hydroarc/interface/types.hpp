@@ -17,6 +17,10 @@ struct Measurement {
   /// Supply pressure from the power unit's transducer [Pa]; NaN = not measured
   /// (the paper's case: the controller then uses its nominal P_s).
   double p_supply_Pa = std::numeric_limits<double>::quiet_NaN();
+  /// Chamber pressures from the transducers of the two-chamber plant [Pa abs];
+  /// NaN = not measured (every scenario without chamber sensors).
+  double p_A_Pa = std::numeric_limits<double>::quiet_NaN();
+  double p_B_Pa = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// The desired trajectory and its first three time derivatives, analytic.

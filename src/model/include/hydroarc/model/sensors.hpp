@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hydroarc/interface/types.hpp"
+#include "hydroarc/model/chamber_sensors.hpp"
 #include "hydroarc/model/random.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/params/param.hpp"
@@ -31,6 +32,15 @@ namespace hydroarc {
 
 struct SensorParams {
   HYDROARC_PARAMS(SensorParams, HYDROARC_SENSORS)
+  ChamberSensorParams chamber_a{};  ///< sensors.chamber_a.*: p_A (two_chamber only)
+  ChamberSensorParams chamber_b{};  ///< sensors.chamber_b.*: p_B (two_chamber only)
+  template <class V>
+  static void visitMore(V& v) {
+    v.block(
+        "chamber_a.", [](auto& s) -> auto& { return s.chamber_a; });
+    v.block(
+        "chamber_b.", [](auto& s) -> auto& { return s.chamber_b; });
+  }
 };
 
 class SensorModel {

@@ -47,6 +47,8 @@ class PlantSimulator {
   bool two_chamber_ = false;
   ServoVector xs_ = ServoVector::Zero();
   SensorModel sensors_;
+  ChamberPressureSensor sensor_a_;
+  ChamberPressureSensor sensor_b_;
   DisturbanceGenerator disturbance_;
   CommandDelay delay_;
   PlantState x_;

@@ -18,6 +18,7 @@
 #include <utility>
 #include <vector>
 
+#include "hydroarc/model/chamber_sensors.hpp"
 #include "hydroarc/model/servo/chamber.hpp"
 #include "hydroarc/model/servo/end_stop.hpp"
 #include "hydroarc/model/servo/lugre_friction.hpp"
@@ -142,5 +143,9 @@ std::vector<NamedMode> servoPlantModes(const SwingCylinderParams& cyl, const Ser
 /// stroke, vapour < return, one spool model. Throws ConfigError naming the keys.
 void checkServoRelations(const SwingCylinderParams& cyl, const ServoPlantParams& s,
                          double initial_angle_rad);
+
+/// Chamber pressure sensors exist only on the two-chamber plant.
+void checkChamberSensors(const ServoPlantParams& s, const ChamberSensorParams& a,
+                         const ChamberSensorParams& b);
 
 }  // namespace hydroarc
