@@ -3,7 +3,7 @@
 # Run as root (CI and the project's machines are root); otherwise sudo is tried.
 set -euo pipefail
 pkgs=(cmake make g++ libeigen3-dev libtomlplusplus-dev libcli11-dev libgtest-dev libgmock-dev
-      libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-matplotlib python3-pytest
+      libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-scipy python3-matplotlib python3-pytest
       clang-14 libclang-rt-14-dev pkgconf libhdf5-dev python3-h5py python3-pandas openmpi-bin
       libopenmpi-dev)
 missing=()

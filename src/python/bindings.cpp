@@ -100,6 +100,8 @@ py::dict measurementDict(const Measurement& m) {
   d["theta_rad"] = m.theta_rad;
   d["p_load_Pa"] = m.p_load_Pa;
   d["p_supply_Pa"] = m.p_supply_Pa;
+  d["p_A_Pa"] = m.p_A_Pa;  // NaN without chamber sensors
+  d["p_B_Pa"] = m.p_B_Pa;
   return d;
 }
 
@@ -131,6 +133,8 @@ Measurement measurementFrom(const py::dict& d) {
   m.theta_rad = numberAt(d, "theta_rad");
   m.p_load_Pa = numberAt(d, "p_load_Pa");
   if (d.contains("p_supply_Pa")) m.p_supply_Pa = numberAt(d, "p_supply_Pa");
+  if (d.contains("p_A_Pa")) m.p_A_Pa = numberAt(d, "p_A_Pa");
+  if (d.contains("p_B_Pa")) m.p_B_Pa = numberAt(d, "p_B_Pa");
   return m;
 }
 
