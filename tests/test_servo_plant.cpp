@@ -12,8 +12,10 @@
 #include <cmath>
 #include <functional>
 
+#include "hydroarc/control/measurement_guard.hpp"
 #include "hydroarc/model/servo/servo_plant.hpp"
 #include "hydroarc/params/param.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
 #include "hydroarc/sim/rk4.hpp"
 #include "hydroarc/sim/scenario.hpp"
@@ -765,4 +767,69 @@ TEST(ServoSensors, RefusedOnTheLoadPressurePlant) {
   Scenario sc;
   sc.sensors.chamber_b.enabled = true;
   EXPECT_EQ(refusedKey(sc), "sensors.chamber_b.enabled");
+}
+
+// ---------------------------------------------------------------- controllers
+
+namespace {
+
+Measurement chamberReading(double t, double theta, double pa, double pb, double p_load) {
+  Measurement m;
+  m.t_s = t;
+  m.theta_rad = theta;
+  m.p_load_Pa = p_load;
+  m.p_A_Pa = pa;
+  m.p_B_Pa = pb;
+  return m;
+}
+
+}  // namespace
+
+TEST(ServoControllers, FormTheLoadPressureFromTheChamberSensors) {
+  // Every controller type: fed chamber readings and a wrong p_L reading, it
+  // commands exactly what it commands when fed p_L = p_A - p_B alone.
+  for (ControllerType type : kAllControllerTypes) {
+    Scenario sc;
+    sc.controller.type = type;
+    auto with_chambers = makeController(sc).controller;
+    auto plain = makeController(sc).controller;
+    ReferenceSample r;
+    for (int k = 0; k < 50; ++k) {
+      const double t = k * 1e-4, th = 1e-3 * k, pa = 5.3e6 + 1e4 * k, pb = 4.9e6 - 3e3 * k;
+      r.theta_rad = 0.002 * k;
+      const ValveCommand a = with_chambers->step(chamberReading(t, th, pa, pb, -7e6), r);
+      const ValveCommand b = plain->step(chamberReading(t, th, NAN, NAN, pa - pb), r);
+      ASSERT_EQ(a.u_V, b.u_V) << controllerName(type) << " " << k;
+      ASSERT_EQ(a.status, b.status) << controllerName(type) << " " << k;
+    }
+  }
+}
+
+TEST(ServoControllers, GuardChecksEachChamberSensor) {
+  Scenario sc;
+  auto c = makeController(sc).controller;
+  ReferenceSample r;
+  for (int k = 0; k < 5; ++k) c->step(chamberReading(k * 1e-4, 0.0, 5.3e6, 5.1e6, 0.0), r);
+  // p_B fails (NaN) while p_A is good: a fault, the valve centred.
+  const ValveCommand f = c->step(chamberReading(5e-4, 0.0, 5.3e6, NAN, 0.0), r);
+  EXPECT_NE(f.status & kFaultNonFinite, 0u);
+  EXPECT_NE(f.status & kStatusSafeState, 0u);
+  EXPECT_EQ(f.u_V, 0.0);
+  const ValveCommand g = c->step(chamberReading(6e-4, 0.0, INFINITY, 5.1e6, 0.0), r);
+  EXPECT_NE(g.status & kFaultNonFinite, 0u);
+}
+
+TEST(ServoControllers, GuardFaultsOneBadChamberSensorEvenWithAGoodLoadReading) {
+  MeasurementGuard guard(GuardParams{}, 1e-4);
+  const ReferenceSample r;
+  EXPECT_EQ(guard.check(chamberReading(0.0, 0.0, 5.3e6, 5.1e6, 2e5), r).status & kFaultNonFinite,
+            0u);
+  EXPECT_NE(guard.check(chamberReading(1e-4, 0.0, 5.3e6, NAN, 2e5), r).status & kFaultNonFinite,
+            0u);
+  EXPECT_NE(
+      guard.check(chamberReading(2e-4, 0.0, -INFINITY, 5.1e6, 2e5), r).status & kFaultNonFinite,
+      0u);
+  // Without chamber sensors (both NaN) nothing changes.
+  MeasurementGuard plain(GuardParams{}, 1e-4);
+  EXPECT_EQ(plain.check(chamberReading(0.0, 0.0, NAN, NAN, 2e5), r).status, 0u);
 }

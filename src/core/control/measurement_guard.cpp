@@ -16,7 +16,11 @@ void MeasurementGuard::reset() {
 GuardVerdict MeasurementGuard::check(const Measurement& m, const ReferenceSample& r) noexcept {
   GuardVerdict v;
   std::uint32_t fault = 0;
-  if (!std::isfinite(m.t_s) || !std::isfinite(m.theta_rad) || !std::isfinite(m.p_load_Pa)) {
+  // Chamber transducers, when present, are checked each on its own: one NaN
+  // or infinite reading is a fault even if the other is good.
+  const bool chambers = !std::isnan(m.p_A_Pa) || !std::isnan(m.p_B_Pa);
+  if (!std::isfinite(m.t_s) || !std::isfinite(m.theta_rad) || !std::isfinite(m.p_load_Pa) ||
+      (chambers && (!std::isfinite(m.p_A_Pa) || !std::isfinite(m.p_B_Pa)))) {
     fault |= kFaultNonFinite;
   } else if (!std::isfinite(r.theta_rad) || !std::isfinite(r.dtheta_rad_s) ||
              !std::isfinite(r.ddtheta_rad_s2) || !std::isfinite(r.d3theta_rad_s3)) {

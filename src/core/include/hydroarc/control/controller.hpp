@@ -5,6 +5,9 @@
 // step(); see interface/types.hpp for the boundary.
 //
 // step() is written once, here, and is not virtual:
+//   0. with chamber transducers (Measurement::p_A_Pa or p_B_Pa not NaN) the
+//      load pressure every later step sees is p_A - p_B formed from them;
+//      without them the measurement is used as it came;
 //   1. the first call resets from the first measurement;
 //   2. the measurement guard checks the inputs (measurement_guard.hpp); on the
 //      first good sample after a fault the controller re-initialises its
