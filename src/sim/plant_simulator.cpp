@@ -70,18 +70,13 @@ SemiStrictTerms PlantSimulator::truth() const {
 }
 
 double PlantSimulator::advance(double u_V) {
+  if (two_chamber_) return advanceTwoChamber(u_V);
   const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
   const double t0 = time();
   const double h = sc_.controlPeriod() / static_cast<double>(substeps_);
   const auto f = [&](double t, const PlantState& x) {
     return plant_.derivative(x, u, disturbance_.torque(t));
   };
-  if (two_chamber_) {
-    advanceServo(u, t0, h);
-    ++k_;
-    sample();
-    return u;
-  }
   // Zero-order hold of the applied command, RK4 at the plant step: rk4Step
   // (sim/rk4.hpp) written out on the state's four scalars, the same operations
   // in the same order (the same bits, tested), without packing a 4-vector
@@ -106,7 +101,11 @@ double PlantSimulator::advance(double u_V) {
   return u;
 }
 
-void PlantSimulator::advanceServo(double u, double t0, double h) {
+// Out of line, so that the load-pressure loop above is compiled as before.
+[[gnu::noinline]] double PlantSimulator::advanceTwoChamber(double u_V) {
+  const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
+  const double t0 = time();
+  const double h = sc_.controlPeriod() / static_cast<double>(substeps_);
   const auto f = [&](double t, const ServoVector& x) {
     return servo_.derivative(x, u, disturbance_.torque(t));
   };
@@ -114,6 +113,9 @@ void PlantSimulator::advanceServo(double u, double t0, double h) {
     xs_ = rk4Step(f, t0 + static_cast<double>(i) * h, xs_, h);
   }
   x_ = projectServo(xs_);
+  ++k_;
+  sample();
+  return u;
 }
 
 }  // namespace hydroarc

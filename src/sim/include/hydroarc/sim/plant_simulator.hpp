@@ -38,8 +38,8 @@ class PlantSimulator {
   void reset();
 
  private:
-  void sample();                                     // sensors and disturbance at the current time
-  void advanceServo(double u, double t0, double h);  // plant.model = two_chamber
+  void sample();                         // sensors and disturbance at the current time
+  double advanceTwoChamber(double u_V);  // advance() for plant.model = two_chamber
 
   Scenario sc_;
   SwingCylinder plant_;
