@@ -51,7 +51,10 @@ inline double airBulkModulus(const OilParams& o, double beta_oil_Pa, double p_Pa
   if (o.air_fraction == 0.0) return beta_oil_Pa;
   const double p = std::max(p_Pa, 1.0);
   const double a = o.air_fraction / (1.0 - o.air_fraction);
-  const double r = std::pow(o.air_reference_pressure_Pa / p, 1.0 / o.air_polytropic_index);
+  const double ratio = o.air_reference_pressure_Pa / p;
+  // (p_0/p)^(1/n): isothermal air (n = 1, the default) without the pow.
+  const double r =
+      o.air_polytropic_index == 1.0 ? ratio : std::pow(ratio, 1.0 / o.air_polytropic_index);
   const double e = std::exp(-(p - o.air_reference_pressure_Pa) / beta_oil_Pa);
   return (e + a * r) / (e / beta_oil_Pa + a * r / (o.air_polytropic_index * p));
 }

@@ -43,7 +43,9 @@ inline double edgeOpening(double x_V, double overlap_V) {
 /// k x h(dp) plus a laminar null leakage g dp [m^3/(s Pa)].
 inline double edgeFlow(double k, double opening_V, double dp_Pa, double p_cr_Pa,
                        double leak_conductance) {
-  return k * opening_V * orificeRoot(dp_Pa, p_cr_Pa) + leak_conductance * dp_Pa;
+  const double leak = leak_conductance * dp_Pa;
+  if (opening_V == 0.0) return 0.0 + leak;  // a closed edge: no root to take
+  return k * opening_V * orificeRoot(dp_Pa, p_cr_Pa) + leak;
 }
 
 }  // namespace hydroarc::servo
