@@ -87,11 +87,13 @@ ServoVector ServoPlant::derivative(const ServoVector& x, double u_V, double tau_
   dx(kTheta) = w;
   double torque =
       kta_ * (pa - pb) - c.viscous_Nms_per_rad * w + tau_d_Nm - c.torque_arm_m * friction + stop;
-  if (mech_.hasArmEffects()) {
+  if (!mech_.hasArmEffects()) {
+    dx(kOmega) = torque / c.inertia_kgm2;  // I(theta) = I: no cos to take
+  } else {
     torque +=
         mech_.gravityTorque(theta) + mech_.dragTorque(w) - 0.5 * mech_.inertiaSlope(theta) * w * w;
+    dx(kOmega) = torque / mech_.inertiaAt(theta);
   }
-  dx(kOmega) = torque / mech_.inertiaAt(theta);
 
   if (terms != nullptr) {
     terms->volume_a_m3 = va;
