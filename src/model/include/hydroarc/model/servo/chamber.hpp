@@ -1,7 +1,7 @@
 #pragma once
-// The two chambers of the cylinder with absolute pressures (Merritt 1967 eqs.
-// 3-21..3-24 before his symmetric reduction; Yao, Bu, Reedy & Chiu 2000,
-// eqs. 3-4), piston travel x = K_theta theta [m]:
+// The two chambers of the cylinder with absolute pressures (Merritt 1967,
+// the continuity equation of each chamber before the symmetric reduction to p_L;
+// Yao, Bu, Reedy & Chiu 2000), piston travel x = K_theta theta [m]:
 //   V_A = V_A0 + V_hose + A x,   V_B = V_B0 + V_hose - A x,
 //   (V_A/beta_A) dp_A/dt = Q_A - A dx/dt - C_i (p_A - p_B) - C_e (p_A - P_r),
 //   (V_B/beta_B) dp_B/dt = Q_B + A dx/dt + C_i (p_A - p_B) - C_e (p_B - P_r),

@@ -2,7 +2,7 @@
 // LuGre seal friction (Canudas de Wit, Olsson, Astrom & Lischinsky 1995, eqs.
 // 1-4), written for the piston's axial motion v = K_theta w [m/s] with a
 // pressure-dependent Coulomb level (the seal's contact load rises with the
-// chamber pressures; Jelali & Kroll 2003 sec. 3.4):
+// chamber pressures, as in the hydraulic-servo literature, e.g. Jelali & Kroll 2003):
 //   g(v, p) = F_c(p) + (F_s - F_c) exp(-(v/v_s)^2),  F_c(p) = F_c0 + k_p (p_A + p_B),
 //   dz/dt = v - sigma_0 |v| z / g(v, p),
 //   F = sigma_0 z + sigma_1 dz/dt + sigma_2 v           [N, opposing v],

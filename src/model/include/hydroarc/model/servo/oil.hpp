@@ -1,16 +1,16 @@
 #pragma once
 // The oil of the two-chamber plant: entrained air and the pressure floor.
 // Effective bulk modulus of oil with a free-air volume fraction eps_0 at the
-// reference pressure p_0 (Merritt 1967 sec. 2.2; Jelali & Kroll 2003 sec.
-// 3.1): liquid of constant modulus beta_oil, V_l = V_l0 exp(-(p - p_0)/beta_oil),
+// reference pressure p_0 (Merritt 1967, on fluid properties; Jelali & Kroll
+// 2003, on modelling): liquid of constant modulus beta_oil, V_l = V_l0 exp(-(p - p_0)/beta_oil),
 // and polytropic air, V_g = V_g0 (p_0/p)^(1/n); beta = -V dp/dV of the mixture,
 // with a = eps_0/(1 - eps_0), r = (p_0/p)^(1/n), e = exp(-(p - p_0)/beta_oil):
 //   beta_air(p) = (e + a r) / (e/beta_oil + a r/(n p)),
 // which is beta_oil exactly when eps_0 = 0. Wall compliance of a hose in
-// series (Merritt eq. 2-16), weighted by the hose's share of the chamber
-// volume: 1/beta = 1/beta_air(p) + (V_hose/V)/beta_hose.
-// Pressure floor: near the vapour pressure the oil cannot be stretched
-// further; the modulus falls smoothly to zero over a width w above p_v,
+// series (Merritt 1967: the effective bulk modulus of oil in a compliant container), weighted by
+// the hose's share of the chamber volume: 1/beta = 1/beta_air(p) + (V_hose/V)/beta_hose. Pressure
+// floor: near the vapour pressure the oil cannot be stretched further; the modulus falls smoothly
+// to zero over a width w above p_v,
 //   beta_eff = s((p - p_v)/w) beta,  s(u) = 3u^2 - 2u^3 on [0,1], 0 below, 1 above,
 // so that dp/dt -> 0 at the floor and p never crosses it (the volume the
 // oil cannot fill is the cavity; the mass balance V dp/beta_eff = Q dt - dV

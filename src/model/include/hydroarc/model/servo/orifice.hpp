@@ -1,6 +1,6 @@
 #pragma once
-// Orifice law of one metering edge (turbulent, Merritt 1967, sec. 2.3; laminar
-// blend near zero drop as in Jelali & Kroll 2003, sec. 3.2 / Borutzky 1998):
+// Orifice law of one metering edge (turbulent, Merritt 1967; a laminar
+// blend near zero drop, a common regularisation, e.g. Jelali & Kroll 2003):
 //   Q = k x h(dp),  k = sqrt(2) K_q K_v [m^3/(s V sqrt(Pa))],  x >= 0 the edge's opening [V],
 //   h(dp) = sgn(dp) sqrt(|dp|)                     for |dp| >= p_cr,
 //   h(dp) = sqrt(p_cr) (5/4 r - 1/4 r^3), r = dp/p_cr  for |dp| <  p_cr.
@@ -11,7 +11,7 @@
 // Why sqrt(2) K_q K_v per edge: a symmetric valve between symmetric chambers
 // puts half the drop P_s - P_r - p_L across each of its two open edges, so
 // Q_L = k x sqrt((P_s - P_r - p_L)/2) = K_q K_v x sqrt(P_s - P_r - p_L), the
-// load-pressure law of eqs. 6-7 (Merritt eq. 5-28).
+// load-pressure law of eqs. 6-7 (Merritt 1967, the critically-centred four-way valve).
 
 #include <algorithm>
 #include <cmath>

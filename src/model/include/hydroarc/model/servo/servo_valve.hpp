@@ -1,8 +1,8 @@
 #pragma once
 // The servo-valve of the two-chamber plant: spool dynamics and four metering
-// edges (Merritt 1967 ch. 5; Jelali & Kroll 2003 sec. 3.2; the second-order
+// edges (Merritt 1967, on valves; Jelali & Kroll 2003; the second-order
 // spool is the usual fit to a servo-valve's frequency response, e.g. Moog's
-// data sheets; Jelali & Kroll eq. 3.37).
+// data sheets).
 // Spool position x_v in volts of command (x_v = u at rest): none (x_v = u,
 // the paper's eq. 7), first order (plant.valve_time_constant_s: tau dx_v/dt =
 // u - x_v) or second order (natural frequency w_v, damping zeta):
