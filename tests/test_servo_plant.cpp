@@ -13,6 +13,7 @@
 #include <functional>
 
 #include "hydroarc/control/measurement_guard.hpp"
+#include "hydroarc/io/config.hpp"
 #include "hydroarc/model/servo/servo_plant.hpp"
 #include "hydroarc/params/param.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
@@ -832,4 +833,18 @@ TEST(ServoControllers, GuardFaultsOneBadChamberSensorEvenWithAGoodLoadReading) {
   // Without chamber sensors (both NaN) nothing changes.
   MeasurementGuard plain(GuardParams{}, 1e-4);
   EXPECT_EQ(plain.check(chamberReading(0.0, 0.0, NAN, NAN, 2e5), r).status, 0u);
+}
+
+TEST(ServoConfig, TheExampleScenarioLoadsAndStatesItsHydraulicFrequency) {
+  const Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/plant/two_chamber.toml");
+  ASSERT_TRUE(sc.servo.twoChamber());
+  validate(sc);
+  EXPECT_TRUE(sc.sensors.chamber_a.enabled && sc.sensors.chamber_b.enabled);
+  // The file's comment: w_h ~ 1.1e3 rad/s at theta = 0, from the oil and the hoses in series.
+  const SwingCylinderParams& c = sc.plant;
+  const double v = sc.servo.chambers.dead_volume_a_m3 + sc.servo.oil.hose_volume_m3;
+  const double beta = servo::effectiveBulkModulus(sc.servo.oil, c.bulk_modulus_Pa, 5.3e6, v);
+  const double wh = std::sqrt(c.torque_arm_m * c.ram_area_m2 * c.ram_area_m2 *
+                              c.displacement_per_rad_m * beta * (2.0 / v) / c.inertia_kgm2);
+  EXPECT_NEAR(wh, 1.1e3, 0.05e3);
 }
