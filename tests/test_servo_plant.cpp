@@ -848,3 +848,28 @@ TEST(ServoConfig, TheExampleScenarioLoadsAndStatesItsHydraulicFrequency) {
                               c.displacement_per_rad_m * beta * (2.0 / v) / c.inertia_kgm2);
   EXPECT_NEAR(wh, 1.1e3, 0.05e3);
 }
+
+TEST(ServoSimulator, ClosedLoopOnSymmetricPaperChambersIsThePaperRun) {
+  // The paper's NNARC closed loop, small reference: the two-chamber plant with V_A0 = V_B0 =
+  // V_t/2, no leakage, no floor tracks as the load-pressure plant does (the limit above, end to
+  // end through the simulator, the sensors and the controller): RMS within 1 %.
+  Scenario lp;
+  lp.reference.amplitude_rad = 0.02;
+  lp.simulation.duration_s = 2.0;
+  lp.simulation.window_start_s = 1.0;
+  lp.simulation.plant_step_s = 5e-6;  // the paper chambers' laminar mode needs < 9.4e-6 s
+  Scenario tc = lp;
+  tc.servo = twoChamber();
+  tc.servo.chambers.dead_volume_a_m3 = tc.servo.chambers.dead_volume_b_m3 =
+      0.5 * tc.plant.total_volume_m3;
+  tc.servo.chambers.min_volume_m3 = 1e-6;
+  tc.servo.stops.lower_rad = -0.05;
+  tc.servo.stops.upper_rad = 0.05;
+  tc.servo.oil.floor_width_Pa = 0.0;
+  validate(tc);
+  const RunSummary a = simulateSummary(lp), b = simulateSummary(tc);
+  ASSERT_EQ(b.non_finite_values, 0);
+  EXPECT_GT(a.rms_error_rad, 0.0);
+  EXPECT_NEAR(b.rms_error_rad / a.rms_error_rad, 1.0, 0.01);
+  EXPECT_EQ(b.saturated_fraction, a.saturated_fraction);
+}
