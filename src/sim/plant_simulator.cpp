@@ -1,6 +1,7 @@
 #include "hydroarc/sim/plant_simulator.hpp"
 
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/rk4.hpp"
 
 namespace hydroarc {
 namespace {
@@ -16,12 +17,22 @@ double rk4Sum(double x, double w, double k1, double k2, double k3, double k4) {
   return x + w * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
+// What the sensors, the logs and the metrics see of the two-chamber plant.
+PlantState projectServo(const ServoVector& x) {
+  using namespace servo_index;
+  return PlantState{x(kTheta), x(kOmega), x(kPa) - x(kPb), x(kSpool)};
+}
+
 }  // namespace
 
 PlantSimulator::PlantSimulator(const Scenario& sc)
     : sc_(sc),
       plant_(sc.plant),
+      servo_(sc.plant, sc.servo),
+      two_chamber_(sc.servo.twoChamber()),
       sensors_(sc.sensors),
+      sensor_a_(sc.sensors.chamber_a, kChamberAStream),
+      sensor_b_(sc.sensors.chamber_b, kChamberBStream),
       disturbance_(sc.disturbance),
       delay_(sc.simulation.computation_delay_samples),
       substeps_(substepsPerSample(sc)) {
@@ -32,7 +43,13 @@ void PlantSimulator::reset() {
   k_ = 0;
   x_ = sc_.initial;
   if (sc_.plant.valve_time_constant_s <= 0.0) x_.spool_V = 0.0;  // no spool state without a lag
+  if (two_chamber_) {
+    xs_ = servo_.initialState(x_.theta_rad, x_.omega_rad_s, x_.p_load_Pa, sc_.initial.spool_V);
+    x_ = projectServo(xs_);
+  }
   sensors_ = SensorModel(sc_.sensors);
+  sensor_a_ = ChamberPressureSensor(sc_.sensors.chamber_a, kChamberAStream);
+  sensor_b_ = ChamberPressureSensor(sc_.sensors.chamber_b, kChamberBStream);
   disturbance_ = DisturbanceGenerator(sc_.disturbance);
   delay_ = CommandDelay(sc_.simulation.computation_delay_samples);
   sample();
@@ -40,6 +57,11 @@ void PlantSimulator::reset() {
 
 void PlantSimulator::sample() {
   meas_ = sensors_.measure(time(), x_);
+  if (two_chamber_) {
+    using namespace servo_index;
+    meas_.p_A_Pa = sensor_a_.read(xs_(kPa));
+    meas_.p_B_Pa = sensor_b_.read(xs_(kPb));
+  }
   tau_ = disturbance_.torque(time());
 }
 
@@ -48,6 +70,7 @@ SemiStrictTerms PlantSimulator::truth() const {
 }
 
 double PlantSimulator::advance(double u_V) {
+  if (two_chamber_) return advanceTwoChamber(u_V);
   const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
   const double t0 = time();
   const double h = sc_.controlPeriod() / static_cast<double>(substeps_);
@@ -73,6 +96,23 @@ double PlantSimulator::advance(double u_V) {
         rk4Sum(x_.p_load_Pa, w, k1.p_load_Pa, k2.p_load_Pa, k3.p_load_Pa, k4.p_load_Pa),
         rk4Sum(x_.spool_V, w, k1.spool_V, k2.spool_V, k3.spool_V, k4.spool_V)};
   }
+  ++k_;
+  sample();
+  return u;
+}
+
+// Out of line, so that the load-pressure loop above is compiled as before.
+[[gnu::noinline]] double PlantSimulator::advanceTwoChamber(double u_V) {
+  const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
+  const double t0 = time();
+  const double h = sc_.controlPeriod() / static_cast<double>(substeps_);
+  const auto f = [&](double t, const ServoVector& x) {
+    return servo_.derivative(x, u, disturbance_.torque(t));
+  };
+  for (long i = 0; i < substeps_; ++i) {
+    xs_ = rk4Step(f, t0 + static_cast<double>(i) * h, xs_, h);
+  }
+  x_ = projectServo(xs_);
   ++k_;
   sample();
   return u;
