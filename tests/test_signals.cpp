@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "hydroarc/model/random.hpp"
+#include "hydroarc/model/sensors.hpp"
 #include "hydroarc/model/signals.hpp"
 
 using namespace hydroarc;
@@ -293,4 +294,40 @@ TEST(BandLimitedNoise, InterpolatesSeedsAndRegenerates) {
   d.noise_seed = 11;
   DisturbanceGenerator g(d);
   EXPECT_NEAR(g.torque(5e-3) - d.torque(5e-3), y5, 1e-12);
+}
+
+// Random access behind the newest sample: less than the ring's length (8)
+// back is read from the ring, more back regenerates the stream. Either way the
+// value is the one a fresh generator gives, at every distance around the edge.
+TEST(BandLimitedNoise, GoingBackAnyDistanceGivesTheForwardValues) {
+  const long n = 40;
+  BandLimitedNoise ref(2.0, 3.0, 1e-3, 11);
+  std::vector<double> y;
+  for (long j = 0; j <= n + 1; ++j) y.push_back(ref.sample(j));
+  for (long back = 1; back <= 16; ++back) {
+    BandLimitedNoise g(2.0, 3.0, 1e-3, 11);
+    (void)g.sample(n);
+    EXPECT_EQ(g.sample(n - back), y[static_cast<std::size_t>(n - back)]) << "back " << back;
+    EXPECT_EQ(g.sample(n + 1), y[static_cast<std::size_t>(n + 1)]) << "back " << back;
+  }
+}
+
+// The streams are fixed by their seeds: the disturbance's noise draws from
+// SplitMix64(seed ^ 0x6a09e667f3bcc909), the pressure sensor's from
+// SplitMix64(seed ^ 0xbb67ae8584caa73b) (the first 64 bits of the fractional
+// parts of sqrt 2 and sqrt 3, as in SHA-512's initial values), so one seed
+// number gives the two of them unrelated draws, and a published campaign's
+// noise is reproducible from its seed alone.
+TEST(BandLimitedNoise, StreamsAreTheSaltedSeedsOfTheirSources) {
+  const double sigma = 2.0;
+  BandLimitedNoise n(sigma, 3.0, 1e-3, 11);
+  NormalSource z(11ULL ^ 0x6a09e667f3bcc909ULL);
+  EXPECT_EQ(n.sample(0), sigma * z.next());  // y_0 = sigma N_0 (stationary start)
+  SensorParams sp{};
+  sp.pressure_noise_std_Pa = 1.0;
+  sp.pressure_noise_seed = 11;
+  SensorModel sensor(sp);
+  NormalSource zs(11ULL ^ 0xbb67ae8584caa73bULL);
+  const Measurement m = sensor.measure(0.0, PlantState{0.0, 0.0, 0.0, 0.0});
+  EXPECT_EQ(m.p_load_Pa, zs.next());
 }

@@ -488,7 +488,17 @@ def cmd_run(args):
     ws.prepare()
     ws.suite = args.suite
     fp = ws.fingerprint() + ("" if args.suite == "full" else "-" + args.suite)
-    mutants = select(enumerate_mutants(ws.tree, args.layer))
+    if args.ids_from:
+        # Exactly the mutants of an earlier run (the score before and after a change
+        # compared on one set), wherever their lines are now.
+        ids = {r["id"] for r in load_journal(Path(args.ids_from).resolve())}
+        mutants = [m for m in enumerate_mutants(ws.tree, args.layer) if m.id in ids]
+        gone = ids - {m.id for m in mutants}
+        if gone:
+            print(f"mutate: {len(gone)} mutants of {args.ids_from} have no line here: "
+                  + " ".join(sorted(gone)), flush=True)
+    else:
+        mutants = select(enumerate_mutants(ws.tree, args.layer))
     if args.only:
         mutants = [m for m in mutants if m.id in args.only]
     done = {r["id"] for r in load_journal(out)
@@ -638,6 +648,8 @@ def main():
                        help="full: every CTest test; no-long: without the hour-long run "
                             "(~70 s a surviving mutant); unit: the four C++ test binaries only "
                             "(seconds): cheaper runs, lower bounds on the score")
+        p.add_argument("--ids-from", default=None,
+                       help="judge exactly the mutants of an earlier run's DIR (by id)")
         p.add_argument("--carry-killed", default=None,
                        help="a DIR of an earlier run whose killed mutants count as killed here")
     args = ap.parse_args()
