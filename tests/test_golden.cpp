@@ -36,10 +36,11 @@ constexpr double kTotalVariation = 0.24398358686053262;
 constexpr long kSamples = 100000;
 constexpr double kRelTol = 1e-10;
 
-// Whether this build and C library are those the reference was made with.
+// Whether this build and C library are those the reference was made with (a
+// Release build; the sanitizer build, compiled otherwise, takes the tolerance).
 bool referencePlatform() {
 #if defined(__x86_64__) && defined(__GLIBC__) && defined(__GNUC__) && !defined(__clang__) && \
-    __GNUC__ == 12
+    __GNUC__ == 12 && defined(NDEBUG) && !defined(__SANITIZE_ADDRESS__)
   return std::string(gnu_get_libc_version()) == "2.36" && CPU_FEATURE_ACTIVE(FMA) &&
          CPU_FEATURE_ACTIVE(AVX2);
 #else

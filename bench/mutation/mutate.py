@@ -384,7 +384,6 @@ class Workspace:
                 "-DHYDROARC_WARNINGS_AS_ERRORS=OFF"])
         if r.returncode:
             sys.exit("mutate: configure failed:\n" + r.stdout[-3000:])
-        (self.out / "budget.json").unlink(missing_ok=True)  # another suite: measured again
         stamp.write_text(self.fingerprint() + "\n")
 
     def compile(self, timeout=1800) -> tuple[bool, str]:
@@ -446,19 +445,26 @@ def measure_budget(ws: Workspace) -> dict[str, float]:
     path = ws.out / "budget.json"
     if path.exists():
         return json.loads(path.read_text())
+    if ws.suite == "unit" and (ws.out / "budget-unit.json").exists():
+        return json.loads((ws.out / "budget-unit.json").read_text())
     budget = {}
     for b in ws.gtest_binaries():
+        if ws.suite != "full" and b.name == "hydroarc_long_tests":
+            continue
         t0 = time.monotonic()
         r = sh([str(b), "--gtest_brief=1"], cwd=ws.build / "tests")
         if r.returncode:
             sys.exit(f"mutate: the unmutated {b.name} fails:\n{r.stdout[-3000:]}")
         budget[b.name] = time.monotonic() - t0
-    t0 = time.monotonic()
-    r = sh(["ctest", "--test-dir", str(ws.build), "-j", str(os.cpu_count() or 2), "-R", "^[a-z]"])
-    if r.returncode:
-        sys.exit(f"mutate: the unmutated suite fails:\n{r.stdout[-3000:]}")
-    budget["ctest"] = time.monotonic() - t0
-    path.write_text(json.dumps(budget, indent=1) + "\n")
+    if ws.suite != "unit":
+        t0 = time.monotonic()
+        r = sh(["ctest", "--test-dir", str(ws.build), "-j", str(os.cpu_count() or 2), "-R", "^[a-z]"])
+        if r.returncode:
+            sys.exit(f"mutate: the unmutated suite fails:\n{r.stdout[-3000:]}")
+        budget["ctest"] = time.monotonic() - t0
+        path.write_text(json.dumps(budget, indent=1) + "\n")
+        return budget
+    (ws.out / "budget-unit.json").write_text(json.dumps(budget, indent=1) + "\n")
     return budget
 
 
@@ -504,22 +510,21 @@ def cmd_run(args):
     done = {r["id"] for r in load_journal(out)
             if r.get("fingerprint") == fp and r["status"] != "stillborn"}
     todo = [m for m in mutants if m.id not in done]
-    carry = Path(args.carry_killed).resolve() if args.carry_killed else None
+    carry = [Path(c).resolve() for c in args.carry_killed or []]
 
     def carried(mu: Mutant) -> dict | None:
         # A mutant killed by an earlier suite stays killed by a suite that only
         # added tests (check with git diff that none was removed or weakened). The
         # earlier run's journal is read again before every mutant, so the two runs
         # can go on side by side.
-        if carry is None:
-            return None
-        hits = [r for r in load_journal(carry) if r["id"] == mu.id and r["status"] == "killed"]
+        hits = [r for c in carry for r in load_journal(c)
+                if r["id"] == mu.id and r["status"] == "killed"]
         return hits[-1] if hits else None
 
-    if carry is not None:
-        # The earlier run's survivors and stillborn first, the mutants it has not
-        # judged yet last, from the end of its order.
-        judged = {r["id"]: r["status"] for r in load_journal(carry)}
+    if carry:
+        # The earlier runs' survivors and stillborn first, the mutants they have not
+        # judged yet last, from the end of the order.
+        judged = {r["id"]: r["status"] for c in carry for r in load_journal(c)}
         todo = ([m for m in todo if judged.get(m.id) in ("survived", "stillborn")] +
                 [m for m in todo if judged.get(m.id) == "killed"] +
                 [m for m in reversed(todo) if m.id not in judged])
@@ -650,8 +655,8 @@ def main():
                             "(seconds): cheaper runs, lower bounds on the score")
         p.add_argument("--ids-from", default=None,
                        help="judge exactly the mutants of an earlier run's DIR (by id)")
-        p.add_argument("--carry-killed", default=None,
-                       help="a DIR of an earlier run whose killed mutants count as killed here")
+        p.add_argument("--carry-killed", nargs="*", default=None,
+                       help="DIRs of earlier runs whose killed mutants count as killed here")
     args = ap.parse_args()
     {"list": cmd_list, "run": cmd_run, "report": cmd_report}[args.cmd](args)
 
