@@ -510,6 +510,8 @@ def cmd_run(args):
     done = {r["id"] for r in load_journal(out)
             if r.get("fingerprint") == fp and r["status"] != "stillborn"}
     todo = [m for m in mutants if m.id not in done]
+    # Cheapest first: a mutant in a header rebuilds every file that includes it.
+    todo.sort(key=lambda m: m.file.endswith(".hpp"))
     carry = [Path(c).resolve() for c in args.carry_killed or []]
 
     def carried(mu: Mutant) -> dict | None:
