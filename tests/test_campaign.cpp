@@ -563,3 +563,52 @@ TEST(CampaignDraws, DrawsOfOneSampleAreIndependent) {
 
 }  // namespace
 }  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// The aggregate's quantiles of five runs against type 7 by hand:
+// Q(p) = x_(1 + (n - 1) p) interpolated, n = 5.
+TEST(CampaignStatistics, AggregateQuantilesByHand) {
+  const CampaignPlan p = plan(specText("", 5, "[\"pid\"]"));
+  std::vector<RunRow> rows(p.itemCount());
+  const double rms[5] = {4e-6, 1e-6, 5e-6, 2e-6, 3e-6};  // unsorted on purpose
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const auto it = p.item(i);
+    rows[i].sample = it.sample;
+    rows[i].controller = it.controller;
+    rows[i].summary.rms_error_rad = rms[it.sample];
+    rows[i].summary.max_error_rad = 2 * rms[it.sample];
+    rows[i].status = classifyRun(rows[i].summary);
+  }
+  const std::vector<AggregateEntry> a = aggregateCampaign(p, rows);
+  ASSERT_EQ(a.size(), 1u);
+  EXPECT_NEAR(a[0].rms_median, 3e-6, 1e-18);
+  EXPECT_NEAR(a[0].rms_p90, 4.6e-6, 1e-18);   // 1 + 4 x 0.90 = 4.6
+  EXPECT_NEAR(a[0].rms_p95, 4.8e-6, 1e-18);   // 1 + 4 x 0.95 = 4.8
+  EXPECT_NEAR(a[0].rms_p99, 4.96e-6, 1e-18);  // 1 + 4 x 0.99 = 4.96
+  EXPECT_EQ(a[0].rms_worst, 5e-6);
+}
+
+}  // namespace
+}  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// A truncated normal whose mass inside the key's range is below 1e-6 is refused,
+// one just above is accepted: plant.water_density_kg_m3 allows [0, 2000], so a
+// mean 4.9 std above 2000 keeps P(Z < -4.9) = 4.8e-7 inside, 4.6 std keeps 2.1e-6.
+TEST(CampaignSpec, ANormalWithAlmostNoMassInsideTheRangeIsRefused) {
+  const auto draw = [](double sigmas) {
+    return "[[draw]]\nkey = \"plant.water_density_kg_m3\"\ndist = \"normal\"\nmean = " +
+           std::to_string(2000.0 + sigmas * 10.0) + "\nstd = 10.0\n";
+  };
+  const ConfigError e = specError(specText(draw(4.9)));
+  EXPECT_EQ(e.key(), "draw.0.mean");
+  EXPECT_NE(std::string(e.what()).find("mass"), std::string::npos) << e.what();
+  EXPECT_NO_THROW((void)plan(specText(draw(4.6))));
+}
+
+}  // namespace
+}  // namespace hydroarc
