@@ -612,3 +612,20 @@ TEST(CampaignSpec, ANormalWithAlmostNoMassInsideTheRangeIsRefused) {
 
 }  // namespace
 }  // namespace hydroarc
+
+namespace hydroarc {
+namespace {
+
+// A choice for an integer key takes integers only: 12.5 bits is refused by the
+// spec, naming the values, even where the key's own range would allow it.
+TEST(CampaignSpec, AChoiceOfAnIntegerKeyTakesIntegersOnly) {
+  const ConfigError e = specError(specText(
+      "[[draw]]\nkey = \"sensors.encoder_bits\"\ndist = \"choice\"\nvalues = [12, 12.5]\n"));
+  EXPECT_EQ(e.key(), "draw.0.values");
+  EXPECT_NE(std::string(e.what()).find("12.5"), std::string::npos) << e.what();
+  EXPECT_NO_THROW((void)plan(specText(
+      "[[draw]]\nkey = \"sensors.encoder_bits\"\ndist = \"choice\"\nvalues = [12, 16]\n")));
+}
+
+}  // namespace
+}  // namespace hydroarc
