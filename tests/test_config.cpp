@@ -314,3 +314,11 @@ TEST(Config, EachRelationIsRefusedJustPastItsBound) {
     EXPECT_EQ(refusedKey(sc), "");
   }
 }
+
+// An integer past int's range is refused by the loader by its own range, never
+// wrapped into the range by the conversion to int (2^32 + 5 would become 5).
+TEST(Config, AnIntegerBeyondIntIsRefusedNotWrapped) {
+  expectError("[controller.f3]\nx3_centres = 4294967301\n", "controller.f3.x3_centres",
+              "4294967301");
+  expectOverrideError("controller.f3.x3_centres=4294967301", "controller.f3.x3_centres");
+}
