@@ -322,3 +322,11 @@ TEST(Config, AnIntegerBeyondIntIsRefusedNotWrapped) {
               "4294967301");
   expectOverrideError("controller.f3.x3_centres=4294967301", "controller.f3.x3_centres");
 }
+
+// A string or choice key given a number, a boolean or a table is refused by its
+// own type check, naming the key.
+TEST(Config, AStringKeyTakesOnlyAString) {
+  expectError("[scenario]\nname = 5\n", "scenario.name", "5");
+  expectError("[scenario]\nname = true\n", "scenario.name", "true");
+  expectError("[controller]\ntype = 3\n", "controller.type", "3");
+}
