@@ -587,8 +587,11 @@ def equivalents() -> dict[str, str]:
 def cmd_report(args):
     out = Path(args.out).resolve()
     rows = {}
-    for r in load_journal(out):
-        rows[r["id"]] = r  # the last judgement of a mutant counts
+    # The last judgement of a mutant counts: the journals of --merge DIRs (in that
+    # order) are read before this one's.
+    for d in [Path(m).resolve() for m in (args.merge or [])] + [out]:
+        for r in load_journal(d):
+            rows[r["id"]] = r
     eq = equivalents()
     lines = [f"# Mutation report ({len(rows)} mutants)", ""]
     fps = sorted({r["fingerprint"] for r in rows.values()})
@@ -655,6 +658,8 @@ def main():
                        help="full: every CTest test; no-long: without the hour-long run "
                             "(~70 s a surviving mutant); unit: the four C++ test binaries only "
                             "(seconds): cheaper runs, lower bounds on the score")
+        p.add_argument("--merge", nargs="*", default=None,
+                       help="report: earlier runs' DIRs whose verdicts this run's override")
         p.add_argument("--ids-from", default=None,
                        help="judge exactly the mutants of an earlier run's DIR (by id)")
         p.add_argument("--carry-killed", nargs="*", default=None,
