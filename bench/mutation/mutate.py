@@ -340,8 +340,7 @@ class Workspace:
     def fingerprint(self) -> str:
         tests = self.tests_from or self.commit
         t = sh(["git", "rev-parse", f"{tests}:tests"], cwd=ROOT).stdout.strip()
-        c = sh(["git", "rev-parse", self.commit]).stdout.strip() if False else \
-            sh(["git", "rev-parse", f"{self.commit}^{{commit}}"], cwd=ROOT).stdout.strip()
+        c = sh(["git", "rev-parse", f"{self.commit}^{{commit}}"], cwd=ROOT).stdout.strip()
         return f"{c[:12]}+tests:{t[:12]}"
 
     def sync(self, paths: str = "") -> None:
@@ -599,7 +598,6 @@ def cmd_report(args):
     lines += ["", "| layer | mutants | stillborn | killed | survived | equivalent | score | "
               "score without equivalent | killed by the C++ test binaries |",
               "|---|---|---|---|---|---|---|---|---|"]
-    total = {"n": 0, "s": 0, "k": 0, "v": 0, "e": 0}
     for layer in list(QUOTA) + ["all"]:
         rs = [r for r in rows.values() if layer == "all" or r["layer"] == layer]
         if not rs:
