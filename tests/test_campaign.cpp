@@ -503,6 +503,23 @@ TEST(CampaignTuning, CostIsP95OverPlantsBeyondTheCampaignsOwn) {
             std::string::npos);
 }
 
+TEST(CampaignTuning, NoValidDrawnPlantIsRefusedNotScored) {
+  // Every drawn window starts after the run ends: no tuning plant is a valid
+  // scenario, and the cost of no plant is an error, not a quantile of nothing.
+  const CampaignPlan p =
+      plan(specText("[[draw]]\nkey = \"simulation.window_start_s\"\ndist = \"uniform\"\nlow = 0.5\n"
+                    "high = 0.6\n",
+                    2),
+           {"campaign.tune_samples=3"});
+  try {
+    (void)campaignCost(p, 0, {"pid.kp"}, {80.0});
+    ADD_FAILURE() << "a cost over no valid plant";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("none of the drawn plants"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(CampaignTuning, CandidatesRunWithThePriorsTheTunedFileRecords) {
   // nnarc has priors (its networks' start values from the declared model).
   const CampaignPlan p = plan(

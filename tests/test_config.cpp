@@ -2,10 +2,15 @@
 // key, the value and what is allowed; good input round-trips exactly.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/scenario_schema.hpp"  // Scenario::visitParams, walked on its own below
 
 using namespace hydroarc;
 
@@ -161,6 +166,33 @@ TEST(Config, APlantStepThatCouldNotFinishIsRefused) {
   // 1e-9: 1e5 steps a period is allowed, but 10 s of them are 1e10 + ... steps.
   expectError("[simulation]\nplant_step_s = 1e-9\nduration_s = 100.0\n", "simulation.plant_step_s",
               "RK4 steps");
+}
+
+TEST(Config, TheStatedStableStepBoundIsTheBound) {
+  // The refusal states RK4's limit for the plant ("<= H s, ..."): a step just
+  // inside it is accepted, one just outside refused.
+  std::string allowed;
+  try {
+    loadScenarioString("[simulation]\ncontrol_period_s = 1e-3\nplant_step_s = 1e-3\n");
+    FAIL() << "1e-3 s accepted";
+  } catch (const ConfigError& e) {
+    allowed = e.allowed();
+  }
+  ASSERT_EQ(allowed.rfind("<= ", 0), 0u) << allowed;
+  const double bound = std::strtod(allowed.c_str() + 3, nullptr);
+  ASSERT_GT(bound, 1e-5) << allowed;  // the paper plant's limit is about 4.2e-4 s
+  ASSERT_LT(bound, 1e-3) << allowed;
+  // One plant step a period, just inside and just outside the bound.
+  Scenario sc;
+  sc.controller.nominal.period_s = sc.simulation.plant_step_s = bound * (1.0 - 1e-6);
+  EXPECT_NO_THROW(validate(sc)) << sc.simulation.plant_step_s;
+  sc.controller.nominal.period_s = sc.simulation.plant_step_s = bound * (1.0 + 1e-6);
+  try {
+    validate(sc);
+    ADD_FAILURE() << "accepted " << sc.simulation.plant_step_s;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "simulation.plant_step_s") << e.what();
+  }
 }
 
 TEST(Config, APlantStepOutsideRk4sStableRegionIsRefusedWithTheBound) {
@@ -329,4 +361,78 @@ TEST(Config, AStringKeyTakesOnlyAString) {
   expectError("[scenario]\nname = 5\n", "scenario.name", "5");
   expectError("[scenario]\nname = true\n", "scenario.name", "true");
   expectError("[controller]\ntype = 3\n", "controller.type", "3");
+}
+
+namespace {
+// The schema's keys in the order the blocks declare them, walked on its own
+// (not through config.cpp's registry, whose sort this checks).
+template <class S>
+struct DeclarationOrder {
+  const S& s;
+  std::string prefix;
+  std::vector<std::string>& out;
+  template <class Get>
+  void field(const ParamInfo& info, Get) {
+    out.push_back(prefix + info.name);
+  }
+  template <class Get>
+  void rootField(const ParamInfo& info, Get) {
+    out.push_back(info.name);
+  }
+  template <class Get>
+  void block(std::string_view p, Get get);
+  template <class Get>
+  void rootBlock(std::string_view p, Get get);
+};
+template <class S>
+void walk(const S& s, std::string prefix, std::vector<std::string>& out) {
+  DeclarationOrder<S> v{s, std::move(prefix), out};
+  S::visitParams(v);
+}
+template <class S>
+template <class Get>
+void DeclarationOrder<S>::block(std::string_view p, Get get) {
+  walk(get(s), prefix + std::string(p), out);
+}
+template <class S>
+template <class Get>
+void DeclarationOrder<S>::rootBlock(std::string_view p, Get get) {
+  walk(get(s), std::string(p), out);
+}
+std::string tableOf(const std::string& key) {
+  return key.substr(0, key.rfind('.'));
+}
+}  // namespace
+
+TEST(Config, TheResolvedTomlKeepsEachTablesKeysInDeclarationOrder) {
+  const Scenario sc;
+  std::vector<std::string> declared;
+  walk(sc, "", declared);
+  // config.toml: "[table]" lines and "name = value" lines, read back as keys.
+  std::vector<std::string> written;
+  std::istringstream in(toToml(sc));
+  std::string line, table;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (line[0] == '[') {
+      table = line.substr(1, line.size() - 2);
+      continue;
+    }
+    written.push_back(table + "." + line.substr(0, line.find(" = ")));
+  }
+  ASSERT_EQ(written.size(), declared.size());
+  // Tables in the order they first appear, each table's keys in declaration order.
+  std::vector<std::string> tables;
+  for (const auto& k : declared) {
+    if (std::find(tables.begin(), tables.end(), tableOf(k)) == tables.end()) {
+      tables.push_back(tableOf(k));
+    }
+  }
+  std::vector<std::string> expected;
+  for (const auto& t : tables) {
+    for (const auto& k : declared) {
+      if (tableOf(k) == t) expected.push_back(k);
+    }
+  }
+  EXPECT_EQ(written, expected);
 }

@@ -193,6 +193,21 @@ TEST(ServoValve, SecondOrderSpoolStepResponse) {
   EXPECT_NEAR(x(kSpool), exact, 1e-9);
 }
 
+TEST(ServoValve, TheSpoolIsAStateOnlyWithItsOwnDynamics) {
+  // Without a lag or a 2nd-order spool the valve follows u at once: the spool
+  // slot is not a state and must read 0, whatever start is asked for (the
+  // logs report it as the spool position).
+  SwingCylinderParams c;
+  c.valve_time_constant_s = 0.0;
+  const ServoPlant instant(c, twoChamber());
+  ASSERT_EQ(instant.spoolOrder(), 0);
+  EXPECT_EQ(instant.initialState(0.0, 0.0, 0.0, 0.7)(kSpool), 0.0);
+  c.valve_time_constant_s = 1e-3;
+  const ServoPlant lag(c, twoChamber());
+  ASSERT_EQ(lag.spoolOrder(), 1);
+  EXPECT_EQ(lag.initialState(0.0, 0.0, 0.0, 0.7)(kSpool), 0.7);
+}
+
 // ---------------------------------------------------------------- oil
 
 TEST(ServoOil, BulkModulusIsMinusVdpdVOfTheMixture) {
