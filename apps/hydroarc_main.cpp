@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -76,12 +77,15 @@ std::string provenanceComment() {
 }
 
 hydroarc::Scenario resolveScenario(const std::string& config, const std::vector<std::string>& withs,
-                                   const std::vector<std::string>& sets) {
+                                   const std::vector<std::string>& sets, bool force_gains) {
   hydroarc::Scenario sc =
       config.empty() ? hydroarc::Scenario{} : hydroarc::loadScenarioFile(config);
   for (const auto& w : withs) hydroarc::applyScenarioFile(sc, w);
   for (const auto& s : sets) hydroarc::applyOverride(sc, s);
   hydroarc::validate(sc);
+  if (!force_gains) {
+    for (const auto& w : withs) hydroarc::checkGainsFitScenario(sc, w);
+  }
   return sc;
 }
 
@@ -90,8 +94,8 @@ constexpr double kRunProgressAfterS = 2.0;
 
 int runCommand(const std::string& config, const std::string& out_dir,
                const std::vector<std::string>& withs, const std::vector<std::string>& sets,
-               bool quiet) {
-  const hydroarc::Scenario sc = resolveScenario(config, withs, sets);
+               bool quiet, bool force_gains) {
+  const hydroarc::Scenario sc = resolveScenario(config, withs, sets, force_gains);
   const hydroarc::OutputParams& op = sc.output;
   const std::vector<int> columns = hydroarc::selectColumns(op.columns);
   const long n = hydroarc::sampleCount(sc);
@@ -267,7 +271,7 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
   };
   std::vector<Profile> profiles;
   for (const std::string& file : tuningFiles(configs)) {
-    Profile p{fs::path(file).stem().string(), file, resolveScenario(file, {}, sets)};
+    Profile p{fs::path(file).stem().string(), file, resolveScenario(file, {}, sets, false)};
     for (const auto& s : sets) p.source += " --set " + s;
     for (const auto& q : profiles) {
       if (q.name == p.name) {
@@ -319,9 +323,9 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
     hydroarc::writeFilesAtomically((fs::path(out_root) / p.name).string(), files);
   }
   std::printf(
-      "hydroarc tune: %zu profile(s), budget %d simulations per controller, %u threads, "
+      "hydroarc tune: %zu profile(s), budget %d simulations per controller, %s, "
       "%.1f s; files in %s/<profile>\n",
-      profiles.size(), budget, hydroarc::resolveThreads(threads),
+      profiles.size(), budget, hydroarc::describeThreads(threads, jobs).c_str(),
       std::chrono::duration<double>(t1 - t0).count(), out_root.c_str());
   for (std::size_t k = 0; k < profiles.size(); ++k) {
     const auto& sc = results[k * types.size()].scales;
@@ -351,17 +355,21 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
     };
     opt.on_run_done = [&progress] { progress->advance(); };
   }
+  // The directory is locked and checked before any simulation runs, and
+  // published whole (the figures and report of an earlier comparison go).
+  hydroarc::RunDirectory dir(out_dir, hydroarc::isComparisonDirectoryFile);
   const auto t0 = std::chrono::steady_clock::now();
   const hydroarc::Comparison c = hydroarc::runComparison(opt);
   const auto t1 = std::chrono::steady_clock::now();
   if (progress) progress->finish();
-  hydroarc::writeFilesAtomically(out_dir,
-                                 {{"comparison.csv", hydroarc::renderComparisonCsv(c)},
-                                  {"comparison.md", hydroarc::renderComparisonMarkdown(c)}});
+  dir.writeFile("comparison.csv", hydroarc::renderComparisonCsv(c));
+  dir.writeFile("comparison.md", hydroarc::renderComparisonMarkdown(c));
+  dir.publish();
   std::printf(
-      "hydroarc compare: %zu scenarios x %zu controllers, %u threads, %.1f s; results in "
+      "hydroarc compare: %zu scenarios x %zu controllers, %s, %.1f s; results in "
       "%s\n",
-      c.scenarios.size(), c.controllers.size(), hydroarc::resolveThreads(threads),
+      c.scenarios.size(), c.controllers.size(),
+      hydroarc::describeThreads(threads, c.scenarios.size() * c.controllers.size()).c_str(),
       std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
   for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
     std::printf("  %s:", c.scenarios[s].c_str());
@@ -442,10 +450,10 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   hydroarc::writeFilesAtomically((fs::path(out_root) / profile).string(), files);
   std::printf(
       "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
-      "%ld plants x %zu scenario(s) (p95 of J), %u threads, %.1f s; files in %s/%s\n",
+      "%ld plants x %zu scenario(s) (p95 of J), %s, %.1f s; files in %s/%s\n",
       plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
-      hydroarc::resolveThreads(threads), std::chrono::duration<double>(t1 - t0).count(),
-      out_root.c_str(), profile.c_str());
+      hydroarc::describeThreads(threads, types.size()).c_str(),
+      std::chrono::duration<double>(t1 - t0).count(), out_root.c_str(), profile.c_str());
   printTuningTable("  ", results);
   return 0;
 }
@@ -601,9 +609,50 @@ int keysCommand(bool markdown) {
   return 0;
 }
 
+// Edit distance (insertions, deletions, substitutions) between two words.
+std::size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diag = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// " (did you mean 'run'?)" for the nearest of `words` within two edits, or a
+// word it begins; "" when none is near.
+std::string didYouMean(const std::string& word, const std::vector<std::string>& words) {
+  std::string best;
+  std::size_t best_d = 3;
+  for (const auto& w : words) {
+    const std::size_t d = w.rfind(word, 0) == 0 ? 1 : editDistance(word, w);
+    if (d < best_d) {
+      best_d = d;
+      best = w;
+    }
+  }
+  return best.empty() ? "" : " (did you mean '" + best + "'?)";
+}
+
+std::string joinWords(const std::vector<std::string>& words) {
+  std::string s;
+  for (const auto& w : words) s += (s.empty() ? "" : ", ") + w;
+  return s;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // A file-size limit (ulimit -f) makes a write fail with EFBIG, reported and
+  // cleaned up like any write error, instead of killing the process with its
+  // temporaries left behind.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"hydroarc: observer-based NN adaptive robust control of a hydraulic swing cylinder"};
   app.require_subcommand(1);
   app.set_version_flag("--version", hydroarc::programLine());
@@ -619,6 +668,9 @@ int main(int argc, char** argv) {
       "--with", withs,
       "apply a TOML fragment after CONFIG, e.g. configs/tuned/1khz/pid.toml (repeatable)");
   run->add_option("--set", sets, "override a key: --set key=value (repeatable)");
+  bool force_gains = false;
+  run->add_flag("--force-gains", force_gains,
+                "apply --with gains tuned for another control period or declared model");
   bool quiet = false;
   run->add_flag("--quiet,-q", quiet, "no progress on stderr (shown for runs over ~2 s)");
 
@@ -676,13 +728,20 @@ int main(int argc, char** argv) {
   campaign->add_option("--set", ca.sets,
                        "override a spec key (campaign.KEY, draw.N.KEY) or a scenario key of "
                        "every base (repeatable)");
-  campaign->add_option("--sample", ca.sample, "with --print-scenario: the sample (from 0)");
-  campaign->add_flag("--print-scenario", ca.print_scenario,
-                     "write the sample's scenario as TOML to stdout (hydroarc run reproduces it)");
-  campaign->add_option("--controller", ca.controller,
-                       "with --print-scenario: the controller (default: the first)");
-  campaign->add_option("--scenario", ca.scenario,
-                       "with --print-scenario: the scenario of a suite (default: the first)");
+  CLI::Option* print_scenario = campaign->add_flag(
+      "--print-scenario", ca.print_scenario,
+      "write the sample's scenario as TOML to stdout (hydroarc run reproduces it)");
+  // Options of --print-scenario alone: refused without it, not ignored.
+  campaign->add_option("--sample", ca.sample, "with --print-scenario: the sample (from 0)")
+      ->needs(print_scenario);
+  campaign
+      ->add_option("--controller", ca.controller,
+                   "with --print-scenario: the controller (default: the first)")
+      ->needs(print_scenario);
+  campaign
+      ->add_option("--scenario", ca.scenario,
+                   "with --print-scenario: the scenario of a suite (default: the first)")
+      ->needs(print_scenario);
 
   std::string plot_dir;
   CLI::App* plot = app.add_subcommand(
@@ -696,6 +755,17 @@ int main(int argc, char** argv) {
       app.add_subcommand("keys", "list every scenario key with its range, unit and source");
   keys->add_flag("--markdown", markdown, "print a Markdown table");
 
+  // A first word that is no command and no option: name the nearest command.
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string word = argv[1];
+    std::vector<std::string> commands;
+    for (const CLI::App* sub : app.get_subcommands({})) commands.push_back(sub->get_name());
+    if (std::find(commands.begin(), commands.end(), word) == commands.end()) {
+      std::fprintf(stderr, "hydroarc: error: unknown command '%s'%s; the commands: %s\n",
+                   word.c_str(), didYouMean(word, commands).c_str(), joinWords(commands).c_str());
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -704,7 +774,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) {
       hydroarc::installStopHandlers();
-      return runCommand(config, out_dir, withs, sets, quiet);
+      return runCommand(config, out_dir, withs, sets, quiet, force_gains);
     }
     if (tune->parsed() && !tune_campaign.empty())
       return tuneCampaignCommand(names, tune_campaign, out_dir, budget, threads, sets, quiet);

@@ -94,6 +94,12 @@ add_test(NAME cli.campaign
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
 
+# Issue 17's probes: no crash, nothing finished replaced, no temporary or lock
+# left, the command line saying what went wrong.
+add_test(NAME cli.no_loss
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_no_loss_test.sh $<TARGET_FILE:hydroarc_cli>
+          ${PROJECT_SOURCE_DIR})
+
 # The campaign under mpirun (label mpi: a sanitizer run may leave it out).
 add_test(NAME cli.campaign_mpi
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_campaign_mpi_test.sh $<TARGET_FILE:hydroarc_cli>

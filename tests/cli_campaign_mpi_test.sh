@@ -32,7 +32,7 @@ for layout in "2 1" "2 2" "4 1"; do
   timeout 300 "${mpi[@]}" -np "$1" "$bin" campaign "$spec" "${small[@]}" --threads "$2" \
     --out "$tmp/mpi_$1_$2" > "$tmp/mpi_$1_$2.out" 2>&1
   check "mpirun -np $1 --threads $2: exit 0" "[ $? -eq 0 ]"
-  check "mpirun -np $1 --threads $2: reports $1 ranks" "grep -q '$1 ranks x $2 threads' '$tmp/mpi_$1_$2.out'"
+  check "mpirun -np $1 --threads $2: reports $1 ranks" "grep -Eq '$1 ranks x $2 threads?' '$tmp/mpi_$1_$2.out'"
   check "mpirun -np $1 --threads $2: runs.csv == threads only" \
     "cmp -s '$tmp/mpi_$1_$2/runs.csv' '$tmp/threads/runs.csv'"
   check "mpirun -np $1 --threads $2: aggregate.csv == threads only" \

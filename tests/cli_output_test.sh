@@ -6,7 +6,7 @@
 # operating system's reason, progress.
 source "$(dirname "$0")/cli_lib.sh"
 short=(--set simulation.duration_s=0.2 --set simulation.window_start_s=0.1)
-# No temporaries beside or inside DIR (the lock file .DIR.lock may stay).
+# No temporaries beside or inside DIR (the lock file .DIR.lock goes with its run).
 no_temps() { [ -z "$(ls -A "$(dirname "$1")" | grep "^\.$(basename "$1")\.tmp")" ] &&
   { [ ! -d "$1" ] || [ -z "$(ls -A "$1" | grep tmp)" ]; }; }
 
@@ -66,7 +66,7 @@ done
 check "rerun exits 0" "[ $? -eq 0 ]"
 check "stale figures and report removed" \
   "[ \"\$(ls -A '$out' | sort | tr '\n' ' ')\" = 'config.toml summary.json timeseries.csv ' ]"
-check "lock file beside, no temporaries" "[ -e '$tmp/.run.lock' ] && no_temps '$out'"
+check "no lock file beside, no temporaries" "[ ! -e '$tmp/.run.lock' ] && no_temps '$out'"
 echo mine > "$out/notes.txt"
 "$bin" run --out "$out" "${short[@]}" > /dev/null 2> "$tmp/err"
 check "a foreign file: refused (exit 1)" "[ $? -eq 1 ]"

@@ -465,6 +465,33 @@ TEST(CampaignStatistics, AggregateCountsBestAndFailures) {
   EXPECT_DOUBLE_EQ(a[0].rms_worst, 3e-5);
 }
 
+TEST(CampaignFootprint, TheRowEstimateBoundsRealRowsAndHugeCampaignsAreRefused) {
+  const CampaignPlan p = plan(
+      specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = 1.3\n"
+               "relative = true\n",
+               4));
+  const CampaignFootprint f = campaignFootprint(p);
+  for (std::size_t i = 0; i < p.itemCount(); ++i) {
+    EXPECT_LE(static_cast<double>(renderRow(p, runItem(p, i)).size() + 1), f.row_bytes) << i;
+  }
+  // Memory and disk grow with the items, and beyond them the rows themselves.
+  EXPECT_GT(f.memory_bytes, 2.0 * f.row_bytes * static_cast<double>(p.itemCount()));
+  EXPECT_GE(f.disk_bytes, 2.0 * f.row_bytes * static_cast<double>(p.itemCount()));
+  EXPECT_NO_THROW(checkCampaignFits(p, {}));
+  // 1e9 samples: refused before anything runs (once std::bad_alloc).
+  const CampaignPlan huge = plan(
+      specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = 1.3\n"
+               "relative = true\n",
+               1000000000));
+  try {
+    checkCampaignFits(huge, {});
+    ADD_FAILURE() << "1e9 samples fit";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "campaign.samples");
+    EXPECT_NE(e.allowed().find("GB of memory"), std::string::npos) << e.what();
+  }
+}
+
 TEST(CampaignTuning, CostIsP95OverPlantsBeyondTheCampaignsOwn) {
   const CampaignPlan p = plan(
       specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = 0.7\nhigh = 1.3\n"

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/eval/comparison.hpp"
@@ -181,6 +183,26 @@ TEST(Parallel, EveryIndexRunsOnceAndErrorsComeBackInOrder) {
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "item 3");
   }
+}
+
+TEST(Parallel, ThreadsAreCappedAtTheMachineAndTheWorkAndSaySo) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  EXPECT_EQ(resolveThreads(0, 1000000), cores);
+  EXPECT_EQ(resolveThreads(100000, 1000000), cores);  // once: abort, exit 134
+  EXPECT_EQ(resolveThreads(100000, 1), 1u);
+  EXPECT_EQ(resolveThreads(3, 0), 1u);
+  EXPECT_EQ(resolveThreads(1, 1000), 1u);
+  EXPECT_NE(describeThreads(100000, 1000000).find("capped at the machine's"), std::string::npos);
+  EXPECT_NE(describeThreads(100000, 1).find("capped at the 1 runs to do"), std::string::npos);
+  EXPECT_EQ(describeThreads(1, 5), "1 thread");
+  // Every index still runs once with a request far beyond the machine.
+  std::vector<int> hits(50, 0);
+  parallelFor(hits.size(), 100000, [&](std::size_t i) { hits[i] += 1; });
+  for (int h : hits) EXPECT_EQ(h, 1);
+  // runOnThreads: the caller is one of the threads; every worker returns.
+  std::atomic<int> ran{0};
+  EXPECT_EQ(runOnThreads(3, [&ran] { ++ran; }), 3u);
+  EXPECT_EQ(ran.load(), 3);
 }
 
 TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {

@@ -1,6 +1,7 @@
 // Progress reporting: plain lines for logs at each 10 % step, a bar on a terminal.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cstdio>
 #include <string>
 #include <thread>
@@ -44,6 +45,26 @@ TEST(Progress, PlainLinesAtEachTenthThenAFinalLine) {
   EXPECT_EQ(count(s, "left"), 9) << s;
   EXPECT_NE(s.find("compare: 40/40 done in"), std::string::npos) << s;
   EXPECT_EQ(s.find('\r'), std::string::npos);
+}
+
+TEST(Progress, APlainLineAtLeastEveryIntervalBetweenTenths) {
+  // A long campaign moves less than 10 % in hours: a line per interval anyway.
+  std::FILE* f = std::tmpfile();
+  ASSERT_NE(f, nullptr);
+  {
+    Progress p("campaign", 1000, f, 0);
+    p.setLogInterval(std::chrono::milliseconds(500));
+    p.advance();  // 0.1 %, before the interval: silent
+    std::this_thread::sleep_for(std::chrono::milliseconds(700));
+    p.advance();  // still in the first tenth, but an interval has passed
+    p.advance();  // at once after: silent again
+  }
+  const std::string s = readAll(f);
+  std::fclose(f);
+  EXPECT_EQ(count(s, "campaign: 2/1000 (0%)"), 1) << s;
+  EXPECT_EQ(count(s, "\n"), 2) << s;  // that line and the final one
+  EXPECT_NE(s.find("campaign: 3/1000 done in"), std::string::npos) << s;
+  EXPECT_EQ(Progress::kLogInterval, std::chrono::seconds(10));
 }
 
 TEST(Progress, TerminalBarRedrawsInPlace) {

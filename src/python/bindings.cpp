@@ -212,7 +212,7 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
       run.emplace(plan, opt);
       if (!run->alreadyPublished()) {
         runItems(
-            plan, threads,
+            plan, threads, run->pending().size(),
             [&]() -> std::optional<std::size_t> {
               if (signal.stop()) return std::nullopt;
               return run->next();
@@ -244,12 +244,13 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
     result["published"] = true;
     return result;
   }
+  checkCampaignFits(plan, {});
   std::vector<std::string> rows(plan.itemCount());
   {
     py::gil_scoped_release release;
     std::atomic<std::size_t> next{0};
     runItems(
-        plan, threads,
+        plan, threads, rows.size(),
         [&]() -> std::optional<std::size_t> {
           if (signal.stop()) return std::nullopt;
           const std::size_t i = next.fetch_add(1);

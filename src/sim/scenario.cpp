@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "hydroarc/control/arc.hpp"
@@ -29,6 +32,59 @@ double largestStableStep(const PlantModes& m) {
     (stable(mid) ? lo : hi) = mid;
   }
   return lo;
+}
+
+// |lambda| of the paper plant's fastest linearised mode [1/s].
+double fastestRate(const SwingCylinderParams& p) {
+  const PlantModes m = plantModes(p);
+  return std::max(std::abs(m.hydraulic), std::fabs(m.spool));
+}
+
+// The plant keys that set the fastest mode: those to which it is most
+// sensitive, by the elasticity d ln|lambda| / d ln value (a relative step of
+// 1e-6), the largest first, each with its elasticity: every key within half
+// of the largest (at most five; several often tie, e.g. beta_e and V_t).
+std::string keysSettingFastestMode(const SwingCylinderParams& p) {
+  struct Key {
+    const char* name;
+    double SwingCylinderParams::*value;
+  };
+  static const Key kKeys[] = {
+      {"plant.bulk_modulus_Pa", &SwingCylinderParams::bulk_modulus_Pa},
+      {"plant.total_volume_m3", &SwingCylinderParams::total_volume_m3},
+      {"plant.inertia_kgm2", &SwingCylinderParams::inertia_kgm2},
+      {"plant.added_inertia_kgm2", &SwingCylinderParams::added_inertia_kgm2},
+      {"plant.ram_area_m2", &SwingCylinderParams::ram_area_m2},
+      {"plant.torque_arm_m", &SwingCylinderParams::torque_arm_m},
+      {"plant.displacement_per_rad_m", &SwingCylinderParams::displacement_per_rad_m},
+      {"plant.viscous_Nms_per_rad", &SwingCylinderParams::viscous_Nms_per_rad},
+      {"plant.leakage_m3_per_sPa", &SwingCylinderParams::leakage_m3_per_sPa},
+      {"plant.valve_gain", &SwingCylinderParams::valve_gain},
+      {"plant.u_max_V", &SwingCylinderParams::u_max_V},
+      {"plant.supply_pressure_Pa", &SwingCylinderParams::supply_pressure_Pa},
+      {"plant.valve_time_constant_s", &SwingCylinderParams::valve_time_constant_s},
+  };
+  constexpr double kStep = 1e-6;
+  const double base = std::log(fastestRate(p));
+  std::vector<std::pair<double, std::string>> found;
+  for (const Key& k : kKeys) {
+    if (p.*k.value == 0.0) continue;
+    SwingCylinderParams q = p;
+    q.*k.value *= 1.0 + kStep;
+    const double e = (std::log(fastestRate(q)) - base) / std::log1p(kStep);
+    if (!(std::fabs(e) >= 0.05)) continue;  // and not NaN
+    char shown[16];
+    std::snprintf(shown, sizeof shown, " (%+.2f)", e);
+    found.emplace_back(std::fabs(e), k.name + std::string(shown));
+  }
+  std::stable_sort(found.begin(), found.end(),
+                   [](const auto& a, const auto& b) { return a.first > b.first; });
+  std::string s;
+  for (std::size_t i = 0; i < found.size() && i < 5 && found[i].first >= 0.5 * found[0].first;
+       ++i) {
+    s += (i ? ", " : "") + found[i].second;
+  }
+  return s;
 }
 
 // The two-chamber plant: every mode inside RK4's region at the step, or a
@@ -93,7 +149,9 @@ void validate(const Scenario& sc) {
             formatDouble(std::round(std::abs(modes.hydraulic))) + " 1/s" +
             (modes.spool < 0.0 ? ", spool lag " + formatDouble(-1.0 / modes.spool) + " s"
                                : std::string()) +
-            "); a step well inside it, e.g. a tenth, is also accurate");
+            "; set most by " + keysSettingFastestMode(sc.plant) +
+            ", the elasticity d ln|lambda| / d ln value); a step well inside it, e.g. a tenth, "
+            "is also accurate");
   }
   if (!isWholeMultiple(period, s.plant_step_s)) {
     throw ConfigError("simulation.plant_step_s", formatDouble(s.plant_step_s),

@@ -69,11 +69,15 @@ std::pair<double, double> allowedInterval(const CampaignPlan& plan, std::size_t 
   double hi = std::numeric_limits<double>::infinity();
   for (std::size_t j = 0; j < d.keys.size(); ++j) {
     const Range r = keyDomain(d.keys[j]).range;
+    // An unbounded key still takes finite values only: a draw whose support
+    // maps past the largest double would give the run an inf.
+    const double r_lo = std::max(r.lo, -std::numeric_limits<double>::max());
+    const double r_hi = std::min(r.hi, std::numeric_limits<double>::max());
     for (const Scenario& b : plan.bases) {
       const double a = d.relative ? baseNumber(b, d.keys[j]) : d.scale[j];
       const double c = d.relative ? 0.0 : d.offset[j];
-      double l = (r.lo - c) / a;
-      double h = (r.hi - c) / a;
+      double l = (r_lo - c) / a;
+      double h = (r_hi - c) / a;
       if (a < 0) std::swap(l, h);
       lo = std::max(lo, l);
       hi = std::min(hi, h);

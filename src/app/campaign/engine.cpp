@@ -484,7 +484,7 @@ void Journal::remove() {
 
 // --------------------------------------------------------------------------- threads
 
-void runItems(const CampaignPlan& plan, unsigned threads,
+void runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
               const std::function<std::optional<std::size_t>()>& next,
               const std::function<void(std::size_t, const std::string&)>& done) {
   std::atomic<bool> failed{false};
@@ -503,29 +503,121 @@ void runItems(const CampaignPlan& plan, unsigned threads,
       failed = true;
     }
   };
-  const unsigned count = resolveThreads(threads);
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < count; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
+  runOnThreads(resolveThreads(threads, work), worker);
   if (error) std::rethrow_exception(error);
+}
+
+// --------------------------------------------------------------------------- footprint
+
+CampaignFootprint campaignFootprint(const CampaignPlan& plan) {
+  // The longest plausible row: every metric with 17 digits, each drawn value
+  // as long as the longest of its draw's texts, a short message.
+  RunRow r;
+  r.status = RunStatus::kChattering;
+  const double v = -1.2345678901234567e-100;
+  r.summary = RunSummary{v, v, v, v, v, v, v, 1000000000000L, 1000000000000L, v};
+  r.message = std::string(64, 'm');
+  for (std::size_t d = 0; d < plan.spec.draws.size(); ++d) {
+    for (std::size_t k = 0; k < plan.spec.draws[d].keys.size(); ++k) r.drawn.emplace_back(24, 'x');
+  }
+  CampaignFootprint f;
+  f.row_bytes = static_cast<double>(renderRow(plan, r).size() + 1);
+  const double n = static_cast<double>(plan.itemCount());
+  // Per item: the journal's line (a std::string and its text), the pending
+  // index, the parsed RunRow (its strings), and the line again in runs.csv.
+  const double parsed = static_cast<double>(sizeof(RunRow)) +
+                        static_cast<double>(r.drawn.size()) * (sizeof(std::string) + 32.0) + 64.0;
+  f.memory_bytes =
+      n * (static_cast<double>(sizeof(std::string)) + 2.0 * f.row_bytes + 8.0 + parsed);
+  f.disk_bytes = n * (2.0 * f.row_bytes + 17.0);  // the journal (with checksums) and runs.csv
+  return f;
+}
+
+namespace {
+
+double availableMemoryBytes() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kb = 0.0;
+  std::string unit;
+  while (in >> key >> kb >> unit) {
+    if (key == "MemAvailable:") return kb * 1024.0;
+  }
+  const long pages = ::sysconf(_SC_AVPHYS_PAGES);
+  const long page = ::sysconf(_SC_PAGESIZE);
+  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : -1.0;
+}
+
+std::string gigabytes(double b) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.3g GB", b / 1e9);
+  return s;
+}
+
+}  // namespace
+
+void checkCampaignFits(const CampaignPlan& plan, const fs::path& out_dir) {
+  const CampaignFootprint f = campaignFootprint(plan);
+  const double per_sample =
+      static_cast<double>(plan.itemCount()) / static_cast<double>(std::max(1L, plan.spec.samples));
+  const auto refuse = [&](const char* what, double need, double have) {
+    const double fits = std::floor(have / (need / static_cast<double>(plan.spec.samples)));
+    throw ConfigError("campaign.samples", std::to_string(plan.spec.samples),
+                      "a campaign that fits: its " + std::to_string(plan.itemCount()) + " runs (" +
+                          formatDouble(per_sample) + " a sample, ~" +
+                          formatDouble(std::round(f.row_bytes)) + " B a row) need about " +
+                          gigabytes(need) + " of " + what + ", and " + gigabytes(have) +
+                          " is available; at most about " + formatDouble(fits) +
+                          " samples here, or split it into campaigns with other seeds");
+  };
+  const double mem = availableMemoryBytes();
+  if (mem > 0.0 && f.memory_bytes > 0.8 * mem) refuse("memory", f.memory_bytes, 0.8 * mem);
+  if (out_dir.empty()) return;  // rows in memory only (the Python bindings)
+  std::error_code ec;
+  fs::path p = fs::absolute(out_dir, ec);
+  while (!p.empty() && !fs::exists(p, ec) && p != p.root_path()) p = p.parent_path();
+  const fs::space_info si = fs::space(p, ec);
+  if (!ec && f.disk_bytes > static_cast<double>(si.available)) {
+    refuse(("disk on '" + p.string() + "'").c_str(), f.disk_bytes,
+           static_cast<double>(si.available));
+  }
 }
 
 // --------------------------------------------------------------------------- coordinator
 
 CampaignRun::CampaignRun(const CampaignPlan& plan, const CampaignOptions& opt)
     : plan_(plan), opt_(opt) {
+  checkCampaignFits(plan, opt.out_dir);  // before the lock: nothing created if refused
   dir_ = std::make_unique<RunDirectory>(opt.out_dir, isCampaignDirectoryFile);
+  const fs::path final_dir = dir_->finalDir();
+  std::ifstream in(final_dir / "summary.json");
+  std::stringstream ss;
+  if (in) ss << in.rdbuf();
+  const std::string held = ss.str();
+  // A finished campaign of another spec is never replaced by accident (with
+  // or without --resume); the same spec's is (the same command, rerun).
+  if (!held.empty() && held.find("\"spec_hash\": \"" + plan.hash + "\"") == std::string::npos) {
+    const auto field = [&held](const std::string& name) {
+      const std::size_t k = held.find("\"" + name + "\": \"");
+      if (k == std::string::npos) return std::string("?");
+      const std::size_t b = k + name.size() + 5;
+      return held.substr(b, held.find('"', b) - b);
+    };
+    const std::string what =
+        held.find("\"spec_hash\"") == std::string::npos
+            ? "a summary.json that no campaign wrote (another command's result)"
+            : "the finished campaign '" + field("campaign") + "' (spec hash " + field("spec_hash") +
+                  "; this spec's is " + plan.hash + ")";
+    throw ConfigError("--out", "\"" + final_dir.string() + "\"",
+                      "a directory without another result: it holds " + what +
+                          ", which this campaign would replace; choose another --out, or remove "
+                          "that directory first");
+  }
   if (opt.resume) {
-    const fs::path final_dir = dir_->finalDir();
     const fs::path j =
         final_dir.parent_path() / ("." + final_dir.filename().string() + ".journal.csv");
     std::error_code ec;
-    std::ifstream in(final_dir / "summary.json");
-    std::stringstream ss;
-    if (in) ss << in.rdbuf();
-    if (!fs::exists(j, ec) &&
-        ss.str().find("\"spec_hash\": \"" + plan.hash + "\"") != std::string::npos) {
+    if (!fs::exists(j, ec) && !held.empty()) {
       already_published_ = true;
       return;
     }
@@ -636,9 +728,23 @@ std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& 
     } else {
       std::snprintf(best, sizeof best, "%.0f%%", 100.0 * e.best);
     }
-    std::snprintf(buf, sizeof buf, "  %-20s %-26s %6ld %6ld %7.1f%% %11.3e %11.3e %11.3e %6s\n",
-                  plan.scenarios[e.scenario].c_str(), name.c_str(), e.n, e.failed,
-                  100.0 * e.failure_rate, e.rms_median, e.rms_p95, e.rms_worst, best);
+    // A statistic of no successful run is n/a, not "nan".
+    const auto stat = [](double v) {
+      char s[32];
+      if (std::isnan(v)) return std::string("n/a");
+      std::snprintf(s, sizeof s, "%.3e", v);
+      return std::string(s);
+    };
+    char failure[32];
+    if (std::isnan(e.failure_rate)) {
+      std::snprintf(failure, sizeof failure, "n/a");
+    } else {
+      std::snprintf(failure, sizeof failure, "%.1f%%", 100.0 * e.failure_rate);
+    }
+    std::snprintf(buf, sizeof buf, "  %-20s %-26s %6ld %6ld %8s %11s %11s %11s %6s\n",
+                  plan.scenarios[e.scenario].c_str(), name.c_str(), e.n, e.failed, failure,
+                  stat(e.rms_median).c_str(), stat(e.rms_p95).c_str(), stat(e.rms_worst).c_str(),
+                  best);
     o += buf;
   }
   return o;
@@ -657,11 +763,24 @@ int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt) {
                  "hydroarc campaign: %zu damaged journal lines dropped (their items run again)\n",
                  run.journal().dropped());
   }
+  const std::size_t work = run.pending().size();
   runItems(
-      plan, opt.threads, [&run] { return run.next(); },
+      plan, opt.threads, work, [&run] { return run.next(); },
       [&run](std::size_t i, const std::string& row) { run.record(i, row); });
-  return finishCampaign(run, plan, opt, t0,
-                        std::to_string(resolveThreads(opt.threads)) + " threads");
+  return finishCampaign(run, plan, opt, t0, describeThreads(opt.threads, work));
+}
+
+// Prints why and returns true when no run of the campaign simulated at all.
+static bool reportIfEveryRunFailed(const std::vector<RunRow>& rows) {
+  if (rows.empty()) return false;
+  for (const RunRow& r : rows) {
+    if (r.status != RunStatus::kFailed) return false;
+  }
+  std::fprintf(stderr,
+               "hydroarc campaign: every one of the %zu runs failed (no run simulated); the "
+               "first's message: %s\n",
+               rows.size(), rows.front().message.c_str());
+  return true;
 }
 
 int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
@@ -684,7 +803,7 @@ int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOpt
       plan.itemCount(), run.pending().size(), run.reused(), workers.c_str(), secs,
       opt.out_dir.c_str());
   std::fputs(campaignReport(plan, run.results()).c_str(), stdout);
-  return 0;
+  return reportIfEveryRunFailed(run.results()) ? 1 : 0;
 }
 
 }  // namespace hydroarc

@@ -68,7 +68,7 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
   std::thread local([&] {
     try {
       runItems(
-          plan, opt.threads, [&run] { return run.next(); },
+          plan, opt.threads, run.pending().size(), [&run] { return run.next(); },
           [&run](std::size_t i, const std::string& row) { run.record(i, row); });
     } catch (...) {
       local_error = std::current_exception();
@@ -104,14 +104,14 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
   }
   local.join();
   if (local_error) std::rethrow_exception(local_error);
-  return finishCampaign(run, plan, opt, t0,
-                        std::to_string(size) + " ranks x " +
-                            std::to_string(resolveThreads(opt.threads)) + " threads");
+  return finishCampaign(
+      run, plan, opt, t0,
+      std::to_string(size) + " ranks x " + describeThreads(opt.threads, plan.itemCount()));
 }
 
 /// Any other rank: worker threads on a local queue, refilled from rank 0.
 int work(const CampaignPlan& plan, const CampaignOptions& opt) {
-  const unsigned threads = resolveThreads(opt.threads);
+  const unsigned threads = resolveThreads(opt.threads, plan.itemCount());
   std::mutex mu;
   std::condition_variable cv;
   std::deque<std::size_t> queue;
@@ -135,7 +135,7 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   std::exception_ptr error;
   std::thread pool([&] {
     try {
-      runItems(plan, threads, next, finished);
+      runItems(plan, threads, plan.itemCount(), next, finished);
     } catch (...) {
       error = std::current_exception();
     }

@@ -10,6 +10,7 @@
 #include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/io/run_output.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 
 namespace hydroarc {
@@ -156,6 +157,13 @@ Comparison runComparison(const CompareOptions& opt) {
     }
   }
   return out;
+}
+
+bool isComparisonDirectoryFile(const std::string& name) {
+  static const char* const kKnown[] = {"comparison.csv", "comparison.md", "report.html"};
+  const bool figure =
+      name.rfind("comparison_", 0) == 0 && (name.ends_with(".png") || name.ends_with(".svg"));
+  return figure || isKnownOrItsTemporary(name, kKnown);
 }
 
 std::string renderComparisonCsv(const Comparison& c) {

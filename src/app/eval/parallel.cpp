@@ -3,14 +3,51 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <new>
+#include <system_error>
 #include <thread>
 #include <vector>
 
 namespace hydroarc {
+namespace {
 
-unsigned resolveThreads(unsigned requested) {
-  if (requested > 0) return requested;
+unsigned machineCores() {
   return std::max(1u, std::thread::hardware_concurrency());
+}
+
+}  // namespace
+
+unsigned resolveThreads(unsigned requested, std::size_t work) {
+  const unsigned cores = machineCores();
+  unsigned n = requested > 0 ? std::min(requested, cores) : cores;
+  if (work < n) n = static_cast<unsigned>(std::max<std::size_t>(1, work));
+  return n;
+}
+
+std::string describeThreads(unsigned requested, std::size_t work) {
+  const unsigned n = resolveThreads(requested, work);
+  std::string s = std::to_string(n) + (n == 1 ? " thread" : " threads");
+  if (requested > n) {
+    s += " (--threads " + std::to_string(requested) + " capped at ";
+    s += requested > machineCores() && n == machineCores()
+             ? "the machine's " + std::to_string(machineCores()) + " cores)"
+             : "the " + std::to_string(work) + " runs to do)";
+  }
+  return s;
+}
+
+unsigned runOnThreads(unsigned count, const std::function<void()>& worker) {
+  std::vector<std::thread> pool;
+  try {
+    pool.reserve(count > 0 ? count - 1 : 0);
+    for (unsigned t = 1; t < count; ++t) pool.emplace_back(worker);
+  } catch (const std::system_error&) {
+    // Out of threads (EAGAIN): the ones started and this one do the work.
+  } catch (const std::bad_alloc&) {
+  }
+  worker();  // the calling thread works too
+  for (auto& th : pool) th.join();
+  return static_cast<unsigned>(pool.size()) + 1;
 }
 
 void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn) {
@@ -26,12 +63,7 @@ void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::
       }
     }
   };
-  const std::size_t count = std::min<std::size_t>(resolveThreads(threads), n);
-  std::vector<std::thread> pool;
-  pool.reserve(count - 1);
-  for (std::size_t t = 1; t < count; ++t) pool.emplace_back(worker);
-  worker();  // the calling thread works too
-  for (auto& th : pool) th.join();
+  runOnThreads(resolveThreads(threads, n), worker);
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }

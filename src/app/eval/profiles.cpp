@@ -87,6 +87,22 @@ std::vector<TunedProfile> tunedProfiles(const std::string& tuned_root) {
   return out;
 }
 
+void checkGainsFitScenario(const Scenario& sc, const std::string& fragment) {
+  const fs::path profile = fs::path(fragment).parent_path() / kProfileFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(profile, ec)) return;
+  Scenario tuned;
+  applyScenarioFile(tuned, profile.string());
+  const std::string diff = firstDifference(tuned.controller.nominal, sc.controller.nominal);
+  if (diff.empty()) return;
+  throw ConfigError("--with", "\"" + fragment + "\"",
+                    "gains tuned for this run's control period and declared model; these were "
+                    "tuned (" +
+                        profile.string() + ") for " + diff +
+                        ": pick the profile of this scenario, or add --force-gains to apply them "
+                        "anyway");
+}
+
 const TunedProfile& pickProfile(const Scenario& sc, const std::vector<TunedProfile>& profiles,
                                 const std::string& source) {
   const std::string where = source.empty() ? sc.name : source;

@@ -15,7 +15,8 @@ Progress::Progress(std::string label, long total, std::FILE* out, int tty,
       total_(total > 0 ? total : 1),
       out_(out),
       tty_(tty < 0 ? (out != nullptr && ::isatty(::fileno(out)) == 1) : tty == 1),
-      start_(start) {}
+      start_(start),
+      last_line_(start) {}
 
 Progress::~Progress() {
   finish();
@@ -48,8 +49,9 @@ void Progress::advance(long n) {
     }
   } else {
     const int decile = static_cast<int>((10 * done_) / total_);
-    if (decile > last_decile_ && done_ < total_) {
+    if ((decile > last_decile_ || now - last_line_ >= log_interval_) && done_ < total_) {
       last_decile_ = decile;
+      last_line_ = now;
       print(false);
     }
   }

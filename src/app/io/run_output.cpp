@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <charconv>
@@ -15,6 +16,7 @@
 #include <deque>
 #include <exception>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 namespace hydroarc {
@@ -62,7 +64,21 @@ fs::path resolveOut(const std::string& out) {
   if (fs::is_symlink(fs::symlink_status(p, ec))) p = fs::weakly_canonical(p, ec);
   const std::string name = p.filename().string();
   if (name.empty() || name == "." || name == ".." || p == p.root_path()) {
-    throw std::runtime_error("cannot use '" + out + "' as a run directory (give a named folder)");
+    throw std::invalid_argument("cannot use '" + out +
+                                "' as a run directory (give a named folder)");
+  }
+  // Publishing renames a new directory onto --out: the current directory (or
+  // one that holds it) would be swapped out from under the shell.
+  const fs::path cwd = fs::weakly_canonical(fs::current_path(ec), ec);
+  const fs::path real = fs::weakly_canonical(p, ec);
+  if (!ec && !cwd.empty()) {
+    if (std::mismatch(real.begin(), real.end(), cwd.begin(), cwd.end()).first == real.end()) {
+      throw std::invalid_argument(
+          "cannot use '" + out + "' as a run directory: it is " +
+          (real == cwd ? "the current directory" : "above the current directory") +
+          ", which publishing replaces; give a folder inside it, e.g. --out " +
+          (out == "." ? "results" : out + "/results"));
+    }
   }
   return p;
 }
@@ -526,50 +542,76 @@ RunDirectory::RunDirectory(const std::string& out_dir, OwnFile own_file)
   const std::string name = final_.filename().string();
   makeDirectories(parent);
   lock_path_ = parent / ("." + name + ".lock");
-  lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-  if (lock_fd_ < 0) throwOs("cannot create the lock file", lock_path_, errno);
-  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
-    const int err = errno;
+  // The lock file goes away with its run (the destructor unlinks it while it
+  // still holds the lock), so a lock taken on a file another run has just
+  // unlinked is no lock: take it again on the file the path names now.
+  for (;;) {
+    lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (lock_fd_ < 0) throwOs("cannot create the lock file", lock_path_, errno);
+    if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+      const int err = errno;
+      ::close(lock_fd_);
+      lock_fd_ = -1;
+      if (err == EWOULDBLOCK) {
+        throw std::runtime_error("another hydroarc run is writing '" + final_.string() +
+                                 "' (it holds the lock '" + lock_path_.string() +
+                                 "'); nothing written: wait for it or choose another --out");
+      }
+      throwOs("cannot lock", lock_path_, err);
+    }
+    struct stat held {};
+    struct stat named {};
+    if (::fstat(lock_fd_, &held) == 0 && ::stat(lock_path_.c_str(), &named) == 0 &&
+        held.st_ino == named.st_ino && held.st_dev == named.st_dev) {
+      break;
+    }
     ::close(lock_fd_);
     lock_fd_ = -1;
-    if (err == EWOULDBLOCK) {
-      throw std::runtime_error("another hydroarc run is writing '" + final_.string() +
-                               "' (it holds the lock '" + lock_path_.string() +
-                               "'); nothing written: wait for it or choose another --out");
-    }
-    throwOs("cannot lock", lock_path_, err);
   }
-  std::error_code ec;
-  if (fs::exists(fs::symlink_status(final_, ec))) {
-    if (!fs::is_directory(final_, ec)) throwOs("cannot use as a run directory", final_, ENOTDIR);
-    for (const auto& e : fs::directory_iterator(final_, ec)) {
-      const std::string f = e.path().filename().string();
-      if (!own_file(f) || e.is_directory(ec)) {
-        throw std::runtime_error("'" + final_.string() + "' holds '" + f +
-                                 "', which no hydroarc run wrote; a run replaces the whole "
-                                 "directory, so it refuses: choose another --out or move it");
+  try {
+    std::error_code ec;
+    if (fs::exists(fs::symlink_status(final_, ec))) {
+      if (!fs::is_directory(final_, ec)) throwOs("cannot use as a run directory", final_, ENOTDIR);
+      for (const auto& e : fs::directory_iterator(final_, ec)) {
+        const std::string f = e.path().filename().string();
+        if (!own_file(f) || e.is_directory(ec)) {
+          throw std::runtime_error("'" + final_.string() + "' holds '" + f +
+                                   "', which no hydroarc run wrote; a run replaces the whole "
+                                   "directory, so it refuses: choose another --out or move it");
+        }
+      }
+      if (ec) throwOs("cannot read", final_, ec.value());
+    }
+    // Temporaries of earlier runs into this directory that were killed outright
+    // (the lock says none of them is running).
+    // Exactly ".NAME.tmp.<pid>" (and its ".old"), not a sibling "NAME.tmp.x"'s.
+    const std::string stale = "." + name + ".tmp.";
+    for (const auto& e : fs::directory_iterator(parent, ec)) {
+      std::string f = e.path().filename().string();
+      if (f.size() > 4 && f.compare(f.size() - 4, 4, ".old") == 0) f.resize(f.size() - 4);
+      if (f.size() > stale.size() && f.rfind(stale, 0) == 0 &&
+          f.find_first_not_of("0123456789", stale.size()) == std::string::npos) {
+        fs::remove_all(e.path(), ec);
       }
     }
-    if (ec) throwOs("cannot read", final_, ec.value());
-  }
-  // Temporaries of earlier runs into this directory that were killed outright
-  // (the lock says none of them is running).
-  // Exactly ".NAME.tmp.<pid>" (and its ".old"), not a sibling "NAME.tmp.x"'s.
-  const std::string stale = "." + name + ".tmp.";
-  for (const auto& e : fs::directory_iterator(parent, ec)) {
-    std::string f = e.path().filename().string();
-    if (f.size() > 4 && f.compare(f.size() - 4, 4, ".old") == 0) f.resize(f.size() - 4);
-    if (f.size() > stale.size() && f.rfind(stale, 0) == 0 &&
-        f.find_first_not_of("0123456789", stale.size()) == std::string::npos) {
-      fs::remove_all(e.path(), ec);
+    temp_ = parent / (stale + std::to_string(static_cast<long>(::getpid())));
+    if (::mkdir(temp_.c_str(), 0777) != 0) {
+      const int err = errno;
+      temp_.clear();
+      throwOs("cannot create directory", parent / (stale + std::to_string(::getpid())), err);
     }
+
+  } catch (...) {
+    releaseLock();
+    throw;
   }
-  temp_ = parent / (stale + std::to_string(static_cast<long>(::getpid())));
-  if (::mkdir(temp_.c_str(), 0777) != 0) {
-    const int err = errno;
-    temp_.clear();
-    throwOs("cannot create directory", parent / (stale + std::to_string(::getpid())), err);
-  }
+}
+
+void RunDirectory::releaseLock() {
+  if (lock_fd_ < 0) return;
+  ::unlink(lock_path_.c_str());  // still locked: no other run holds this file
+  ::close(lock_fd_);
+  lock_fd_ = -1;
 }
 
 RunDirectory::~RunDirectory() {
@@ -577,7 +619,7 @@ RunDirectory::~RunDirectory() {
     std::error_code ec;
     fs::remove_all(temp_, ec);
   }
-  if (lock_fd_ >= 0) ::close(lock_fd_);
+  releaseLock();
 }
 
 void RunDirectory::writeFile(const std::string& name, const std::string& content) const {

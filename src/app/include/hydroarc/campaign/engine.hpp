@@ -108,13 +108,31 @@ class Journal {
   std::unique_ptr<std::mutex> mu_;
 };
 
-/// Runs the pending items on `threads` threads (0 = all cores): each thread
+/// Runs the pending items on resolveThreads(threads, work) threads (0 = all
+/// cores; `work` is the number of items `next` will hand out): each thread
 /// takes the next item from `next` (nullopt: no more) and hands its row line
 /// to `done` (called from the worker threads). Stops taking items once a
 /// stop signal arrived (stopSignal()); items in flight finish.
-void runItems(const CampaignPlan& plan, unsigned threads,
+void runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
               const std::function<std::optional<std::size_t>()>& next,
               const std::function<void(std::size_t, const std::string&)>& done);
+
+/// What a campaign of `plan` needs: memory for its rows while it runs and
+/// publishes (the journal's lines, the parsed rows, runs.csv's text), and
+/// disk for the journal and runs.csv, from the length of a row of this plan
+/// with every metric at full precision.
+struct CampaignFootprint {
+  double row_bytes = 0.0;     ///< one runs.csv line
+  double memory_bytes = 0.0;  ///< all items
+  double disk_bytes = 0.0;    ///< all items
+};
+CampaignFootprint campaignFootprint(const CampaignPlan& plan);
+
+/// Refuses (ConfigError, key campaign.samples, exit 2) a campaign that would
+/// not fit in the memory available now or on the disk of `out_dir`, with the
+/// estimates and the largest sample count that fits, before anything runs.
+/// An empty out_dir: memory only.
+void checkCampaignFits(const CampaignPlan& plan, const std::filesystem::path& out_dir);
 
 struct CampaignOptions {
   std::string out_dir;

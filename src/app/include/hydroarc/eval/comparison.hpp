@@ -84,6 +84,9 @@ std::string applyTunedGains(Scenario& sc, const TunedProfile& profile, Controlle
 Comparison runComparison(const CompareOptions& opt);
 
 std::string renderComparisonCsv(const Comparison& c);
+/// Names a comparison directory may hold: its two files, and the figures
+/// (comparison_<metric>.png/.svg) and report.html `hydroarc plot` adds.
+bool isComparisonDirectoryFile(const std::string& name);
 std::string renderComparisonMarkdown(const Comparison& c);
 
 }  // namespace hydroarc

@@ -6,15 +6,27 @@
 
 #include <cstddef>
 #include <functional>
+#include <string>
 
 namespace hydroarc {
 
-/// requested > 0: that many; 0: std::thread::hardware_concurrency() (at least 1).
-unsigned resolveThreads(unsigned requested);
+/// The threads a job of `work` items gets: `requested` (0 = every core),
+/// capped at the machine's cores and at the work (at least 1). More threads
+/// than cores only share them, and the system may refuse to start very many.
+unsigned resolveThreads(unsigned requested, std::size_t work);
 
-/// Runs fn(i) for i in [0, n) on min(threads, n) threads (threads resolved as
-/// above). If some fn(i) throw, the exception of the lowest such i is rethrown
-/// after every thread has joined.
+/// "N threads", and when the request was capped, why: for the commands' lines.
+std::string describeThreads(unsigned requested, std::size_t work);
+
+/// Runs worker() on `count` threads, the calling thread one of them, and joins
+/// them all. A thread the system refuses to start is not an error: the others
+/// share the work (every worker takes items until none is left). Returns the
+/// number of threads that ran.
+unsigned runOnThreads(unsigned count, const std::function<void()>& worker);
+
+/// Runs fn(i) for i in [0, n) on resolveThreads(threads, n) threads. If some
+/// fn(i) throw, the exception of the lowest such i is rethrown after every
+/// thread has joined.
 void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn);
 
 }  // namespace hydroarc

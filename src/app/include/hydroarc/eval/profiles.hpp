@@ -48,6 +48,14 @@ const TunedProfile& pickProfile(const Scenario& sc, const std::vector<TunedProfi
 std::string tunedProfileFor(const Scenario& sc, const std::string& tuned_root,
                             const std::string& source = "");
 
+/// Refuses (ConfigError, key --with) a gains fragment tuned for another loop:
+/// when its folder holds a profile.toml (hydroarc tune's) whose control period
+/// or declared nominal model differs from the scenario's (after every
+/// override), naming the first key that differs and both values. Gains tuned
+/// at 1 kHz run at 10 kHz give errors orders of magnitude off. A fragment
+/// without profile.toml beside it is not checked.
+void checkGainsFitScenario(const Scenario& sc, const std::string& fragment);
+
 /// profile.toml for the profile `profile` tuned on `tuning` (from the file
 /// tuning_source): a TOML fragment of the matched keys, with a header.
 std::string renderProfileToml(const Scenario& tuning, const std::string& tuning_source,

@@ -1,7 +1,9 @@
 #pragma once
 // Progress of long commands (compare, tune, sweeps). On a terminal: one bar
 // redrawn in place with an estimate of the time left; otherwise (CI logs,
-// pipes): a plain line at every 10 % step. Thread-safe: workers call advance().
+// pipes): a plain line at every 10 % step, and at least every logInterval()
+// (10 s) while work finishes (a long campaign is never silent for hours).
+// Thread-safe: workers call advance().
 
 #include <chrono>
 #include <cstdio>
@@ -31,6 +33,9 @@ class Progress {
 
   /// "1m05s" style; exposed for tests.
   static std::string formatSeconds(double s);
+  /// The longest gap between two plain lines while advance() is called.
+  void setLogInterval(std::chrono::milliseconds interval) { log_interval_ = interval; }
+  static constexpr std::chrono::milliseconds kLogInterval{10000};
 
  private:
   void print(bool final_line);
@@ -44,6 +49,8 @@ class Progress {
   int last_decile_ = 0;
   std::chrono::steady_clock::time_point start_;
   std::chrono::steady_clock::time_point last_draw_{};
+  std::chrono::steady_clock::time_point last_line_{};
+  std::chrono::milliseconds log_interval_ = kLogInterval;
   std::mutex mu_;
 };
 

@@ -94,6 +94,7 @@ class RunDirectory {
   void publish();
 
  private:
+  void releaseLock();
   std::filesystem::path final_;
   std::filesystem::path temp_;
   std::filesystem::path lock_path_;

@@ -19,46 +19,52 @@ namespace hydroarc {
 ///   I(theta) = I + I_a + I_v cos^2(theta + phi_I),
 ///   tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0),
 ///   tau_drag = -c_d |w| w.
-// X: type, name, default, range, unit, source, description.
-#define HYDROARC_SWING_CYLINDER(X)                                                                 \
-  X(double, supply_pressure_Pa, 10e6, above(0.0, 1e9), "Pa", "paper", "supply pressure P_s")       \
-  X(double, inertia_kgm2, 0.022, above(0.0), "kg m^2", "paper", "load inertia I")                  \
-  X(double, ram_area_m2, 0.00481, above(0.0), "m^2", "paper", "ram area A")                        \
-  X(double, bulk_modulus_Pa, 7e8, above(0.0), "Pa", "paper", "effective bulk modulus beta_e")      \
-  X(double, total_volume_m3, 7.104e-6, above(0.0), "m^3", "paper", "total chamber volume V_t")     \
-  X(double, torque_arm_m, 0.0078, above(0.0), "m", "paper", "torque arm K_T (torque = K_T A p_L)") \
-  X(double, displacement_per_rad_m, 0.01042, above(0.0), "m/rad", "paper",                         \
-    "axial displacement per radian K_theta")                                                       \
-  X(double, viscous_Nms_per_rad, 20.0, atLeast(0.0), "N m s/rad", "paper",                         \
-    "viscous coefficient b")                                                                       \
-  X(double, leakage_m3_per_sPa, 0.0, atLeast(0.0), "m^3/(s Pa)", "paper",                          \
-    "leakage coefficient C_m (paper: negligible, 0)")                                              \
-  X(double, valve_gain, 5.27e-8, above(0.0), "m^3/(s V sqrt(Pa))", "notes",                        \
-    "K_q K_v: ~15 L/min at 1.5 V and 10 MPa")                                                      \
-  X(double, u_max_V, 1.5, above(0.0), "V", "paper", "valve command saturation")                    \
-  X(double, valve_time_constant_s, 0.0, atLeast(0.0, 1.0), "s", "ours",                            \
-    "first-order spool lag; 0 = algebraic valve as in eq. 7")                                      \
-  X(double, added_inertia_kgm2, 0.0, atLeast(0.0), "kg m^2", "ours",                               \
-    "payload + hydrodynamic added inertia I_a: I(theta) = I + I_a + I_v cos^2(theta + "            \
-    "phi_I) (0 = off)")                                                                            \
-  X(double, added_inertia_variation_kgm2, 0.0, atLeast(0.0), "kg m^2", "ours",                     \
-    "angle-dependent part I_v of I(theta) (0 = off)")                                              \
-  X(double, added_inertia_phase_rad, 0.0, anyValue(), "rad", "ours",                               \
-    "phi_I: I(theta) is largest at theta = -phi_I")                                                \
-  X(double, link_mass_kg, 0.0, atLeast(0.0), "kg", "ours",                                         \
-    "dry mass m beyond the joint: tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0) "            \
-    "(0 = off)")                                                                                   \
-  X(double, mass_centre_m, 0.0, atLeast(0.0), "m", "ours",                                         \
-    "l_m: distance of the centre of mass from the joint axis")                                     \
-  X(double, displaced_volume_m3, 0.0, atLeast(0.0), "m^3", "ours",                                 \
-    "V: volume of water displaced by links and payload (buoyancy; 0 = off)")                       \
-  X(double, buoyancy_centre_m, 0.0, atLeast(0.0), "m", "ours",                                     \
-    "l_b: distance of the centre of buoyancy from the joint axis")                                 \
-  X(double, water_density_kg_m3, 1025.0, atLeast(0.0, 2000.0), "kg/m^3", "ours",                   \
-    "rho: 1025 = sea water near the surface")                                                      \
-  X(double, gravity_angle_offset_rad, 0.0, anyValue(), "rad", "ours",                              \
-    "theta_0: theta + theta_0 is the links' elevation above the horizontal")                       \
-  X(double, quadratic_drag_Nms2, 0.0, atLeast(0.0), "N m s^2/rad^2", "ours",                       \
+// X: type, name, default, range, unit, source, description. The ranges are
+// wide physical bounds (a 1e-9 kg m^2 load, 1e11 Pa oil, 10 m^2 rams are far
+// past any arm) that keep every product of the plant's modes finite: a value
+// beyond them is refused by its own key, not by an inf or NaN RK4 bound.
+#define HYDROARC_SWING_CYLINDER(X)                                                             \
+  X(double, supply_pressure_Pa, 10e6, atLeast(1e4, 1e9), "Pa", "paper", "supply pressure P_s") \
+  X(double, inertia_kgm2, 0.022, atLeast(1e-9, 1e6), "kg m^2", "paper", "load inertia I")      \
+  X(double, ram_area_m2, 0.00481, atLeast(1e-8, 10.0), "m^2", "paper", "ram area A")           \
+  X(double, bulk_modulus_Pa, 7e8, atLeast(1e3, 1e11), "Pa", "paper",                           \
+    "effective bulk modulus beta_e")                                                           \
+  X(double, total_volume_m3, 7.104e-6, atLeast(1e-12, 10.0), "m^3", "paper",                   \
+    "total chamber volume V_t")                                                                \
+  X(double, torque_arm_m, 0.0078, atLeast(1e-6, 100.0), "m", "paper",                          \
+    "torque arm K_T (torque = K_T A p_L)")                                                     \
+  X(double, displacement_per_rad_m, 0.01042, atLeast(1e-6, 100.0), "m/rad", "paper",           \
+    "axial displacement per radian K_theta")                                                   \
+  X(double, viscous_Nms_per_rad, 20.0, atLeast(0.0, 1e9), "N m s/rad", "paper",                \
+    "viscous coefficient b")                                                                   \
+  X(double, leakage_m3_per_sPa, 0.0, atLeast(0.0, 1e-3), "m^3/(s Pa)", "paper",                \
+    "leakage coefficient C_m (paper: negligible, 0)")                                          \
+  X(double, valve_gain, 5.27e-8, above(0.0, 1e-2), "m^3/(s V sqrt(Pa))", "notes",              \
+    "K_q K_v: ~15 L/min at 1.5 V and 10 MPa")                                                  \
+  X(double, u_max_V, 1.5, above(0.0, 1e3), "V", "paper", "valve command saturation")           \
+  X(double, valve_time_constant_s, 0.0, atLeast(0.0, 1.0), "s", "ours",                        \
+    "first-order spool lag; 0 = algebraic valve as in eq. 7")                                  \
+  X(double, added_inertia_kgm2, 0.0, atLeast(0.0, 1e6), "kg m^2", "ours",                      \
+    "payload + hydrodynamic added inertia I_a: I(theta) = I + I_a + I_v cos^2(theta + "        \
+    "phi_I) (0 = off)")                                                                        \
+  X(double, added_inertia_variation_kgm2, 0.0, atLeast(0.0, 1e6), "kg m^2", "ours",            \
+    "angle-dependent part I_v of I(theta) (0 = off)")                                          \
+  X(double, added_inertia_phase_rad, 0.0, anyValue(), "rad", "ours",                           \
+    "phi_I: I(theta) is largest at theta = -phi_I")                                            \
+  X(double, link_mass_kg, 0.0, atLeast(0.0, 1e6), "kg", "ours",                                \
+    "dry mass m beyond the joint: tau_g = -g (m l_m - rho V l_b) cos(theta + theta_0) "        \
+    "(0 = off)")                                                                               \
+  X(double, mass_centre_m, 0.0, atLeast(0.0, 100.0), "m", "ours",                              \
+    "l_m: distance of the centre of mass from the joint axis")                                 \
+  X(double, displaced_volume_m3, 0.0, atLeast(0.0, 1e3), "m^3", "ours",                        \
+    "V: volume of water displaced by links and payload (buoyancy; 0 = off)")                   \
+  X(double, buoyancy_centre_m, 0.0, atLeast(0.0, 100.0), "m", "ours",                          \
+    "l_b: distance of the centre of buoyancy from the joint axis")                             \
+  X(double, water_density_kg_m3, 1025.0, atLeast(0.0, 2000.0), "kg/m^3", "ours",               \
+    "rho: 1025 = sea water near the surface")                                                  \
+  X(double, gravity_angle_offset_rad, 0.0, anyValue(), "rad", "ours",                          \
+    "theta_0: theta + theta_0 is the links' elevation above the horizontal")                   \
+  X(double, quadratic_drag_Nms2, 0.0, atLeast(0.0, 1e9), "N m s^2/rad^2", "ours",              \
     "c_d of the hydrodynamic drag torque -c_d |w| w (0 = off)")
 
 struct SwingCylinderParams {

@@ -1,0 +1,128 @@
+#!/usr/bin/env bash
+# Issue 17's probes: no input within the documented ranges crashes a command,
+# nothing finished is replaced by accident, no temporary or lock is left, and
+# the command line says what went wrong. Each check below failed before the
+# change that added it (the issue's reproductions, made small).
+source "$(dirname "$0")/cli_lib.sh"
+short=(--set simulation.duration_s=0.2 --set simulation.window_start_s=0.1)
+# Nothing of hydroarc's beside DIR but DIR itself: no .DIR.tmp.*, .DIR.lock, journal.
+nothing_beside() { [ -z "$(ls -A "$(dirname "$1")" | grep "^\.$(basename "$1")\.")" ]; }
+
+spec() {  # spec NAME SAMPLES [DRAW-LINES]: a small campaign of pid on the paper scenario
+  printf '[campaign]\nname = "%s"\nbase = "%s/configs/paper.toml"\ntuned = ""\n' "$1" "$src"
+  printf 'controllers = ["pid"]\nsamples = %s\nseed = 3\n' "$2"
+  printf 'set = ["simulation.duration_s=0.2", "simulation.window_start_s=0.1"]\n'
+  printf '[[draw]]\n%s\n' "${3:-key = \"plant.inertia_kgm2\"
+dist = \"uniform\"
+low = 0.9
+high = 1.1
+relative = true}"
+}
+spec a 4 > "$tmp/a.toml"
+spec b 3 > "$tmp/b.toml"
+
+# --- thread counts: capped at the machine and the work, said in the output
+"$bin" campaign "$tmp/a.toml" --threads 100000 --quiet --out "$tmp/big" > "$tmp/big.out" 2>&1
+check "campaign --threads 100000 exits 0 (was: abort, exit 134)" "[ $? -eq 0 ]"
+check "the cap is said" "grep -q 'capped at' '$tmp/big.out'"
+check "published, nothing left beside it" "[ -s '$tmp/big/runs.csv' ] && nothing_beside '$tmp/big'"
+
+# --- sample counts checked against memory and disk before anything runs
+"$bin" campaign "$tmp/a.toml" --set campaign.samples=1000000000 --quiet --out "$tmp/huge" \
+  > /dev/null 2> "$tmp/huge.err"
+check "1e9 samples: exit 2 with the estimate (was: std::bad_alloc)" \
+  "[ $? -eq 2 ] && grep -q \"config key 'campaign.samples'\" '$tmp/huge.err' && grep -q 'GB of memory' '$tmp/huge.err'"
+check "nothing created" "[ ! -e '$tmp/huge' ] && nothing_beside '$tmp/huge'"
+
+# --- another spec's finished campaign is never replaced
+sum_before=$(md5sum "$tmp/big/runs.csv")
+"$bin" campaign "$tmp/b.toml" --quiet --out "$tmp/big" > /dev/null 2> "$tmp/other.err"
+check "another spec into a finished campaign: exit 2" "[ $? -eq 2 ]"
+check "the message names what it holds" "grep -q \"holds the finished campaign 'a'\" '$tmp/other.err'"
+"$bin" campaign "$tmp/b.toml" --quiet --resume --out "$tmp/big" > /dev/null 2>&1
+check "the same with --resume: exit 2 (was: silently replaced)" "[ $? -eq 2 ]"
+check "the finished campaign is intact" "[ \"\$(md5sum '$tmp/big/runs.csv')\" = '$sum_before' ]"
+check "and nothing left beside it" "nothing_beside '$tmp/big'"
+"$bin" campaign "$tmp/a.toml" --quiet --out "$tmp/big" > /dev/null 2>&1
+check "the same spec rerun into its own output replaces it" "[ $? -eq 0 ] && [ -s '$tmp/big/runs.csv' ]"
+
+# --- lock files go away with their run
+"$bin" run --out "$tmp/r" "${short[@]}" --quiet > /dev/null 2>&1
+check "run: no lock file left" "[ $? -eq 0 ] && nothing_beside '$tmp/r'"
+
+# --- --out . would be renamed away under the shell
+mkdir "$tmp/here"
+(cd "$tmp/here" && "$bin" run --out . "${short[@]}" --quiet > /dev/null 2> ../dot.err)
+check "--out .: exit 2, the current directory untouched" \
+  "[ $? -eq 2 ] && grep -q 'current directory' '$tmp/dot.err' && [ -z \"\$(ls -A '$tmp/here')\" ]"
+
+# --- compare: a file-size limit and an impossible --out
+mkdir -p "$tmp/suite"
+printf '[scenario]\nname = "short"\n[simulation]\nduration_s = 0.2\nwindow_start_s = 0.1\n' \
+  > "$tmp/suite/short.toml"
+# 1 KB: the message on stderr fits, comparison.csv of six controllers does not.
+(ulimit -f 1; "$bin" compare --suite "$tmp/suite" --tuned "" --quiet \
+  --out "$tmp/cmp" > /dev/null 2> "$tmp/fsize.err")
+rc=$?
+check "compare under ulimit -f: a failure (exit 1), not SIGXFSZ (153)" "[ $rc -eq 1 ]"
+check "the reason is named" "grep -q 'File too large' '$tmp/fsize.err'"
+check "no temporaries left, nothing published" "[ ! -e '$tmp/cmp' ] && nothing_beside '$tmp/cmp'"
+"$bin" compare --suite "$tmp/suite" --tuned "" --controller pid --quiet --out "$tmp/cmp" > /dev/null 2>&1
+check "the next compare into it works" "[ $? -eq 0 ] && [ -s '$tmp/cmp/comparison.csv' ]"
+echo stale > "$tmp/cmp/comparison_rms_error_rad.png"
+"$bin" compare --suite "$tmp/suite" --tuned "" --controller pid --quiet --out "$tmp/cmp" > /dev/null 2>&1
+check "compare publishes its directory whole (an earlier figure goes)" \
+  "[ $? -eq 0 ] && [ ! -e '$tmp/cmp/comparison_rms_error_rad.png' ] && nothing_beside '$tmp/cmp'"
+: > "$tmp/afile"
+"$bin" compare --suite "$tmp/suite" --tuned "" --controller pid --out "$tmp/afile/x" \
+  > /dev/null 2> "$tmp/nodir.err"
+check "compare into an impossible --out fails before any simulation" \
+  "[ $? -eq 1 ] && ! grep -q 'hydroarc compare: 1/' '$tmp/nodir.err'"
+
+# --- a campaign whose every run failed
+spec allfail 2 'key = "simulation.window_start_s"
+dist = "uniform"
+low = 0.5
+high = 0.6' > "$tmp/allfail.toml"
+"$bin" campaign "$tmp/allfail.toml" --quiet --out "$tmp/allfail" > "$tmp/allfail.out" 2> "$tmp/allfail.err"
+check "every run failed: exit 1 (was 0)" "[ $? -eq 1 ] && grep -q 'every one of the 2 runs failed' '$tmp/allfail.err'"
+check "its table says n/a, not nan" "grep -q 'n/a' '$tmp/allfail.out' && ! grep -qi 'nan' '$tmp/allfail.out'"
+
+# --- a draw whose support maps past the largest double
+spec inf 2 'key = "plant.viscous_Nms_per_rad"
+dist = "uniform"
+low = 1e300
+high = 1e308
+relative = true' > "$tmp/inf.toml"
+"$bin" campaign "$tmp/inf.toml" --quiet --out "$tmp/inf" > /dev/null 2> "$tmp/inf.err"
+check "a draw that overflows to inf is refused (exit 2)" "[ $? -eq 2 ] && grep -q 'draw.0' '$tmp/inf.err'"
+
+# --- extreme plant values: refused by their own key, with a finite bound
+for kv in plant.viscous_Nms_per_rad=1e300 plant.inertia_kgm2=1e-300 plant.bulk_modulus_Pa=1e300; do
+  "$bin" run --out "$tmp/x" --set "$kv" --quiet > /dev/null 2> "$tmp/kv.err"
+  rc=$?
+  check "--set $kv: exit 2 naming ${kv%%=*}" \
+    "[ $rc -eq 2 ] && grep -q \"config key '${kv%%=*}'\" '$tmp/kv.err'"
+  check "--set $kv: no inf or nan in the message" "! grep -Eqi '\\b(inf|nan)\\b' '$tmp/kv.err'"
+done
+"$bin" run --out "$tmp/x" --set plant.bulk_modulus_Pa=1e11 --quiet > /dev/null 2> "$tmp/stiff.err"
+check "a step past RK4's limit names the keys that set the fastest mode" \
+  "[ $? -eq 2 ] && grep -q 'set most by .*plant.bulk_modulus_Pa' '$tmp/stiff.err'"
+
+# --- the command line guides
+"$bin" runn > /dev/null 2> "$tmp/typo.err"
+check "a mistyped command: exit 2, did you mean" "[ $? -eq 2 ] && grep -q \"did you mean 'run'\" '$tmp/typo.err'"
+"$bin" campaign "$tmp/a.toml" --controller pid --out "$tmp/c2" > /dev/null 2> "$tmp/needs.err"
+check "campaign --controller without --print-scenario: exit 2 (was ignored)" \
+  "[ $? -eq 2 ] && [ ! -e '$tmp/c2' ] && grep -q 'print-scenario' '$tmp/needs.err'"
+"$bin" run --with "$src/configs/tuned/1khz/pid.toml" --out "$tmp/w" "${short[@]}" --quiet \
+  > /dev/null 2> "$tmp/with.err"
+check "--with gains of another control period: exit 2 naming it" \
+  "[ $? -eq 2 ] && grep -q 'control_period_s = 0.001' '$tmp/with.err' && [ ! -e '$tmp/w' ]"
+"$bin" run --with "$src/configs/tuned/1khz/pid.toml" --force-gains --out "$tmp/w" "${short[@]}" \
+  --quiet > /dev/null 2>&1
+check "--force-gains applies them" "[ $? -eq 0 ] && grep -q '^type = \"pid\"' '$tmp/w/config.toml'"
+"$bin" run "$src/configs/suite/s2_sensors.toml" --with "$src/configs/tuned/1khz/pid.toml" \
+  --out "$tmp/w2" "${short[@]}" --quiet > /dev/null 2>&1
+check "--with gains of the run's own profile: accepted" "[ $? -eq 0 ]"
+exit $fail
