@@ -995,3 +995,34 @@ TEST(ServoModes, EachModeIsItsClosedForm) {
   near(modeNamed(lag, "spool lag"), {-500.0, 0.0}, "spool lag");
   for (const NamedMode& m : lag) EXPECT_NE(m.name, "spool");
 }
+
+TEST(ServoModes, TheLaminarModeIsTheFasterChambersWhicheverItIs) {
+  // The laminar mode takes the larger of chamber A's and B's rates: each
+  // chamber's branch is checked where it is the larger one (mirrored plants).
+  SwingCylinderParams c;
+  const double akt = c.ram_area_m2 * c.displacement_per_rad_m;
+  const double k = std::sqrt(2.0) * c.valve_gain * 1.25 / std::sqrt(2e5);
+  const double stroke = c.u_max_V;
+  for (const bool small_b : {false, true}) {
+    ServoPlantParams s;
+    s.model = PlantModelType::kTwoChamber;
+    s.chambers.dead_volume_a_m3 = small_b ? 9e-5 : 3e-5;
+    s.chambers.dead_volume_b_m3 = small_b ? 3e-5 : 9e-5;
+    s.stops.lower_rad = -0.5;
+    s.stops.upper_rad = 0.5;
+    s.valve.overlap_pa_V = small_b ? 0.2 : 0.05;  // the small chamber's edges the widest
+    s.valve.overlap_bt_V = small_b ? 0.05 : 0.2;
+    s.valve.critical_drop_Pa = 2e5;
+    const double va_min = s.chambers.dead_volume_a_m3 - 0.5 * akt;
+    const double vb_min = s.chambers.dead_volume_b_m3 - 0.5 * akt;
+    // Each chamber: its inflow edge overlapped, its outflow edge zero-lapped.
+    const double ga = k * std::max(stroke - s.valve.overlap_pa_V, stroke);
+    const double gb = k * std::max(stroke - s.valve.overlap_bt_V, stroke);
+    const double rate_a = ga / va_min, rate_b = gb / vb_min;
+    ASSERT_EQ(small_b, rate_b > rate_a);
+    const std::complex<double> got = modeNamed(servoPlantModes(c, s), "laminar orifice");
+    EXPECT_NEAR(got.real(), -c.bulk_modulus_Pa * std::max(rate_a, rate_b),
+                1e-12 * c.bulk_modulus_Pa * std::max(rate_a, rate_b))
+        << (small_b ? "B" : "A");
+  }
+}
