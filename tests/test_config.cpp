@@ -436,3 +436,15 @@ TEST(Config, TheResolvedTomlKeepsEachTablesKeysInDeclarationOrder) {
   }
   EXPECT_EQ(written, expected);
 }
+
+TEST(Config, AMissingFileIsRefusedAsMissing) {
+  const std::string path = ::testing::TempDir() + "/hydroarc_no_such_scenario.toml";
+  try {
+    loadScenarioFile(path);
+    FAIL() << path;
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "CONFIG");
+    EXPECT_NE(e.value().find(path), std::string::npos) << e.what();
+    EXPECT_NE(e.allowed().find("no such file"), std::string::npos) << e.what();
+  }
+}
