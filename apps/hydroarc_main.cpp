@@ -189,6 +189,14 @@ int runCommand(const std::string& config, const std::string& out_dir,
   return 0;
 }
 
+std::vector<std::string> controllerNames() {
+  std::vector<std::string> names;
+  for (hydroarc::ControllerType t : hydroarc::kAllControllerTypes) {
+    names.emplace_back(hydroarc::controllerName(t));
+  }
+  return names;
+}
+
 std::vector<hydroarc::ControllerType> controllerList(const std::vector<std::string>& names) {
   std::vector<hydroarc::ControllerType> out;
   for (const auto& n : names) {
@@ -592,23 +600,6 @@ int plotCommand(const std::string& dir) {
   return 1;
 }
 
-int keysCommand(bool markdown) {
-  if (markdown) {
-    std::printf(
-        "| key | type | default | allowed | source | meaning |\n|---|---|---|---|---|---|\n");
-    for (const auto& k : hydroarc::schema()) {
-      std::printf("| `%s` | %s | `%s` | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(),
-                  k.default_value.c_str(), k.allowed.c_str(), k.source.c_str(), k.doc.c_str());
-    }
-    return 0;
-  }
-  for (const auto& k : hydroarc::schema()) {
-    std::printf("%-36s %-8s default %-14s allowed %s (%s) - %s\n", k.key.c_str(), k.type.c_str(),
-                k.default_value.c_str(), k.allowed.c_str(), k.source.c_str(), k.doc.c_str());
-  }
-  return 0;
-}
-
 // Edit distance (insertions, deletions, substitutions) between two words.
 std::size_t editDistance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> row(b.size() + 1);
@@ -646,6 +637,97 @@ std::string joinWords(const std::vector<std::string>& words) {
   return s;
 }
 
+// hydroarc keys [PREFIX]: the keys that begin with PREFIX (all without one).
+int keysCommand(bool markdown, const std::string& prefix) {
+  std::vector<hydroarc::KeyInfo> keys;
+  for (const auto& k : hydroarc::schema()) {
+    if (k.key.rfind(prefix, 0) == 0) keys.push_back(k);
+  }
+  if (keys.empty()) {
+    std::vector<std::string> tables;
+    for (const auto& k : hydroarc::schema()) {
+      const std::string t = k.key.substr(0, k.key.find('.'));
+      if (std::find(tables.begin(), tables.end(), t) == tables.end()) tables.push_back(t);
+    }
+    std::fprintf(stderr, "hydroarc keys: no key begins with '%s'%s; the tables: %s\n",
+                 prefix.c_str(), didYouMean(prefix, tables).c_str(), joinWords(tables).c_str());
+    return kExitBadInput;
+  }
+  if (markdown) {
+    std::printf(
+        "| key | type | default | allowed | source | meaning |\n|---|---|---|---|---|---|\n");
+    for (const auto& k : keys) {
+      std::printf("| `%s` | %s | `%s` | %s | %s | %s |\n", k.key.c_str(), k.type.c_str(),
+                  k.default_value.c_str(), k.allowed.c_str(), k.source.c_str(), k.doc.c_str());
+    }
+    return 0;
+  }
+  for (const auto& k : keys) {
+    std::printf("%-36s %-8s default %-14s allowed %s (%s) - %s\n", k.key.c_str(), k.type.c_str(),
+                k.default_value.c_str(), k.allowed.c_str(), k.source.c_str(), k.doc.c_str());
+  }
+  return 0;
+}
+
+// What each controller is, for `hydroarc list controllers`.
+const char* controllerSummary(hydroarc::ControllerType t) {
+  switch (t) {
+    case hydroarc::ControllerType::kNnarc:
+      return "observer-based NNARC, the paper's controller";
+    case hydroarc::ControllerType::kDrc:
+      return "the same structure with adaptation off (deterministic robust control)";
+    case hydroarc::ControllerType::kNnarcState:
+      return "UPPER BOUND: NNARC with the true joint rate (a sensor the arm lacks)";
+    case hydroarc::ControllerType::kPid:
+      return "PID + nominal velocity feed-forward (the industrial default)";
+    case hydroarc::ControllerType::kArc:
+      return "model-based adaptive robust control (Yao et al.)";
+    case hydroarc::ControllerType::kNnarcDc:
+      return "desired-compensation NNARC with integral action (ours)";
+  }
+  return "";
+}
+
+// hydroarc list scenarios|controllers|profiles: what compare and campaign take.
+int listCommand(const std::string& what, const std::string& suite, const std::string& tuned) {
+  namespace fs = std::filesystem;
+  if (what == "controllers") {
+    for (hydroarc::ControllerType t : hydroarc::kAllControllerTypes) {
+      std::printf("%-12s %s\n", std::string(hydroarc::controllerName(t)).c_str(),
+                  controllerSummary(t));
+    }
+    return 0;
+  }
+  if (what == "scenarios") {
+    std::vector<fs::path> files;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(suite, ec)) {
+      if (e.path().extension() == ".toml") files.push_back(e.path());
+    }
+    if (ec || files.empty()) {
+      throw hydroarc::ConfigError("--suite", "\"" + suite + "\"",
+                                  "a directory of scenario files (*.toml)");
+    }
+    std::sort(files.begin(), files.end());
+    for (const auto& f : files) {
+      const hydroarc::Scenario sc = hydroarc::loadScenarioFile(f.string());
+      std::printf("%-28s %-22s control period %s s, %s s\n", f.filename().string().c_str(),
+                  sc.name.c_str(), hydroarc::formatDouble(sc.controlPeriod()).c_str(),
+                  hydroarc::formatDouble(sc.simulation.duration_s).c_str());
+    }
+    return 0;
+  }
+  // profiles
+  const std::string root = tuned == hydroarc::kTunedBesideSuite
+                               ? (fs::path(suite).parent_path() / "tuned").string()
+                               : tuned;
+  for (const auto& p : hydroarc::tunedProfiles(root)) {
+    std::printf("%-16s control period %s s (%s)\n", p.name.c_str(),
+                hydroarc::formatDouble(p.nominal.period_s).c_str(), p.dir.c_str());
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -662,12 +744,19 @@ int main(int argc, char** argv) {
   std::vector<std::string> sets;
   std::vector<std::string> withs;
   CLI::App* run = app.add_subcommand("run", "run one scenario and write its results");
+  run->footer(
+      "Example: hydroarc run configs/suite/s2_sensors.toml --controller pid --with "
+      "configs/tuned/1khz/pid.toml --out results/s2_pid");
   run->add_option("config", config, "scenario TOML file (default: built-in paper scenario)");
   run->add_option("--out,-o", out_dir, "output directory")->required();
   run->add_option(
       "--with", withs,
       "apply a TOML fragment after CONFIG, e.g. configs/tuned/1khz/pid.toml (repeatable)");
   run->add_option("--set", sets, "override a key: --set key=value (repeatable)");
+  std::string run_controller;
+  run->add_option("--controller", run_controller,
+                  "the controller to run (the same as --set controller.type=NAME)")
+      ->check(CLI::IsMember(controllerNames()));
   bool force_gains = false;
   run->add_flag("--force-gains", force_gains,
                 "apply --with gains tuned for another control period or declared model");
@@ -754,6 +843,32 @@ int main(int argc, char** argv) {
   CLI::App* keys =
       app.add_subcommand("keys", "list every scenario key with its range, unit and source");
   keys->add_flag("--markdown", markdown, "print a Markdown table");
+  std::string key_prefix;
+  keys->add_option("prefix", key_prefix, "only the keys that begin with it, e.g. plant.valve.");
+
+  std::string list_what;
+  CLI::App* list = app.add_subcommand(
+      "list", "list what the commands take: scenarios of a suite, controllers, tuned profiles");
+  list->add_option("what", list_what, "scenarios, controllers or profiles")
+      ->required()
+      ->check(CLI::IsMember({"scenarios", "controllers", "profiles"}));
+  list->add_option("--suite", suite,
+                   "with scenarios or profiles: the suite (default configs/suite)");
+  list->add_option("--tuned", tuned_dir,
+                   "with profiles: the root of the profiles (default: 'tuned' beside the suite)");
+
+  // Each command's --help ends with an example (docs/cli.md has more).
+  tune->footer(
+      "Example: hydroarc tune --controller pid --config configs/tuning/1khz.toml --out "
+      "configs/tuned");
+  compare->footer("Example: hydroarc compare --suite configs/suite --out results/compare");
+  campaign->footer(
+      "Example: hydroarc campaign configs/campaigns/s4_box.toml --set campaign.samples=50 "
+      "--out results/s4_box\n         hydroarc campaign configs/campaigns/s4_box.toml "
+      "--print-scenario --sample 7 --controller arc > s7.toml");
+  plot->footer("Example: hydroarc plot results/paper");
+  keys->footer("Example: hydroarc keys plant.valve.");
+  list->footer("Example: hydroarc list profiles --suite configs/suite");
 
   // A first word that is no command and no option: name the nearest command.
   if (argc > 1 && argv[1][0] != '-') {
@@ -774,6 +889,7 @@ int main(int argc, char** argv) {
   try {
     if (run->parsed()) {
       hydroarc::installStopHandlers();
+      if (!run_controller.empty()) sets.insert(sets.begin(), "controller.type=" + run_controller);
       return runCommand(config, out_dir, withs, sets, quiet, force_gains);
     }
     if (tune->parsed() && !tune_campaign.empty())
@@ -784,7 +900,8 @@ int main(int argc, char** argv) {
     if (compare->parsed())
       return compareCommand(names, suite, tuned_dir, out_dir, threads, sets, quiet);
     if (plot->parsed()) return plotCommand(plot_dir);
-    return keysCommand(markdown);
+    if (list->parsed()) return listCommand(list_what, suite, tuned_dir);
+    return keysCommand(markdown, key_prefix);
   } catch (const hydroarc::Interrupted& e) {
     // The temporary directory is gone (RunDirectory); --out is as it was.
     std::fprintf(stderr, "hydroarc: %s; nothing written, the output directory is as it was\n",

@@ -18,6 +18,8 @@ install(TARGETS hydroarc_interface hydroarc_core hydroarc_model hydroarc_sim hyd
 install(FILES ${HYDROARC_GENERATED_INCLUDE_DIR}/hydroarc/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hydroarc)
 install(TARGETS hydroarc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${PROJECT_SOURCE_DIR}/share/hydroarc-completion.bash
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME hydroarc)
 
 install(EXPORT hydroarcTargets NAMESPACE hydroarc:: DESTINATION ${HYDROARC_INSTALL_CMAKEDIR})
 configure_package_config_file(${CMAKE_CURRENT_LIST_DIR}/hydroarcConfig.cmake.in

@@ -125,4 +125,25 @@ check "--force-gains applies them" "[ $? -eq 0 ] && grep -q '^type = \"pid\"' '$
 "$bin" run "$src/configs/suite/s2_sensors.toml" --with "$src/configs/tuned/1khz/pid.toml" \
   --out "$tmp/w2" "${short[@]}" --quiet > /dev/null 2>&1
 check "--with gains of the run's own profile: accepted" "[ $? -eq 0 ]"
+"$bin" keys plnt > /dev/null 2> "$tmp/keys.err"
+check "keys PREFIX of no key: exit 2, did you mean" "[ $? -eq 2 ] && grep -q \"did you mean 'plant'\" '$tmp/keys.err'"
+check "keys PREFIX lists only those keys" \
+  "\"$bin\" keys plant.valve. | cut -d' ' -f1 | grep -qv '^plant\\.valve\\.' && false || true"
+check "list controllers names all six" "[ \$(\"$bin\" list controllers | wc -l) -eq 6 ]"
+check "list profiles of the shipped suite" \
+  "\"$bin\" list profiles --suite '$src/configs/suite' | grep -q '^1khz .*control period 0.001 s'"
+"$bin" run --controller arc --out "$tmp/rc" "${short[@]}" --quiet > /dev/null 2>&1
+check "run --controller NAME" "[ $? -eq 0 ] && grep -q '^type = \"arc\"' '$tmp/rc/config.toml'"
+check "every command's --help ends with an example" \
+  "for c in run tune compare campaign plot keys list; do \"$bin\" \$c --help | grep -q '^Example: hydroarc '\$c || exit 1; done"
+# bash completion: commands, and --set KEY= from hydroarc keys.
+(
+  PATH="$(dirname "$bin"):$PATH"
+  source "$src/share/hydroarc-completion.bash"
+  COMP_WORDS=(hydroarc camp); COMP_CWORD=1; _hydroarc
+  [ "${COMPREPLY[*]}" = campaign ] || exit 1
+  COMP_WORDS=(hydroarc run --set plant.inertia_k); COMP_CWORD=3; _hydroarc
+  [ "${COMPREPLY[*]}" = plant.inertia_kgm2= ]
+) 2> /dev/null
+check "bash completion: commands and --set keys" "[ $? -eq 0 ]"
 exit $fail

@@ -37,7 +37,7 @@ check "libhydroarc_c.so installed" "[ -f '$libdir/libhydroarc_c.so' ]" || exit 1
 for f in bin/hydroarc include/hydroarc/hydroarc.h include/hydroarc/version.hpp \
   include/hydroarc/interface/types.hpp include/hydroarc/nn/rbf_network.hpp \
   include/hydroarc/sim/closed_loop.hpp include/hydroarc/io/config.hpp \
-  include/hydroarc/eval/tuning.hpp; do
+  include/hydroarc/eval/tuning.hpp share/bash-completion/completions/hydroarc; do
   check "installed $f" "[ -f '$prefix/$f' ]"
 done
 for l in core model sim config app; do
