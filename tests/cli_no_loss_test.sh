@@ -127,8 +127,9 @@ check "--force-gains applies them" "[ $? -eq 0 ] && grep -q '^type = \"pid\"' '$
 check "--with gains of the run's own profile: accepted" "[ $? -eq 0 ]"
 "$bin" keys plnt > /dev/null 2> "$tmp/keys.err"
 check "keys PREFIX of no key: exit 2, did you mean" "[ $? -eq 2 ] && grep -q \"did you mean 'plant'\" '$tmp/keys.err'"
+"$bin" keys plant.valve. | cut -d' ' -f1 > "$tmp/valve_keys"
 check "keys PREFIX lists only those keys" \
-  "\"$bin\" keys plant.valve. | cut -d' ' -f1 | grep -qv '^plant\\.valve\\.' && false || true"
+  "[ -s '$tmp/valve_keys' ] && ! grep -qv '^plant\\.valve\\.' '$tmp/valve_keys'"
 check "list controllers names all six" "[ \$(\"$bin\" list controllers | wc -l) -eq 6 ]"
 check "list profiles of the shipped suite" \
   "\"$bin\" list profiles --suite '$src/configs/suite' | grep -q '^1khz .*control period 0.001 s'"

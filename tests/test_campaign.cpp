@@ -667,6 +667,10 @@ TEST(CampaignSpec, AChoiceOfAnIntegerKeyTakesIntegersOnly) {
       "[[draw]]\nkey = \"sensors.encoder_bits\"\ndist = \"choice\"\nvalues = [12, 12.5]\n"));
   EXPECT_EQ(e.key(), "draw.0.values");
   EXPECT_NE(std::string(e.what()).find("12.5"), std::string::npos) << e.what();
+  // Said as the reason (the range check after it would refuse 12.5 too, saying less).
+  EXPECT_NE(e.allowed().find("integers for the integer key sensors.encoder_bits"),
+            std::string::npos)
+      << e.what();
   EXPECT_NO_THROW((void)plan(specText(
       "[[draw]]\nkey = \"sensors.encoder_bits\"\ndist = \"choice\"\nvalues = [12, 16]\n")));
 }
