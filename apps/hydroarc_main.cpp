@@ -165,8 +165,12 @@ int runCommand(const std::string& config, const std::string& out_dir,
   std::printf("  %-28s %s\n", "metric", "value");
   std::printf("  %-28s [%g, %g] s\n", "steady-state window", sum.window_start_s, sum.window_end_s);
   const bool diverged = hydroarc::diverged(sum);
+  // The one status vocabulary (docs/results.md): unstable or diverged, and why.
+  const hydroarc::RunStatus status = hydroarc::classifyRun(sum);
+  const bool blew_up = status == hydroarc::RunStatus::kDiverged;
   if (diverged) {
-    std::printf("  %-28s DIVERGED: %s\n", "status", hydroarc::divergence(sum).c_str());
+    std::printf("  %-28s %s: %s\n", "status", blew_up ? "DIVERGED" : "UNSTABLE",
+                hydroarc::divergence(sum).c_str());
   }
   if (sum.non_finite_values > 0) {  // errors over non-finite samples mean nothing
     std::printf("  %-28s n/a (diverged)\n", "RMS tracking error");
@@ -182,8 +186,9 @@ int runCommand(const std::string& config, const std::string& out_dir,
   // A signal held back while publishing: the run is complete and published whole.
   if (hydroarc::stopSignal() != 0) return 128 + hydroarc::stopSignal();
   if (diverged) {
-    std::fprintf(stderr, "hydroarc: the run diverged (%s); its files are in %s\n",
-                 hydroarc::divergence(sum).c_str(), out_dir.c_str());
+    std::fprintf(stderr, "hydroarc: the run %s (%s); its files are in %s\n",
+                 blew_up ? "diverged" : "is unstable", hydroarc::divergence(sum).c_str(),
+                 out_dir.c_str());
     return 1;
   }
   return 0;

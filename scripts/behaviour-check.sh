@@ -1,9 +1,14 @@
 #!/usr/bin/env bash
 # A redesign that must not change behaviour, checked: run two builds of the CLI
 # on the same inputs and compare every number they write.
-#   scripts/behaviour-check.sh OLD_BIN NEW_BIN [WORK_DIR]
+#   scripts/behaviour-check.sh OLD_BIN NEW_BIN [WORK_DIR [ALLOWED]]
 # OLD_BIN, NEW_BIN: hydroarc executables (e.g. a worktree of the previous
-# commit built in Release, and build/hydroarc). Runs, for each: the built-in
+# commit built in Release, and build/hydroarc). Each runs on its own tree's
+# configs: OLD_TREE and NEW_TREE (default: this script's tree) when they are
+# not the same. ALLOWED: a file of the differences a change declares, one
+# "GLOB<TAB>SED-EXPRESSION" a line (e.g. a renamed key or a status word), applied
+# to the old output of each file whose path (relative to the run) matches GLOB
+# before the comparison; "#" lines are comments. Runs, for each: the built-in
 # paper scenario and configs/paper.toml (time series, summary, resolved config);
 # three suite scenarios with other controllers (time series); hydroarc compare
 # on the whole suite with the tuned gains; hydroarc tune for every controller
@@ -14,15 +19,18 @@
 set -euo pipefail
 old=$(readlink -f "$1"); new=$(readlink -f "$2")
 work=${3:-$(mktemp -d)}
+allowed=${4:+$(readlink -f "$4")}
 # Outputs of an earlier check would be compared as if fresh: refuse them.
 if [ -n "$(ls -A "$work" 2>/dev/null)" ]; then
   echo "behaviour-check: '$work' is not empty (an earlier check's outputs?): give an empty or new folder" >&2
   exit 2
 fi
-cd "$(dirname "$0")/.."
+here=$(cd "$(dirname "$0")/.." && pwd)
+old_tree=$(readlink -f "${OLD_TREE:-$here}"); new_tree=$(readlink -f "${NEW_TREE:-$here}")
 produce() {
   local bin=$1 out=$2
   mkdir -p "$out"
+  cd "$3"
   "$bin" run --out "$out/default" >/dev/null
   "$bin" run configs/paper.toml --out "$out/paper" >/dev/null
   "$bin" run configs/suite/s2_sensors.toml --set controller.type=pid --out "$out/s2_pid" >/dev/null
@@ -35,8 +43,8 @@ produce() {
   "$bin" keys > "$out/keys.txt"
   "$bin" keys --markdown > "$out/keys.md"
 }
-[ -d "$work/old" ] || produce "$old" "$work/old"  # reuse the old outputs when WORK_DIR has them
-produce "$new" "$work/new"
+[ -d "$work/old" ] || produce "$old" "$work/old" "$old_tree"  # reuse the old outputs
+produce "$new" "$work/new" "$new_tree"
 # Resolved configs are compared as sets of key = value (the key order and
 # comments may change); key listings as key, type, default and range (the
 # descriptions may change); everything else byte for byte.
@@ -52,15 +60,34 @@ def walk(p, x):
 walk("", tomllib.load(open(sys.argv[1], "rb")))' "$1" | sort ;;
     */keys.txt) sed -E 's/ \((paper|notes|ours)\) - .*$//' "$1" | sort ;;
     */keys.md) awk -F'|' '{print $2 $3 $4 $5}' "$1" | sort ;;
+    *.json) python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+for k in ("wall_time_s", "version", "commit"): d.pop(k, None)
+print(json.dumps(d, sort_keys=True, indent=1))' "$1" ;;  # the keys as a set
     *) sed -E 's/"wall_time_s": *[^,}]*/"wall_time_s": X/; /"(version|commit)":/d' "$1" ;;
   esac
+}
+# The old output with the declared differences applied.
+allow() {
+  local rel=$1 glob expr
+  if [ -z "$allowed" ]; then cat; return; fi
+  local script=()
+  while IFS=$'\t' read -r glob expr; do
+    [ -z "$glob" ] || [ "${glob:0:1}" = "#" ] && continue
+    # shellcheck disable=SC2053
+    [[ $rel == $glob ]] && script+=(-e "$expr")
+  done < "$allowed"
+  if [ ${#script[@]} -eq 0 ]; then cat; else sed -E "${script[@]}"; fi
 }
 status=0
 while IFS= read -r f; do
   rel=${f#"$work/old/"}
   if [ ! -f "$work/new/$rel" ]; then echo "missing in new: $rel"; status=1; continue; fi
-  if ! cmp -s <(mask "$f") <(mask "$work/new/$rel"); then echo "DIFFERS: $rel"; status=1; fi
+  if ! cmp -s <(mask "$f" | allow "$rel") <(mask "$work/new/$rel"); then
+    echo "DIFFERS: $rel"; status=1
+  fi
 done < <(find "$work/old" -type f | sort)
 n=$(find "$work/old" -type f | wc -l)
-[ $status -eq 0 ] && echo "behaviour-check: $n files identical (wall time and version masked) in $work"
+[ $status -eq 0 ] && echo "behaviour-check: $n files identical (wall time and version masked${allowed:+, the differences of $allowed allowed}) in $work"
 exit $status

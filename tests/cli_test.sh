@@ -79,13 +79,14 @@ bad "step ratio" "simulation.plant_step_s" --set simulation.plant_step_s=3e-5
 printf '[plant]\nbulk_modulus_Pa = "stiff"\n' > "$tmp/bad.toml"
 bad "bad file value" "plant.bulk_modulus_Pa" "$tmp/bad.toml"
 bad "missing file" "nope.toml" "$tmp/nope.toml"
-# A run that diverges says so and exits 1 (its files are kept for the post-mortem).
+# A run that no longer follows (finite, max error >= 0.1 rad: "unstable" in the one
+# status vocabulary, docs/results.md) says so and exits 1 (its files are kept).
 "$bin" run --set plant.u_max_V=0.01 --set controller.u_max_V=0.01 --set simulation.duration_s=2 \
   --set simulation.window_start_s=1 --out "$tmp/diverged" > "$tmp/div_stdout" 2> "$tmp/div_stderr"
 check "diverged run exits 1" "[ $? -eq 1 ]"
-check "diverged run: summary.json status" "grep -q '\"status\": \"diverged\"' '$tmp/diverged/summary.json'"
-check "diverged run: the table says DIVERGED and why" "grep -q 'DIVERGED: max error' '$tmp/div_stdout'"
-check "diverged run: stderr says so" "grep -q 'the run diverged' '$tmp/div_stderr'"
+check "unstable run: summary.json status" "grep -q '\"status\": \"unstable\"' '$tmp/diverged/summary.json'"
+check "unstable run: the table says UNSTABLE and why" "grep -q 'UNSTABLE: max error' '$tmp/div_stdout'"
+check "unstable run: stderr says so" "grep -q 'the run is unstable' '$tmp/div_stderr'"
 check "a good run's status is ok" "grep -q '\"status\": \"ok\"' '$out/summary.json'"
 # Inputs that once passed and gave nonsense with exit code 0.
 mkdir -p "$tmp/a_dir"

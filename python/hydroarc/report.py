@@ -29,23 +29,21 @@ FIGURES_RUN = (
      "is the disturbance, so it is compared with f<sub>2</sub> + d<sub>2</sub>."),
 )
 
-#: summary.json keys: (label, unit).
+#: summary.json keys: (label, unit): the run's identity, the window, the results schema's
+#: fields (hydroarc._schema) and the wall time, in that order.
 SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
     "scenario": ("scenario", ""),
     "window_s": ("steady-state window", "s"),
-    "rms_error_rad": ("RMS tracking error in window", "rad"),
-    "max_error_rad": ("max |tracking error| in window", "rad"),
-    "max_abs_u_V": ("max |u| over the run", "V"),
-    "u_total_variation_V_per_s": ("total variation of u in window, per second", "V/s"),
-    "saturated_fraction": ("fraction of samples with saturated u", "–"),
-    "samples": ("control samples", "–"),
-    "non_finite_values": ("non-finite values", "–"),
+    **{f["name"]: (f["label"], f["unit"] or "–") for f in rundir.SUMMARY_FIELDS
+       if f["in_summary_json"]},
     "wall_time_s": ("wall time of the simulation", "s"),
 }
 
+#: Units of comparison.csv's columns (the schema's), for the report's table headers.
 COMPARISON_UNITS = {
-    "rms_error_rad": "rad", "max_error_rad": "rad", "max_abs_u_V": "V",
-    "u_total_variation_V_per_s": "V/s", "saturated_fraction": "–", "wall_time_s": "s",
+    **{f["name"]: f["unit"] or "–" for f in rundir.SUMMARY_FIELDS
+       if f["in_comparison"] and f["type"] == "real"},
+    "wall_time_s": "s",
 }
 
 _CSS = """

@@ -28,6 +28,8 @@ from typing import Any, BinaryIO
 
 import numpy as np
 
+from hydroarc._schema import RUN_STATUSES, SUMMARY_FIELDS  # noqa: F401 (re-exported)
+
 TIMESERIES = "timeseries.csv"
 TIMESERIES_H5 = "timeseries.h5"
 SUMMARY = "summary.json"
@@ -47,11 +49,10 @@ TIMESERIES_COLUMNS = (
 #: Bit of the status column: the command was clipped at +-u_max.
 STATUS_SATURATED = 1
 
-#: Metric columns of comparison.csv, in display order.
-COMPARISON_METRICS = (
-    "rms_error_rad", "max_error_rad", "max_abs_u_V", "u_total_variation_V_per_s",
-    "saturated_fraction",
-)
+#: Metric columns of comparison.csv that are plotted, in display order: the schema's
+#: comparison fields that are measurements (not counts).
+COMPARISON_METRICS = tuple(f["name"] for f in SUMMARY_FIELDS
+                           if f["in_comparison"] and f["type"] == "real")
 
 
 def timeseries_path(d: Path) -> Path | None:
@@ -359,15 +360,10 @@ def comparison_matrix(
 
 #: Columns of runs.csv before the drawn ones (runsCsvHeader, src/app/campaign/engine.cpp).
 RUNS_LEADING = ("sample", "scenario", "controller")
-#: Columns after the drawn ones: the status, every metric of the run, the message.
-RUNS_METRICS = (
-    "rms_error_rad", "max_error_rad", "max_abs_u_V", "u_total_variation_V_per_s",
-    "saturated_fraction", "samples", "non_finite_values", "first_non_finite_t_s",
-    "window_start_s", "window_end_s",
-)
+#: Columns after the drawn ones: the status, every field of the results schema, the message.
+RUNS_METRICS = tuple(f["name"] for f in SUMMARY_FIELDS)
 RUNS_TRAILING = ("status",) + RUNS_METRICS + ("message",)
-#: Statuses of a row (classifyRun, engine.hpp), best first.
-RUN_STATUSES = ("ok", "chattering", "unstable", "diverged", "failed")
+#: Statuses of a run (RunStatus, run_summary.hpp), best first: RUN_STATUSES of _schema.
 
 #: Metrics drawn against each drawn parameter by hydroarc.campaign_plot.
 CAMPAIGN_VS_DRAW_METRICS = ("rms_error_rad",)

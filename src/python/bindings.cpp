@@ -77,21 +77,41 @@ Scenario finish(Scenario sc) {
   return sc;
 }
 
+// summary.json's keys, in its order (the results schema, run_summary.hpp).
 py::dict summaryDict(const RunSummary& s, double wall) {
   py::dict d;
-  d["status"] = diverged(s) ? "diverged" : "ok";
+  d["status"] = std::string(runStatusName(classifyRun(s)));
   if (diverged(s)) d["diverged"] = divergence(s);
   const double nan = std::numeric_limits<double>::quiet_NaN();  // meaningless when non-finite
-  d["rms_error_rad"] = s.non_finite_values > 0 ? nan : s.rms_error_rad;
-  d["max_error_rad"] = s.non_finite_values > 0 ? nan : s.max_error_rad;
+  forEachSummaryField(s, [&](const SummaryField& f, auto v) {
+    if (!f.in(kInSummaryJson)) return;
+    const std::string name(f.name);
+    if (s.non_finite_values > 0 && f.in(kNullWhenNonFinite)) {
+      d[name.c_str()] = nan;
+    } else {
+      d[name.c_str()] = v;
+    }
+  });
   d["window_s"] = py::make_tuple(s.window_start_s, s.window_end_s);
-  d["max_abs_u_V"] = s.max_abs_u_V;
-  d["u_total_variation_V_per_s"] = s.u_total_variation_V_per_s;
-  d["saturated_fraction"] = s.saturated_fraction;
-  d["samples"] = s.samples;
-  d["non_finite_values"] = s.non_finite_values;
   d["wall_time_s"] = wall;
   return d;
+}
+
+// The results schema as a list of dicts, for hydroarc.rundir and tests.
+py::list summaryFields() {
+  py::list out;
+  for (const SummaryField& f : kSummaryFields) {
+    py::dict d;
+    d["name"] = std::string(f.name);
+    d["type"] = f.integer ? "integer" : "real";
+    d["unit"] = std::string(f.unit);
+    d["label"] = std::string(f.label);
+    d["in_comparison"] = f.in(kInComparison);
+    d["in_summary_json"] = f.in(kInSummaryJson);
+    d["description"] = std::string(f.description);
+    out.append(d);
+  }
+  return out;
 }
 
 py::dict measurementDict(const Measurement& m) {
@@ -437,6 +457,14 @@ PYBIND11_MODULE(_core, mod) {
           "Engine of hydroarc.campaign (use that): runs a campaign spec; returns the runs.csv "
           "header, the row lines (in memory) or None (published in out), and the resolved spec");
   mod.attr("_program") = programLine();
+  mod.def("summary_fields", &summaryFields,
+          "The results schema: every field of a run's summary (name, type, unit, label, "
+          "in_comparison, in_summary_json, description), in runs.csv's order");
+  {
+    py::list names;
+    for (std::string_view n : kRunStatusNames) names.append(std::string(n));
+    mod.attr("RUN_STATUSES") = py::tuple(names);
+  }
 
   mod.attr("STATUS_SATURATED") = static_cast<unsigned>(kStatusSaturated);
   mod.attr("STATUS_SAFE_STATE") = static_cast<unsigned>(kStatusSafeState);

@@ -60,6 +60,23 @@ bool diverged(const RunSummary& s) {
          !std::isfinite(s.rms_error_rad);
 }
 
+std::optional<RunStatus> parseRunStatus(std::string_view s) {
+  for (std::size_t i = 0; i < kRunStatusNames.size(); ++i) {
+    if (s == kRunStatusNames[i]) return static_cast<RunStatus>(i);
+  }
+  return std::nullopt;
+}
+
+RunStatus classifyRun(const RunSummary& s) {
+  if (s.non_finite_values > 0 || !std::isfinite(s.rms_error_rad) ||
+      !std::isfinite(s.max_error_rad)) {
+    return RunStatus::kDiverged;
+  }
+  if (diverged(s)) return RunStatus::kUnstable;  // finite, max error >= kDivergedErrorRad
+  if (!(s.u_total_variation_V_per_s <= kChatteringVPerS)) return RunStatus::kChattering;
+  return RunStatus::kOk;
+}
+
 std::string divergence(const RunSummary& s) {
   if (s.non_finite_values > 0) {
     return "non-finite values from t = " + formatDouble(s.first_non_finite_t_s) + " s";

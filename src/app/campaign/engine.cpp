@@ -17,6 +17,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 
 #include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/eval/parallel.hpp"
@@ -29,26 +30,16 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr const char* kStatusNames[] = {"ok", "chattering", "unstable", "diverged", "failed"};
-/// The metric columns of runs.csv / runs.h5, after status, in this order.
-constexpr const char* kMetricNames[] = {
-    "rms_error_rad",      "max_error_rad", "max_abs_u_V",       "u_total_variation_V_per_s",
-    "saturated_fraction", "samples",       "non_finite_values", "first_non_finite_t_s",
-    "window_start_s",     "window_end_s"};
-constexpr std::size_t kMetricFields = std::size(kMetricNames);
+/// The metric columns of runs.csv / runs.h5, after status: every field of
+/// the results schema (run_summary.hpp), in its order.
+constexpr std::size_t kMetricFields = kSummaryFields.size();
 
-/// The metrics of a row, in kMetricNames' order (the counts as doubles: exact).
+/// The metrics of a row, in the schema's order (the counts as doubles: exact).
 std::array<double, kMetricFields> metricValues(const RunSummary& s) {
-  return {s.rms_error_rad,
-          s.max_error_rad,
-          s.max_abs_u_V,
-          s.u_total_variation_V_per_s,
-          s.saturated_fraction,
-          static_cast<double>(s.samples),
-          static_cast<double>(s.non_finite_values),
-          s.first_non_finite_t_s,
-          s.window_start_s,
-          s.window_end_s};
+  std::array<double, kMetricFields> v{};
+  std::size_t i = 0;
+  forEachSummaryField(s, [&](const SummaryField&, auto x) { v[i++] = static_cast<double>(x); });
+  return v;
 }
 
 /// A CSV field: quoted when it holds a separator, a quote or a line break
@@ -145,27 +136,6 @@ std::string jsonString(const std::string& s) {
 
 }  // namespace
 
-std::string_view runStatusName(RunStatus s) {
-  return kStatusNames[static_cast<int>(s)];
-}
-
-std::optional<RunStatus> parseRunStatus(std::string_view s) {
-  for (int i = 0; i < 5; ++i) {
-    if (s == kStatusNames[i]) return static_cast<RunStatus>(i);
-  }
-  return std::nullopt;
-}
-
-RunStatus classifyRun(const RunSummary& s) {
-  if (s.non_finite_values > 0 || !std::isfinite(s.rms_error_rad) ||
-      !std::isfinite(s.max_error_rad)) {
-    return RunStatus::kDiverged;
-  }
-  if (diverged(s)) return RunStatus::kUnstable;  // finite, max error >= kDivergedErrorRad
-  if (isChattering(s)) return RunStatus::kChattering;
-  return RunStatus::kOk;
-}
-
 RunRow runItem(const CampaignPlan& plan, std::size_t index) {
   const CampaignPlan::Item it = plan.item(index);
   RunRow r;
@@ -196,7 +166,10 @@ std::string runsCsvHeader(const CampaignPlan& plan) {
   std::string h = "sample,scenario,controller";
   for (const Draw& d : plan.spec.draws) h += "," + d.name;
   h += ",status";
-  for (const char* m : kMetricNames) h += std::string(",") + m;
+  for (const SummaryField& f : kSummaryFields) {
+    h += ',';  // piecewise: GCC 12 warns falsely (-Wrestrict) on "," + std::string
+    h += f.name;
+  }
   h += ",message";
   return h;
 }
@@ -259,7 +232,7 @@ std::vector<TableColumn> runsTable(const CampaignPlan& plan, const std::vector<R
     for (std::size_t i = 0; i < n; ++i) {
       v[i] = rows[i].status == RunStatus::kFailed ? std::nan("") : metricValues(rows[i].summary)[m];
     }
-    t.push_back({kMetricNames[m], std::move(v)});
+    t.push_back({std::string(kSummaryFields[m].name), std::move(v)});
   }
   t.push_back({"message", std::move(message)});
   return t;
@@ -278,19 +251,14 @@ std::string renderRow(const CampaignPlan& plan, const RunRow& r) {
   if (r.status == RunStatus::kFailed) {
     o += std::string(kMetricFields, ',');
   } else {
-    for (double v : {s.rms_error_rad, s.max_error_rad, s.max_abs_u_V, s.u_total_variation_V_per_s,
-                     s.saturated_fraction}) {
+    forEachSummaryField(s, [&o](const SummaryField&, auto v) {
       o += ',';
-      o += formatDouble(v);
-    }
-    o += ',';
-    o += std::to_string(s.samples);
-    o += ',';
-    o += std::to_string(s.non_finite_values);
-    for (double v : {s.first_non_finite_t_s, s.window_start_s, s.window_end_s}) {
-      o += ',';
-      o += formatDouble(v);
-    }
+      if constexpr (std::is_same_v<decltype(v), long>) {
+        o += std::to_string(v);
+      } else {
+        o += formatDouble(v);
+      }
+    });
   }
   o += ',';
   o += csvField(r.message);
@@ -332,16 +300,13 @@ RunRow parseRow(const CampaignPlan& plan, std::string_view line) {
   r.status = *st;
   RunSummary& s = r.summary;
   if (r.status != RunStatus::kFailed) {
-    s.rms_error_rad = parseNumber(f[k++]);
-    s.max_error_rad = parseNumber(f[k++]);
-    s.max_abs_u_V = parseNumber(f[k++]);
-    s.u_total_variation_V_per_s = parseNumber(f[k++]);
-    s.saturated_fraction = parseNumber(f[k++]);
-    s.samples = parseLong(f[k++]);
-    s.non_finite_values = parseLong(f[k++]);
-    s.first_non_finite_t_s = parseNumber(f[k++]);
-    s.window_start_s = parseNumber(f[k++]);
-    s.window_end_s = parseNumber(f[k++]);
+    forEachSummaryField(s, [&](const SummaryField&, auto& v) {
+      if constexpr (std::is_same_v<std::remove_reference_t<decltype(v)>, long>) {
+        v = parseLong(f[k++]);
+      } else {
+        v = parseNumber(f[k++]);
+      }
+    });
   } else {
     k += kMetricFields;
   }
@@ -514,8 +479,13 @@ CampaignFootprint campaignFootprint(const CampaignPlan& plan) {
   // as long as the longest of its draw's texts, a short message.
   RunRow r;
   r.status = RunStatus::kChattering;
-  const double v = -1.2345678901234567e-100;
-  r.summary = RunSummary{v, v, v, v, v, v, v, 1000000000000L, 1000000000000L, v};
+  forEachSummaryField(r.summary, [](const SummaryField&, auto& x) {
+    if constexpr (std::is_same_v<std::remove_reference_t<decltype(x)>, long>) {
+      x = 1000000000000L;
+    } else {
+      x = -1.2345678901234567e-100;
+    }
+  });
   r.message = std::string(64, 'm');
   for (std::size_t d = 0; d < plan.spec.draws.size(); ++d) {
     for (std::size_t k = 0; k < plan.spec.draws[d].keys.size(); ++k) r.drawn.emplace_back(24, 'x');
@@ -674,7 +644,7 @@ void CampaignRun::publish() {
     runs += '\n';
   }
   const std::vector<AggregateEntry> agg = aggregateCampaign(plan_, results_);
-  long counts[5] = {0, 0, 0, 0, 0};
+  long counts[kRunStatusNames.size()] = {};
   for (const RunRow& r : results_) ++counts[static_cast<int>(r.status)];
   std::string json = "{\n  \"campaign\": " + jsonString(plan_.spec.name) +
                      ",\n  \"spec_hash\": " + jsonString(plan_.hash) +
@@ -689,9 +659,9 @@ void CampaignRun::publish() {
     json += (c ? ", " : "") + jsonString(std::string(controllerName(plan_.controllers[c])));
   }
   json += "],\n  \"items\": " + std::to_string(plan_.itemCount()) + ",\n  \"status\": {";
-  for (int k = 0; k < 5; ++k) {
-    json +=
-        std::string(k ? ", " : "") + "\"" + kStatusNames[k] + "\": " + std::to_string(counts[k]);
+  for (std::size_t k = 0; k < kRunStatusNames.size(); ++k) {
+    json += std::string(k ? ", " : "") + "\"" + std::string(kRunStatusNames[k]) +
+            "\": " + std::to_string(counts[k]);
   }
   json += "}\n}\n";
   if (plan_.spec.format == OutputFormat::kHdf5) {

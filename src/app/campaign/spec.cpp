@@ -126,23 +126,11 @@ bool validName(const std::string& s) {
 
 /// Fixed columns of runs.csv: a draw may not be named like one.
 bool isFixedColumn(const std::string& s) {
-  static const char* const kFixed[] = {"sample",
-                                       "scenario",
-                                       "controller",
-                                       "status",
-                                       "rms_error_rad",
-                                       "max_error_rad",
-                                       "max_abs_u_V",
-                                       "u_total_variation_V_per_s",
-                                       "saturated_fraction",
-                                       "samples",
-                                       "non_finite_values",
-                                       "first_non_finite_t_s",
-                                       "window_start_s",
-                                       "window_end_s",
-                                       "message"};
-  for (const char* f : kFixed) {
+  for (const char* f : {"sample", "scenario", "controller", "status", "message"}) {
     if (s == f) return true;
+  }
+  for (const SummaryField& f : kSummaryFields) {
+    if (s == f.name) return true;
   }
   return false;
 }

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <type_traits>
 
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/profiles.hpp"
@@ -167,18 +168,30 @@ bool isComparisonDirectoryFile(const std::string& name) {
 }
 
 std::string renderComparisonCsv(const Comparison& c) {
-  std::string o =
-      "controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,max_abs_u_V,"
-      "u_total_variation_V_per_s,saturated_fraction,non_finite_values,unstable,chattering,"
-      "rms_ratio_to_best,max_ratio_to_best,best\n";
+  // The schema's comparison fields (run_summary.hpp) between the run's
+  // identity and the comparison's own columns.
+  std::string o = "controller,scenario,upper_bound,gains,profile";
+  for (const SummaryField& f : kSummaryFields) {
+    if (!f.in(kInComparison)) continue;
+    o += ',';  // piecewise: GCC 12 warns falsely (-Wrestrict) on "," + std::string
+    o += f.name;
+  }
+  o += ",unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best\n";
   for (const CompareEntry& e : c.entries) {
     const RunSummary& s = e.summary;
     o += std::string(controllerName(e.type)) + "," + e.scenario + "," +
          (isUpperBound(e.type) ? "1" : "0") + "," + (e.tuned ? "tuned" : "default") + "," +
-         e.profile + "," + formatDouble(s.rms_error_rad) + "," + formatDouble(s.max_error_rad) +
-         "," + formatDouble(s.max_abs_u_V) + "," + formatDouble(s.u_total_variation_V_per_s) + "," +
-         formatDouble(s.saturated_fraction) + "," + std::to_string(s.non_finite_values) + "," +
-         (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
+         e.profile;
+    forEachSummaryField(s, [&o](const SummaryField& f, auto v) {
+      if (!f.in(kInComparison)) return;
+      o += ',';
+      if constexpr (std::is_same_v<decltype(v), long>) {
+        o += std::to_string(v);
+      } else {
+        o += formatDouble(v);
+      }
+    });
+    o += std::string(",") + (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
          formatDouble(e.rms_ratio) + "," + formatDouble(e.max_ratio) + "," + (e.best ? "1" : "0") +
          "\n";
   }

@@ -27,7 +27,7 @@ double tuningCost(const RunSummary& s) {
 }
 
 bool isChattering(const RunSummary& s) {
-  return !(s.u_total_variation_V_per_s <= kChatterAllowanceVPerS);
+  return !(s.u_total_variation_V_per_s <= kChatteringVPerS);
 }
 
 std::vector<std::string> tunedKeys(ControllerType t) {

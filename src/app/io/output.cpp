@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <type_traits>
 
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/version.hpp"
@@ -64,19 +65,25 @@ std::string renderSummaryJson(const RunSummary& s, const RunInfo& info) {
   field("scenario", jsonString(info.scenario_name));
   field("version", jsonString(kVersion));
   field("commit", jsonString(kCommit));
-  // A diverged run says so; its errors over non-finite samples mean nothing.
-  field("status", jsonString(diverged(s) ? "diverged" : "ok"));
+  // The one status vocabulary (run_summary.hpp); an unstable or diverged
+  // run says why.
+  field("status", jsonString(std::string(runStatusName(classifyRun(s)))));
   if (diverged(s)) field("diverged", jsonString(divergence(s)));
+  // The schema's fields for summary.json; errors over non-finite samples mean nothing.
   const bool meaningless = s.non_finite_values > 0;
-  field("rms_error_rad", meaningless ? "null" : jsonNumber(s.rms_error_rad));
-  field("max_error_rad", meaningless ? "null" : jsonNumber(s.max_error_rad));
+  forEachSummaryField(s, [&](const SummaryField& f, auto v) {
+    if (!f.in(kInSummaryJson)) return;
+    const std::string name(f.name);
+    if (meaningless && f.in(kNullWhenNonFinite)) {
+      field(name.c_str(), "null");
+    } else if constexpr (std::is_same_v<decltype(v), long>) {
+      field(name.c_str(), std::to_string(v));
+    } else {
+      field(name.c_str(), jsonNumber(v));
+    }
+  });
   field("window_s",
         std::string("[") + jsonNumber(s.window_start_s) + ", " + jsonNumber(s.window_end_s) + "]");
-  field("max_abs_u_V", jsonNumber(s.max_abs_u_V));
-  field("u_total_variation_V_per_s", jsonNumber(s.u_total_variation_V_per_s));
-  field("saturated_fraction", jsonNumber(s.saturated_fraction));
-  field("samples", std::to_string(s.samples));
-  field("non_finite_values", std::to_string(s.non_finite_values));
   field("wall_time_s", jsonNumber(info.wall_time_s), true);
   return o + "}\n";
 }

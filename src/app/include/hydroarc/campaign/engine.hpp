@@ -27,17 +27,8 @@
 
 namespace hydroarc {
 
-/// ok: finite, max error < kDivergedErrorRad, command within the chattering
-///     allowance; chattering: ok but for u_total_variation_V_per_s > 20 V/s
-///     (isChattering, tuning.hpp); unstable: finite values, but the max error
-///     reached kDivergedErrorRad (0.1 rad: the arm no longer follows, e.g. a
-///     limit cycle); diverged: non-finite values (the loop blew up);
-///     failed: the drawn scenario was invalid or the run threw (message).
-/// diverged() of sim/metrics.hpp is "diverged or unstable" here.
-enum class RunStatus { kOk, kChattering, kUnstable, kDiverged, kFailed };
-std::string_view runStatusName(RunStatus s);
-std::optional<RunStatus> parseRunStatus(std::string_view s);
-RunStatus classifyRun(const RunSummary& s);
+// A row's status is RunStatus (sim/run_summary.hpp): failed when the drawn
+// scenario was invalid or the run threw (the message says why).
 
 /// One result row: the item, the drawn values (as text), every metric.
 struct RunRow {

@@ -38,8 +38,9 @@ namespace hydroarc {
 inline constexpr double kFailedCostRad = 1e3;
 /// Weight of the saturated fraction in the cost.
 inline constexpr double kSaturationWeight = 10.0;
-/// Command total variation above which the cost grows (chattering) [V/s].
-inline constexpr double kChatterAllowanceVPerS = 20.0;
+/// Command total variation above which the cost grows: the chattering
+/// threshold of the status vocabulary [V/s].
+inline constexpr double kChatterAllowanceVPerS = kChatteringVPerS;
 
 bool isUnstable(const RunSummary& s);
 

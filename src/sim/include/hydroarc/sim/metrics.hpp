@@ -6,6 +6,7 @@
 #include <string>
 
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/run_summary.hpp"  // RunSummary, its fields, RunStatus
 
 namespace hydroarc {
 
@@ -13,21 +14,6 @@ namespace hydroarc {
 /// command), or when its max tracking error over the window reached this
 /// bound [rad] (0.1 rad at the elbow: the arm is no longer following).
 inline constexpr double kDivergedErrorRad = 0.1;
-
-struct RunSummary {
-  double window_start_s = 0.0;  ///< steady-state window [window_start_s, window_end_s]
-  double window_end_s = 0.0;
-  double rms_error_rad = 0.0;  ///< RMS of theta - theta_ref over the window
-  double max_error_rad = 0.0;  ///< max |theta - theta_ref| over the window
-  double max_abs_u_V = 0.0;    ///< over the whole run
-  /// sum |u_k - u_{k-1}| over the window divided by its length (chattering) [V/s]
-  double u_total_variation_V_per_s = 0.0;
-  double saturated_fraction = 0.0;  ///< samples with a clipped command, whole run
-  long samples = 0;
-  long non_finite_values = 0;  ///< non-finite entries in the reference, plant and command columns
-  /// Time of the first row with a non-finite entry [s]; NaN if none.
-  double first_non_finite_t_s = std::numeric_limits<double>::quiet_NaN();
-};
 
 /// Whether the run diverged (kDivergedErrorRad), and why: "" when it did
 /// not, else e.g. "non-finite values from t = 2.31 s" or "max error 0.42 rad
