@@ -385,9 +385,9 @@ class Workspace:
             sys.exit("mutate: configure failed:\n" + r.stdout[-3000:])
         stamp.write_text(self.fingerprint() + "\n")
 
-    def compile(self, timeout=1800) -> tuple[bool, str]:
-        r = sh(["cmake", "--build", str(self.build), "-j", str(os.cpu_count() or 2)],
-               timeout=timeout)
+    def compile(self, timeout=1800, target: str | None = None) -> tuple[bool, str]:
+        r = sh(["cmake", "--build", str(self.build), "-j", str(os.cpu_count() or 2)]
+               + (["--target", target] if target else []), timeout=timeout)
         return r.returncode == 0, r.stdout[-2000:]
 
     def gtest_binaries(self) -> list[Path]:
@@ -409,14 +409,20 @@ def _gtest(ws: Workspace, b: Path, limit: float, env) -> str:
     return ""
 
 
-def run_suite(ws: Workspace, budget: dict[str, float]) -> tuple[str, str, float]:
+#: Built and run alone first: most mutants die in it, before the rest is rebuilt.
+FIRST_BINARY = "hydroarc_tests"
+
+
+def run_suite(ws: Workspace, budget: dict[str, float],
+              passed: tuple[str, ...] = ()) -> tuple[str, str, float]:
     """(status, killer, seconds) of the whole suite on the current build, cheapest
     first: the GoogleTest binaries (seconds), then CTest's other tests (the CLI,
-    Python, install, layering: names in lower case), then the hour-long run."""
+    Python, install, layering: names in lower case), then the hour-long run.
+    `passed`: binaries already run on this mutant (not run again)."""
     t0 = time.monotonic()
     env = dict(os.environ, GTEST_COLOR="no")
     bins = ws.gtest_binaries()
-    for b in [b for b in bins if b.name != "hydroarc_long_tests"]:
+    for b in [b for b in bins if b.name != "hydroarc_long_tests" and b.name not in passed]:
         why = _gtest(ws, b, 3.0 * budget.get(b.name, 60.0) + 60.0, env)
         if why:
             return "killed", why, time.monotonic() - t0
@@ -553,12 +559,29 @@ def cmd_run(args):
         t0 = time.monotonic()
         path.write_text("\n".join(lines))
         try:
-            ok, log = ws.compile()
+            # Stage 1: the main test binary alone (a header mutant otherwise
+            # rebuilds the CLI, the Python module and the benches first).
+            ok, log = ws.compile(target=FIRST_BINARY)
             t_build = time.monotonic() - t0
+            status, killer, t_tests = "", "", 0.0
             if not ok:
-                status, killer, t_tests = "stillborn", log.strip().splitlines()[-1][:200], 0.0
+                status, killer = "stillborn", log.strip().splitlines()[-1][:200]
             else:
-                status, killer, t_tests = run_suite(ws, budget)
+                t1 = time.monotonic()
+                first = ws.build / "tests" / FIRST_BINARY
+                killer = _gtest(ws, first, 3.0 * budget.get(FIRST_BINARY, 60.0) + 60.0,
+                                dict(os.environ, GTEST_COLOR="no"))
+                t_tests = time.monotonic() - t1
+                status = "killed" if killer else ""
+            if not status:  # stage 2: everything, the rest of the suite
+                t2 = time.monotonic()
+                ok, log = ws.compile()
+                t_build += time.monotonic() - t2
+                if not ok:
+                    status, killer = "stillborn", log.strip().splitlines()[-1][:200]
+                else:
+                    status, killer, t_rest = run_suite(ws, budget, passed=(FIRST_BINARY,))
+                    t_tests += t_rest
         finally:
             path.write_text(text)
         row = dict(asdict(mu), status=status, killer=killer, build_s=round(t_build, 1),
