@@ -150,6 +150,7 @@ int runCommand(const std::string& config, const std::string& out_dir,
   hydroarc::RunInfo info;
   info.scenario_name = sc.name;
   info.wall_time_s = std::chrono::duration<double>(t1 - t0 - writing).count();
+  info.saturation_limit = sc.simulation.saturation_limit;
 
   const std::string summary_json = hydroarc::renderSummaryJson(sum, info);
   const std::string config_toml = provenanceComment() + hydroarc::toToml(sc);
@@ -166,7 +167,7 @@ int runCommand(const std::string& config, const std::string& out_dir,
   std::printf("  %-28s [%g, %g] s\n", "steady-state window", sum.window_start_s, sum.window_end_s);
   const bool diverged = hydroarc::diverged(sum);
   // The one status vocabulary (docs/results.md): unstable or diverged, and why.
-  const hydroarc::RunStatus status = hydroarc::classifyRun(sum);
+  const hydroarc::RunStatus status = hydroarc::classifyRun(sum, sc.simulation.saturation_limit);
   const bool blew_up = status == hydroarc::RunStatus::kDiverged;
   if (diverged) {
     std::printf("  %-28s %s: %s\n", "status", blew_up ? "DIVERGED" : "UNSTABLE",

@@ -161,7 +161,7 @@ printf '[campaign]\nbase = "%s/configs/paper.toml"\ntuned = ""\ncontrollers = ["
 "$bin" campaign "$tmp/f.toml" --quiet --out "$tmp/failed" > /dev/null 2>&1
 check "a campaign with failed samples exits 0" "[ $? -eq 0 ]"
 check "failed rows carry the message" \
-  "grep -q ',failed,,,,,,,,,,,\"\\?config key .disturbance.amplitude_Nm.' '$tmp/failed/runs.csv'"
+  "grep -q ',failed,,,,,,,,,,,,,,\"\\?config key .disturbance.amplitude_Nm.' '$tmp/failed/runs.csv'"
 check "and the others ran" "grep -q ',ok,' '$tmp/failed/runs.csv'"
 
 exit $fail

@@ -109,6 +109,15 @@ done
 check "a step past RK4's limit names the keys that set the fastest mode" \
   "[ $? -eq 2 ] && grep -q 'set most by .*plant.bulk_modulus_Pa' '$tmp/stiff.err'"
 
+# --- honest status: a run saturated over a third of its window is not "ok"
+sat=(--set reference.amplitude_rad=0.8 --set reference.frequency_rad_s=6
+  --set simulation.duration_s=2 --set simulation.window_start_s=1)
+"$bin" run --out "$tmp/sat" "${sat[@]}" --quiet > /dev/null 2>&1
+check "a saturated run: status saturated (was ok), its window fraction stated" \
+  "grep -q '\"status\": \"saturated\"' '$tmp/sat/summary.json' && grep -q '\"saturated_window_fraction\": 0.3' '$tmp/sat/summary.json'"
+"$bin" run --out "$tmp/sat" "${sat[@]}" --set simulation.saturation_limit=0.5 --quiet > /dev/null 2>&1
+check "simulation.saturation_limit sets the bound" "! grep -q '\"status\": \"saturated\"' '$tmp/sat/summary.json'"
+
 # --- the command line guides
 "$bin" runn > /dev/null 2> "$tmp/typo.err"
 check "a mistyped command: exit 2, did you mean" "[ $? -eq 2 ] && grep -q \"did you mean 'run'\" '$tmp/typo.err'"

@@ -239,7 +239,8 @@ TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {
   const std::string csv = renderComparisonCsv(c);
   EXPECT_EQ(csv.rfind("controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,"
                       "max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,"
-                      "non_finite_values,unstable,chattering,",
+                      "non_finite_values,safe_state_samples,fault_samples,saturated_window_fraction,"
+                      "unstable,chattering,",
                       0),
             0u);
   // A header and one row per scenario (2) and controller.

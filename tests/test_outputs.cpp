@@ -307,3 +307,48 @@ TEST(Outputs, SummaryOfAFewSamplesMatchesTheHandComputedValues) {
   EXPECT_DOUBLE_EQ(s.saturated_fraction, 2.0 / 6.0);  // the whole run
   EXPECT_EQ(s.non_finite_values, 0);
 }
+
+// The window's safe-state, fault and saturated counts by hand: samples before
+// the window do not count; a run takes the worst status that applies.
+TEST(Outputs, SafeStateFaultAndSaturatedCountsOfTheWindowByHand) {
+  SummaryAccumulator acc(0.5);
+  const std::uint32_t status[] = {
+      kStatusSafeState | kFaultNonFinite,  // t = 0: before the window
+      kStatusSaturated,                    // t = 0.25: before the window
+      kStatusSaturated,                    // t = 0.5: in it
+      kStatusSafeState | kFaultFrozen,     // t = 0.75
+      kStatusRecovering | kStatusSaturated,
+      kFaultReference | kStatusSafeState,  // t = 1.25
+  };
+  for (int k = 0; k < 6; ++k) {
+    acc.add(SummarySample{.t = 0.25 * k,
+                          .theta_ref = 0.0,
+                          .theta = 1e-4,
+                          .omega = 0.0,
+                          .p_load = 0.0,
+                          .u = 0.0,
+                          .status = status[k]});
+  }
+  const RunSummary s = acc.finish();
+  EXPECT_EQ(s.safe_state_samples, 2);
+  EXPECT_EQ(s.fault_samples, 2);  // frozen, reference; the non-finite one is before
+  EXPECT_DOUBLE_EQ(s.saturated_window_fraction, 2.0 / 4.0);
+  EXPECT_DOUBLE_EQ(s.saturated_fraction, 3.0 / 6.0);  // the whole run
+  EXPECT_EQ(classifyRun(s), RunStatus::kSafeState);   // beats saturated
+  RunSummary t = s;
+  t.safe_state_samples = 0;
+  EXPECT_EQ(classifyRun(t), RunStatus::kSaturated);  // 0.5 > the default 0.1
+  EXPECT_EQ(classifyRun(t, 0.5), RunStatus::kOk);    // at the limit: not above it
+  t.u_total_variation_V_per_s = 25.0;
+  EXPECT_EQ(classifyRun(t, 0.5), RunStatus::kChattering);
+  EXPECT_EQ(classifyRun(t), RunStatus::kSaturated);  // beats chattering
+  t.max_error_rad = 0.1;
+  EXPECT_EQ(classifyRun(t), RunStatus::kUnstable);  // beats every one of them
+  // summary.json carries the counts and says the status.
+  RunInfo info;
+  const std::string json = renderSummaryJson(s, info);
+  EXPECT_NE(json.find("\"status\": \"safe_state\""), std::string::npos) << json;
+  EXPECT_NE(json.find("\"safe_state_samples\": 2,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"fault_samples\": 2,"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"saturated_window_fraction\": 0.5,"), std::string::npos) << json;
+}

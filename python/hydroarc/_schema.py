@@ -30,8 +30,17 @@ SUMMARY_FIELDS: tuple[dict, ...] = tuple(
          "start of the steady-state window [window_start_s, window_end_s]"),
         ("window_end_s", "real", "s", "window end", False, False,
          "end of the window: the last sample's time"),
+        ("safe_state_samples", "integer", "", "safe-state samples", True, True,
+         "samples of the window in which the controller was in its safe state (status bit 8: "
+         "valve centred, no adaptation)"),
+        ("fault_samples", "integer", "", "fault samples", True, True,
+         "samples of the window with a measurement or reference fault (status bits 16, 32, 64, "
+         "128, 2048)"),
+        ("saturated_window_fraction", "real", "", "saturated fraction of the window", True, True,
+         "fraction of the window's samples with a clipped command"),
     )
 )
 
 #: The one status vocabulary of a run (RunStatus), best first.
-RUN_STATUSES: tuple[str, ...] = ("ok", "chattering", "unstable", "diverged", "failed")
+RUN_STATUSES: tuple[str, ...] = ("ok", "chattering", "saturated", "safe_state", "unstable",
+                                 "diverged", "failed")

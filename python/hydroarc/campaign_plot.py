@@ -35,7 +35,8 @@ SCATTER_ROW_IN = 3.6
 #: Metrics drawn against each drawn parameter.
 VS_DRAW_METRICS = rundir.CAMPAIGN_VS_DRAW_METRICS
 #: Marker of each status in the metric-vs-draw figures (failed: no metrics, not drawn).
-STATUS_MARKERS = {"ok": "o", "chattering": "^", "unstable": "X", "diverged": "v"}
+STATUS_MARKERS = {"ok": "o", "chattering": "^", "saturated": "s", "safe_state": "D",
+                  "unstable": "X", "diverged": "v"}
 UPPER_BOUND = "nnarc_state"
 
 

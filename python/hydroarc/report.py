@@ -198,7 +198,8 @@ def _comparison_section(d: Path) -> str:
 #: aggregate.csv columns shown, with their headings (rates and best as %).
 AGGREGATE_COLUMNS = (
     ("scenario", "scenario"), ("controller", "controller"), ("n", "n"), ("failed", "failed"),
-    ("diverged", "diverged"), ("unstable", "unstable"), ("chattering", "chattering"),
+    ("diverged", "diverged"), ("unstable", "unstable"), ("safe_state", "safe state"),
+    ("saturated", "saturated"), ("chattering", "chattering"),
     ("failure_rate", "failure rate"), ("chattering_rate", "chattering rate"),
     ("rms_median", "median RMS [rad]"), ("rms_median_ci", "95 % CI of median"),
     ("rms_p90", "p90 RMS"), ("rms_p95", "p95 RMS"), ("rms_p95_ci", "95 % CI of p95"),
@@ -249,7 +250,8 @@ def _aggregate_table(d: Path) -> str:
                 text = f"{100 * v:.1f} %" if math.isfinite(v) else "–"
             else:
                 raw = r.get(col, "")
-                text = raw if col in ("n", "failed", "diverged", "unstable", "chattering") \
+                text = raw if col in ("n", "failed", "diverged", "unstable", "safe_state",
+                                      "saturated", "chattering") \
                     else _num(_float(raw))
             if (i, col) in best:
                 cls += " best"

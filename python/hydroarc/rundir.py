@@ -49,10 +49,13 @@ TIMESERIES_COLUMNS = (
 #: Bit of the status column: the command was clipped at +-u_max.
 STATUS_SATURATED = 1
 
-#: Metric columns of comparison.csv that are plotted, in display order: the schema's
-#: comparison fields that are measurements (not counts).
-COMPARISON_METRICS = tuple(f["name"] for f in SUMMARY_FIELDS
-                           if f["in_comparison"] and f["type"] == "real")
+#: Metric columns of comparison.csv that are plotted, in display order: a choice of
+#: figures among the schema's comparison fields (tests/python/test_schema.py checks that
+#: each is one).
+COMPARISON_METRICS = (
+    "rms_error_rad", "max_error_rad", "max_abs_u_V", "u_total_variation_V_per_s",
+    "saturated_fraction",
+)
 
 
 def timeseries_path(d: Path) -> Path | None:

@@ -78,9 +78,9 @@ Scenario finish(Scenario sc) {
 }
 
 // summary.json's keys, in its order (the results schema, run_summary.hpp).
-py::dict summaryDict(const RunSummary& s, double wall) {
+py::dict summaryDict(const RunSummary& s, double wall, double saturation_limit) {
   py::dict d;
-  d["status"] = std::string(runStatusName(classifyRun(s)));
+  d["status"] = std::string(runStatusName(classifyRun(s, saturation_limit)));
   if (diverged(s)) d["diverged"] = divergence(s);
   const double nan = std::numeric_limits<double>::quiet_NaN();  // meaningless when non-finite
   forEachSummaryField(s, [&](const SummaryField& f, auto v) {
@@ -370,7 +370,7 @@ PYBIND11_MODULE(_core, mod) {
         }
         py::dict out;
         out["columns"] = cols;
-        out["summary"] = summaryDict(s, wall);
+        out["summary"] = summaryDict(s, wall, sc.simulation.saturation_limit);
         return out;
       },
       py::arg("scenario"),

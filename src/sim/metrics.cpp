@@ -38,6 +38,9 @@ void SummaryAccumulator::add(const SummarySample& x) {
     s_.max_error_rad = std::max(s_.max_error_rad, std::fabs(e));
     ++in_window_;
     if (has_prev_ && prev_t_ >= s_.window_start_s) tv_ += std::fabs(x.u - prev_u_);
+    if (x.status & kStatusSafeState) ++s_.safe_state_samples;
+    if (x.status & kFaultBits) ++s_.fault_samples;
+    if (x.status & kStatusSaturated) ++saturated_in_window_;
   }
   has_prev_ = true;
   prev_t_ = x.t;
@@ -52,6 +55,10 @@ RunSummary SummaryAccumulator::finish() const {
   const double len = s.window_end_s - s.window_start_s;
   if (len > 0.0) s.u_total_variation_V_per_s = tv_ / len;
   s.saturated_fraction = static_cast<double>(saturated_) / static_cast<double>(s.samples);
+  if (in_window_ > 0) {
+    s.saturated_window_fraction =
+        static_cast<double>(saturated_in_window_) / static_cast<double>(in_window_);
+  }
   return s;
 }
 
@@ -67,12 +74,14 @@ std::optional<RunStatus> parseRunStatus(std::string_view s) {
   return std::nullopt;
 }
 
-RunStatus classifyRun(const RunSummary& s) {
+RunStatus classifyRun(const RunSummary& s, double saturation_limit) {
   if (s.non_finite_values > 0 || !std::isfinite(s.rms_error_rad) ||
       !std::isfinite(s.max_error_rad)) {
     return RunStatus::kDiverged;
   }
   if (diverged(s)) return RunStatus::kUnstable;  // finite, max error >= kDivergedErrorRad
+  if (s.safe_state_samples > 0) return RunStatus::kSafeState;
+  if (s.saturated_window_fraction > saturation_limit) return RunStatus::kSaturated;
   if (!(s.u_total_variation_V_per_s <= kChatteringVPerS)) return RunStatus::kChattering;
   return RunStatus::kOk;
 }

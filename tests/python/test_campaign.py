@@ -283,7 +283,8 @@ def synthetic_campaign(d: Path) -> Path:
         else:
             metrics = [repr(rms), repr(3 * rms if rms == rms else rms), "1.5", "0.5", "0",
                        "10000", "12" if status == "diverged" else "0",
-                       "0.75" if status == "diverged" else "nan", "0.5", "0.9999"]
+                       "0.75" if status == "diverged" else "nan", "0.5", "0.9999", "0", "0",
+                       "0"]
             msg = "non-finite values from t = 0.75 s" if status == "diverged" else ""
         lines.append(",".join([str(sample), "s4_mismatch", ctrl, beta, mode, status] + metrics
                               + [msg]))

@@ -18,6 +18,11 @@ def test_the_python_mirror_is_the_core_schema():
     assert _schema.RUN_STATUSES == tuple(core.RUN_STATUSES)
 
 
+def test_the_plotted_comparison_metrics_are_schema_fields():
+    comparison = {f["name"] for f in _schema.SUMMARY_FIELDS if f["in_comparison"]}
+    assert set(rundir.COMPARISON_METRICS) <= comparison
+
+
 def test_run_summary_and_summary_json_carry_the_schema_fields(tmp_path):
     import hydroarc
 

@@ -116,6 +116,12 @@ std::vector<AggregateEntry> aggregateCampaign(const CampaignPlan& plan,
       case RunStatus::kChattering:
         ++e.chattering;
         break;
+      case RunStatus::kSaturated:
+        ++e.saturated;
+        break;
+      case RunStatus::kSafeState:
+        ++e.safe_state;
+        break;
       case RunStatus::kOk:
         break;
     }
@@ -186,7 +192,8 @@ std::string renderAggregateCsv(const CampaignPlan& plan, const std::vector<Aggre
   std::string o =
       "scenario,controller,upper_bound,n,failed,diverged,unstable,chattering,failure_rate,"
       "chattering_rate,rms_median,rms_p90,rms_p95,rms_p99,rms_worst,max_median,max_p90,max_p95,"
-      "max_p99,max_worst,rms_median_ci_lo,rms_median_ci_hi,rms_p95_ci_lo,rms_p95_ci_hi,best\n";
+      "max_p99,max_worst,rms_median_ci_lo,rms_median_ci_hi,rms_p95_ci_lo,rms_p95_ci_hi,best,"
+      "saturated,safe_state\n";
   for (const AggregateEntry& e : a) {
     const ControllerType t = plan.controllers[e.controller];
     o += plan.scenarios[e.scenario] + "," + std::string(controllerName(t)) + "," +
@@ -200,7 +207,11 @@ std::string renderAggregateCsv(const CampaignPlan& plan, const std::vector<Aggre
       o += ',';
       o += num(v);
     }
-    o += "\n";
+    o += ',';  // piecewise: GCC 12 warns falsely (-Wrestrict) on "," + std::string
+    o += std::to_string(e.saturated);
+    o += ',';
+    o += std::to_string(e.safe_state);
+    o += '\n';
   }
   return o;
 }

@@ -149,7 +149,7 @@ RunRow runItem(const CampaignPlan& plan, std::size_t index) {
     }
     const Scenario sc = sampleScenario(plan, it.sample, it.scenario, it.controller);
     r.summary = simulateSummary(sc);
-    r.status = classifyRun(r.summary);
+    r.status = classifyRun(r.summary, sc.simulation.saturation_limit);
     if (r.status == RunStatus::kDiverged || r.status == RunStatus::kUnstable) {
       r.message = divergence(r.summary);
     }

@@ -129,10 +129,14 @@ Comparison runComparison(const CompareOptions& opt) {
   parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
     out.entries[i].summary = simulateSummary(runs[i]);
     out.entries[i].unstable = isUnstable(out.entries[i].summary);
+    out.entries[i].status =
+        classifyRun(out.entries[i].summary, runs[i].simulation.saturation_limit);
     if (opt.on_run_done) opt.on_run_done();
   });
 
-  // Ratios to the best deployable, stable controller of each scenario.
+  // Ratios to the best deployable controller of each scenario whose run was
+  // ok or chattering (as a campaign's best: a saturated run or one in its
+  // safe state is no tracking result).
   const std::size_t nc = out.controllers.size();
   for (std::size_t s = 0; s < out.scenarios.size(); ++s) {
     double best_rms = std::numeric_limits<double>::infinity();
@@ -141,6 +145,7 @@ Comparison runComparison(const CompareOptions& opt) {
     for (std::size_t k = 0; k < nc; ++k) {
       const CompareEntry& e = out.entries[s * nc + k];
       if (isUpperBound(e.type) || e.unstable) continue;
+      if (e.status != RunStatus::kOk && e.status != RunStatus::kChattering) continue;
       if (e.summary.rms_error_rad < best_rms) {
         best_rms = e.summary.rms_error_rad;
         best_k = k;
@@ -176,7 +181,7 @@ std::string renderComparisonCsv(const Comparison& c) {
     o += ',';  // piecewise: GCC 12 warns falsely (-Wrestrict) on "," + std::string
     o += f.name;
   }
-  o += ",unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best\n";
+  o += ",unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best,status\n";
   for (const CompareEntry& e : c.entries) {
     const RunSummary& s = e.summary;
     o += std::string(controllerName(e.type)) + "," + e.scenario + "," +
@@ -193,7 +198,7 @@ std::string renderComparisonCsv(const Comparison& c) {
     });
     o += std::string(",") + (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
          formatDouble(e.rms_ratio) + "," + formatDouble(e.max_ratio) + "," + (e.best ? "1" : "0") +
-         "\n";
+         "," + std::string(runStatusName(e.status)) + "\n";
   }
   return o;
 }

@@ -67,7 +67,7 @@ std::string renderSummaryJson(const RunSummary& s, const RunInfo& info) {
   field("commit", jsonString(kCommit));
   // The one status vocabulary (run_summary.hpp); an unstable or diverged
   // run says why.
-  field("status", jsonString(std::string(runStatusName(classifyRun(s)))));
+  field("status", jsonString(std::string(runStatusName(classifyRun(s, info.saturation_limit)))));
   if (diverged(s)) field("diverged", jsonString(divergence(s)));
   // The schema's fields for summary.json; errors over non-finite samples mean nothing.
   const bool meaningless = s.non_finite_values > 0;

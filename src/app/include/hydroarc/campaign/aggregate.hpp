@@ -36,8 +36,9 @@ struct AggregateEntry {
   long n = 0;       ///< rows (samples)
   long failed = 0;  ///< status failed (left out of the statistics below)
   long diverged = 0, unstable = 0, chattering = 0;
-  double failure_rate = 0.0;     ///< (diverged + unstable) / (n - failed)
-  double chattering_rate = 0.0;  ///< chattering / (n - failed)
+  long saturated = 0, safe_state = 0;  ///< status saturated, safe_state (after best in the CSV)
+  double failure_rate = 0.0;           ///< (diverged + unstable) / (n - failed)
+  double chattering_rate = 0.0;        ///< chattering / (n - failed)
   double rms_median = 0.0, rms_p90 = 0.0, rms_p95 = 0.0, rms_p99 = 0.0, rms_worst = 0.0;
   double max_median = 0.0, max_p90 = 0.0, max_p95 = 0.0, max_p99 = 0.0, max_worst = 0.0;
   double rms_median_lo = 0.0, rms_median_hi = 0.0;  ///< bootstrap 95 % interval

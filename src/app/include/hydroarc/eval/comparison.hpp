@@ -42,14 +42,16 @@ struct CompareOptions {
 
 struct CompareEntry {
   ControllerType type = ControllerType::kNnarc;
-  std::string scenario;  ///< file stem, e.g. "s1_paper"
-  bool tuned = false;    ///< gains from tuned_dir (false: the defaults)
-  std::string profile;   ///< the scenario's tuned profile ("" with --tuned "")
-  bool unstable = false;
+  std::string scenario;               ///< file stem, e.g. "s1_paper"
+  bool tuned = false;                 ///< gains from tuned_dir (false: the defaults)
+  std::string profile;                ///< the scenario's tuned profile ("" with --tuned "")
+  bool unstable = false;              ///< status unstable or diverged
+  RunStatus status = RunStatus::kOk;  ///< the one vocabulary (docs/results.md)
   RunSummary summary{};
   double rms_ratio = 0.0;  ///< rms / best rms of the scenario (NaN if there is no best)
   double max_ratio = 0.0;  ///< max error / best max error
-  bool best = false;       ///< lowest RMS among the stable, deployable controllers
+  bool best =
+      false;  ///< lowest RMS among the deployable controllers whose run was ok or chattering
 };
 
 struct Comparison {

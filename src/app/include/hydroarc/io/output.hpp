@@ -18,6 +18,7 @@ std::string renderTimeseriesCsv(const Recording& rec);
 struct RunInfo {
   std::string scenario_name;
   double wall_time_s = 0.0;  ///< wall time of the closed-loop simulation alone
+  double saturation_limit = kDefaultSaturationLimit;  ///< simulation.saturation_limit
 };
 std::string renderSummaryJson(const RunSummary& s, const RunInfo& info);
 

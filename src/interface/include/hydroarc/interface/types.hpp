@@ -50,6 +50,10 @@ enum ControlStatus : std::uint32_t {
   kFaultReference = 1u << 11,   ///< the reference (theta_d or a derivative) was NaN or infinite
 };
 
+/// Every fault bit of ControlStatus (a measurement or the reference was bad).
+inline constexpr std::uint32_t kFaultBits =
+    kFaultNonFinite | kFaultOutOfRange | kFaultFrozen | kFaultTimestamp | kFaultReference;
+
 /// The controller's answer for one sample: held by the valve driver until the next.
 struct ValveCommand {
   double u_V = 0.0;          ///< valve command after saturation [V]

@@ -52,6 +52,7 @@ class SummaryAccumulator {
   double tv_ = 0.0;
   long in_window_ = 0;
   long saturated_ = 0;
+  long saturated_in_window_ = 0;
   bool has_prev_ = false;
   double prev_t_ = 0.0;
   double prev_u_ = 0.0;

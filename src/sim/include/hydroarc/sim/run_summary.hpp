@@ -29,30 +29,38 @@ enum SummaryOutputs : unsigned {
 // X(type, name, default, unit, label, outputs, description), in the column
 // order of runs.csv. summary.json and the dict give the window as one pair
 // "window_s": [window_start_s, window_end_s] after the fields they carry.
-#define HYDROARC_RUN_SUMMARY(X)                                                                \
-  X(double, rms_error_rad, 0.0, "rad", "RMS tracking error",                                   \
-    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                       \
-    "RMS of theta - theta_ref over the window")                                                \
-  X(double, max_error_rad, 0.0, "rad", "max tracking error",                                   \
-    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                       \
-    "max |theta - theta_ref| over the window")                                                 \
-  X(double, max_abs_u_V, 0.0, "V", "max |u|", kInComparison | kInSummaryJson,                  \
-    "largest |u| over the whole run")                                                          \
-  X(double, u_total_variation_V_per_s, 0.0, "V/s", "u total variation",                        \
-    kInComparison | kInSummaryJson,                                                            \
-    "sum |u_k - u_{k-1}| over the window divided by its length (chattering above 20 V/s)")     \
-  X(double, saturated_fraction, 0.0, "", "saturated fraction", kInComparison | kInSummaryJson, \
-    "fraction of the run's samples with a clipped command")                                    \
-  X(long, samples, 0, "", "samples", kInSummaryJson, "control samples of the run")             \
-  X(long, non_finite_values, 0, "", "non-finite values", kInComparison | kInSummaryJson,       \
-    "non-finite entries in the reference, plant and command columns")                          \
-  X(double, first_non_finite_t_s, std::numeric_limits<double>::quiet_NaN(), "s",               \
-    "first non-finite value", kInRunsOnly,                                                     \
-    "time of the first sample with a non-finite entry; NaN if none")                           \
-  X(double, window_start_s, 0.0, "s", "window start", kInRunsOnly,                             \
-    "start of the steady-state window [window_start_s, window_end_s]")                         \
-  X(double, window_end_s, 0.0, "s", "window end", kInRunsOnly,                                 \
-    "end of the window: the last sample's time")
+#define HYDROARC_RUN_SUMMARY(X)                                                                  \
+  X(double, rms_error_rad, 0.0, "rad", "RMS tracking error",                                     \
+    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                         \
+    "RMS of theta - theta_ref over the window")                                                  \
+  X(double, max_error_rad, 0.0, "rad", "max tracking error",                                     \
+    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                         \
+    "max |theta - theta_ref| over the window")                                                   \
+  X(double, max_abs_u_V, 0.0, "V", "max |u|", kInComparison | kInSummaryJson,                    \
+    "largest |u| over the whole run")                                                            \
+  X(double, u_total_variation_V_per_s, 0.0, "V/s", "u total variation",                          \
+    kInComparison | kInSummaryJson,                                                              \
+    "sum |u_k - u_{k-1}| over the window divided by its length (chattering above 20 V/s)")       \
+  X(double, saturated_fraction, 0.0, "", "saturated fraction", kInComparison | kInSummaryJson,   \
+    "fraction of the run's samples with a clipped command")                                      \
+  X(long, samples, 0, "", "samples", kInSummaryJson, "control samples of the run")               \
+  X(long, non_finite_values, 0, "", "non-finite values", kInComparison | kInSummaryJson,         \
+    "non-finite entries in the reference, plant and command columns")                            \
+  X(double, first_non_finite_t_s, std::numeric_limits<double>::quiet_NaN(), "s",                 \
+    "first non-finite value", kInRunsOnly,                                                       \
+    "time of the first sample with a non-finite entry; NaN if none")                             \
+  X(double, window_start_s, 0.0, "s", "window start", kInRunsOnly,                               \
+    "start of the steady-state window [window_start_s, window_end_s]")                           \
+  X(double, window_end_s, 0.0, "s", "window end", kInRunsOnly,                                   \
+    "end of the window: the last sample's time")                                                 \
+  X(long, safe_state_samples, 0, "", "safe-state samples", kInComparison | kInSummaryJson,       \
+    "samples of the window in which the controller was in its safe state (status bit 8: valve "  \
+    "centred, no adaptation)")                                                                   \
+  X(long, fault_samples, 0, "", "fault samples", kInComparison | kInSummaryJson,                 \
+    "samples of the window with a measurement or reference fault (status bits 16, 32, 64, 128, " \
+    "2048)")                                                                                     \
+  X(double, saturated_window_fraction, 0.0, "", "saturated fraction of the window",              \
+    kInComparison | kInSummaryJson, "fraction of the window's samples with a clipped command")
 
 #define HYDROARC_SUMMARY_MEMBER(type, name, value, unit, label, outputs, doc) type name = value;
 struct RunSummary {
@@ -87,25 +95,35 @@ void forEachSummaryField(S& s, F&& f) {
 #undef HYDROARC_SUMMARY_VISIT
 }
 
-/// The status of a run, one vocabulary for every output:
+/// The status of a run, one vocabulary for every output, best first; a run
+/// takes the worst that applies:
 ///   ok: finite, max error < kDivergedErrorRad, the command within the
-///       chattering allowance;
+///       chattering allowance, never in the safe state, saturated over at
+///       most the limit of the window (simulation.saturation_limit);
 ///   chattering: ok but for u_total_variation_V_per_s > kChatteringVPerS;
+///   saturated: the command clipped over more than the limit of the window
+///       (the valve, not the controller, decided the run);
+///   safe_state: the controller was in its safe state on a sample of the
+///       window (it tracked nothing there);
 ///   unstable: finite values, but the max error reached kDivergedErrorRad
 ///       (the arm no longer follows, e.g. a limit cycle);
 ///   diverged: non-finite values (the loop blew up);
 ///   failed: no run (the scenario was invalid or the run threw; campaigns).
-enum class RunStatus { kOk, kChattering, kUnstable, kDiverged, kFailed };
-inline constexpr std::array<std::string_view, 5> kRunStatusNames = {"ok", "chattering", "unstable",
-                                                                    "diverged", "failed"};
+enum class RunStatus { kOk, kChattering, kSaturated, kSafeState, kUnstable, kDiverged, kFailed };
+inline constexpr std::array<std::string_view, 7> kRunStatusNames = {
+    "ok", "chattering", "saturated", "safe_state", "unstable", "diverged", "failed"};
 /// Command total variation above which a run chatters [V/s].
 inline constexpr double kChatteringVPerS = 20.0;
+/// Default of simulation.saturation_limit: the saturated fraction of the
+/// window above which a run's status is saturated.
+inline constexpr double kDefaultSaturationLimit = 0.1;
 
 constexpr std::string_view runStatusName(RunStatus s) {
   return kRunStatusNames[static_cast<std::size_t>(s)];
 }
 std::optional<RunStatus> parseRunStatus(std::string_view s);
-/// The status of a run that ran (never kFailed).
-RunStatus classifyRun(const RunSummary& s);
+/// The status of a run that ran (never kFailed), with the scenario's
+/// simulation.saturation_limit.
+RunStatus classifyRun(const RunSummary& s, double saturation_limit = kDefaultSaturationLimit);
 
 }  // namespace hydroarc

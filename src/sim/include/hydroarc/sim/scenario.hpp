@@ -22,6 +22,7 @@
 #include "hydroarc/model/signals.hpp"
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/params/param.hpp"
+#include "hydroarc/sim/run_summary.hpp"  // kDefaultSaturationLimit
 
 namespace hydroarc {
 
@@ -34,6 +35,9 @@ struct SimulationParams {
   double window_start_s = 5.0;  ///< steady-state window is [window_start_s, duration_s]
   /// The command computed at sample k is applied from sample k + N (0: at once).
   int computation_delay_samples = 0;
+  /// A run saturated over more than this fraction of the window's samples
+  /// has status saturated (run_summary.hpp).
+  double saturation_limit = kDefaultSaturationLimit;
 };
 
 /// What `hydroarc run` writes (the time series; the summary always covers every sample).

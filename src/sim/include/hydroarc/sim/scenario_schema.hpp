@@ -62,6 +62,11 @@ void Scenario::visitParams(V& v) {
         "computation delay N [samples]: the command computed at sample k is applied from "
         "sample k + N, 0 V before (0 = at once, as in the paper)"},
       [](auto& s) -> auto& { return s.simulation.computation_delay_samples; });
+  v.field(
+      P{"simulation.saturation_limit", within(0.0, 1.0), "", "ours",
+        "a run whose command is clipped on more than this fraction of the window's samples "
+        "has status saturated (0.1 = 10 %; 1 = never)"},
+      [](auto& s) -> auto& { return s.simulation.saturation_limit; });
   // reference
   v.field(
       P{"reference.amplitude_rad", within(0.0, kPi), "rad", "notes",
