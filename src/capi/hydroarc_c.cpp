@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <exception>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -73,11 +74,17 @@ hydroarc_controller* makeHandle(const hydroarc::Scenario& sc) {
   return new hydroarc_controller{std::move(b.controller), sc.controlPeriod()};
 }
 
+// A chamber pressure the caller did not mark as measured is NaN ("absent")
+// for the controller, whatever the field holds.
 hydroarc::Measurement toCpp(const hydroarc_measurement& m) {
-  return hydroarc::Measurement{.t_s = m.t_s,
-                               .theta_rad = m.theta_rad,
-                               .p_load_Pa = m.p_load_Pa,
-                               .p_supply_Pa = m.p_supply_Pa};
+  constexpr double kAbsent = std::numeric_limits<double>::quiet_NaN();
+  return hydroarc::Measurement{
+      .t_s = m.t_s,
+      .theta_rad = m.theta_rad,
+      .p_load_Pa = m.p_load_Pa,
+      .p_supply_Pa = m.p_supply_Pa,
+      .p_A_Pa = (m.chambers & HYDROARC_HAS_P_A) != 0u ? m.p_A_Pa : kAbsent,
+      .p_B_Pa = (m.chambers & HYDROARC_HAS_P_B) != 0u ? m.p_B_Pa : kAbsent};
 }
 
 }  // namespace
@@ -146,7 +153,11 @@ int hydroarc_plant_measure(const hydroarc_plant* p, hydroarc_measurement* out) {
   *out = hydroarc_measurement{.t_s = m.t_s,
                               .theta_rad = m.theta_rad,
                               .p_load_Pa = m.p_load_Pa,
-                              .p_supply_Pa = m.p_supply_Pa};
+                              .p_supply_Pa = m.p_supply_Pa,
+                              .p_A_Pa = m.p_A_Pa,
+                              .p_B_Pa = m.p_B_Pa,
+                              .chambers = (std::isnan(m.p_A_Pa) ? 0u : HYDROARC_HAS_P_A) |
+                                          (std::isnan(m.p_B_Pa) ? 0u : HYDROARC_HAS_P_B)};
   return 0;
 }
 

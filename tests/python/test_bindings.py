@@ -135,7 +135,9 @@ def test_c_api_through_ctypes():
 
     class Meas(ctypes.Structure):
         _fields_ = [("t_s", ctypes.c_double), ("theta_rad", ctypes.c_double),
-                    ("p_load_Pa", ctypes.c_double), ("p_supply_Pa", ctypes.c_double)]
+                    ("p_load_Pa", ctypes.c_double), ("p_supply_Pa", ctypes.c_double),
+                    ("p_A_Pa", ctypes.c_double), ("p_B_Pa", ctypes.c_double),
+                    ("chambers", ctypes.c_uint32)]
 
     class Ref(ctypes.Structure):
         _fields_ = [(n, ctypes.c_double) for n in ("theta", "dtheta", "ddtheta", "d3theta")]

@@ -36,11 +36,25 @@ extern "C" {
 typedef struct hydroarc_controller hydroarc_controller;
 typedef struct hydroarc_plant hydroarc_plant;
 
+/* Which chamber pressures a measurement carries (hydroarc_measurement.chambers). */
+#define HYDROARC_HAS_P_A (1u << 0)
+#define HYDROARC_HAS_P_B (1u << 1)
+/* The C ABI's revision: 2 added the chamber pressures to hydroarc_measurement
+ * (0.x releases may change the ABI; code compiled against another revision must be
+ * rebuilt). */
+#define HYDROARC_C_ABI 2
+
 typedef struct {
   double t_s;         /* sample time [s] */
   double theta_rad;   /* joint angle [rad] */
   double p_load_Pa;   /* load pressure [Pa] */
   double p_supply_Pa; /* supply pressure [Pa], NaN if not measured */
+  /* Chamber pressures [Pa] of a two-chamber arm, read only where `chambers` has
+   * their bit (so a zero-initialised measurement has none): with both, the
+   * controller forms p_L = p_A - p_B from them and checks each on its own. */
+  double p_A_Pa;
+  double p_B_Pa;
+  uint32_t chambers; /* HYDROARC_HAS_P_A | HYDROARC_HAS_P_B; 0: not measured */
 } hydroarc_measurement;
 
 typedef struct {
