@@ -172,6 +172,9 @@ int runCommand(const std::string& config, const std::string& out_dir,
   if (diverged) {
     std::printf("  %-28s %s: %s\n", "status", blew_up ? "DIVERGED" : "UNSTABLE",
                 hydroarc::divergence(sum).c_str());
+  } else if (status != hydroarc::RunStatus::kOk) {
+    std::printf("  %-28s %s (docs/results.md)\n", "status",
+                std::string(hydroarc::runStatusName(status)).c_str());
   }
   if (sum.non_finite_values > 0) {  // errors over non-finite samples mean nothing
     std::printf("  %-28s n/a (diverged)\n", "RMS tracking error");
@@ -182,7 +185,12 @@ int runCommand(const std::string& config, const std::string& out_dir,
   }
   std::printf("  %-28s %.4f V\n", "max |u|", sum.max_abs_u_V);
   std::printf("  %-28s %.4g V/s\n", "u total variation", sum.u_total_variation_V_per_s);
-  std::printf("  %-28s %.4f\n", "saturated fraction", sum.saturated_fraction);
+  std::printf("  %-28s %.4f (window %.4f)\n", "saturated fraction", sum.saturated_fraction,
+              sum.saturated_window_fraction);
+  if (sum.safe_state_samples > 0 || sum.fault_samples > 0) {
+    std::printf("  %-28s %ld safe-state, %ld fault samples in the window\n", "guard",
+                sum.safe_state_samples, sum.fault_samples);
+  }
   std::printf("  %-28s %.3f s\n", "wall time (simulation)", info.wall_time_s);
   // A signal held back while publishing: the run is complete and published whole.
   if (hydroarc::stopSignal() != 0) return 128 + hydroarc::stopSignal();

@@ -18,7 +18,7 @@
 # (compared without their descriptions). Exit 0 when everything is identical.
 set -euo pipefail
 old=$(readlink -f "$1"); new=$(readlink -f "$2")
-work=${3:-$(mktemp -d)}
+work=$(readlink -f "${3:-$(mktemp -d)}")
 allowed=${4:+$(readlink -f "$4")}
 # Outputs of an earlier check would be compared as if fresh: refuse them.
 if [ -n "$(ls -A "$work" 2>/dev/null)" ]; then

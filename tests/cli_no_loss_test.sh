@@ -89,11 +89,12 @@ check "every run failed: exit 1 (was 0)" "[ $? -eq 1 ] && grep -q 'every one of 
 check "its table says n/a, not nan" "grep -q 'n/a' '$tmp/allfail.out' && ! grep -qi 'nan' '$tmp/allfail.out'"
 
 # --- a draw whose support maps past the largest double
-spec inf 2 'key = "plant.viscous_Nms_per_rad"
+# An unbounded key (its range is anyValue): every drawn value times 1e308 overflows.
+spec inf 2 'key = "plant.added_inertia_phase_rad"
 dist = "uniform"
-low = 1e300
-high = 1e308
-relative = true' > "$tmp/inf.toml"
+low = 2.0
+high = 3.0
+scale = 1e308' > "$tmp/inf.toml"
 "$bin" campaign "$tmp/inf.toml" --quiet --out "$tmp/inf" > /dev/null 2> "$tmp/inf.err"
 check "a draw that overflows to inf is refused (exit 2)" "[ $? -eq 2 ] && grep -q 'draw.0' '$tmp/inf.err'"
 

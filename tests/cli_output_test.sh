@@ -69,7 +69,7 @@ check "stale figures and report removed" \
 check "no lock file beside, no temporaries" "[ ! -e '$tmp/.run.lock' ] && no_temps '$out'"
 echo mine > "$out/notes.txt"
 "$bin" run --out "$out" "${short[@]}" > /dev/null 2> "$tmp/err"
-check "a foreign file: refused (exit 1)" "[ $? -eq 1 ]"
+check "a foreign file: refused (exit 2: bad input)" "[ $? -eq 2 ]"
 check "a foreign file: named" "grep -q \"notes.txt\" '$tmp/err'"
 check "a foreign file: kept, run files intact" \
   "[ -e '$out/notes.txt' ] && grep -q '\"scenario\": \"fresh\"' '$out/summary.json' && no_temps '$out'"

@@ -193,7 +193,8 @@ TEST(Parallel, ThreadsAreCappedAtTheMachineAndTheWorkAndSaySo) {
   EXPECT_EQ(resolveThreads(3, 0), 1u);
   EXPECT_EQ(resolveThreads(1, 1000), 1u);
   EXPECT_NE(describeThreads(100000, 1000000).find("capped at the machine's"), std::string::npos);
-  EXPECT_NE(describeThreads(100000, 1).find("capped at the 1 runs to do"), std::string::npos);
+  EXPECT_EQ(describeThreads(100000, 0).find("0 runs"), std::string::npos);
+  EXPECT_NE(describeThreads(100000, 1).find("capped at the 1 run to do"), std::string::npos);
   EXPECT_EQ(describeThreads(1, 5), "1 thread");
   // Every index still runs once with a request far beyond the machine.
   std::vector<int> hits(50, 0);
@@ -237,12 +238,13 @@ TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {
     EXPECT_EQ(best, 1);
   }
   const std::string csv = renderComparisonCsv(c);
-  EXPECT_EQ(csv.rfind("controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,"
-                      "max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,"
-                      "non_finite_values,safe_state_samples,fault_samples,saturated_window_fraction,"
-                      "unstable,chattering,",
-                      0),
-            0u);
+  EXPECT_EQ(
+      csv.rfind("controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,"
+                "max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,"
+                "non_finite_values,safe_state_samples,fault_samples,saturated_window_fraction,"
+                "unstable,chattering,",
+                0),
+      0u);
   // A header and one row per scenario (2) and controller.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
             static_cast<long>(1 + 2 * kAllControllerTypes.size()));

@@ -1010,14 +1010,17 @@ TEST(ServoModes, TheLaminarModeIsTheFasterChambersWhicheverItIs) {
     s.chambers.dead_volume_b_m3 = small_b ? 3e-5 : 9e-5;
     s.stops.lower_rad = -0.5;
     s.stops.upper_rad = 0.5;
-    s.valve.overlap_pa_V = small_b ? 0.2 : 0.05;  // the small chamber's edges the widest
+    // Each chamber's edges overlapped, the small chamber's least (its opening the widest).
+    s.valve.overlap_pa_V = small_b ? 0.2 : 0.05;
     s.valve.overlap_bt_V = small_b ? 0.05 : 0.2;
+    s.valve.overlap_at_V = 0.3;
+    s.valve.overlap_pb_V = 0.3;
     s.valve.critical_drop_Pa = 2e5;
     const double va_min = s.chambers.dead_volume_a_m3 - 0.5 * akt;
     const double vb_min = s.chambers.dead_volume_b_m3 - 0.5 * akt;
-    // Each chamber: its inflow edge overlapped, its outflow edge zero-lapped.
-    const double ga = k * std::max(stroke - s.valve.overlap_pa_V, stroke);
-    const double gb = k * std::max(stroke - s.valve.overlap_bt_V, stroke);
+    // Each chamber's opening at its widest: one edge at +stroke, the other at -stroke.
+    const double ga = k * std::max(stroke - s.valve.overlap_pa_V, stroke - s.valve.overlap_at_V);
+    const double gb = k * std::max(stroke - s.valve.overlap_bt_V, stroke - s.valve.overlap_pb_V);
     const double rate_a = ga / va_min, rate_b = gb / vb_min;
     ASSERT_EQ(small_b, rate_b > rate_a);
     const std::complex<double> got = modeNamed(servoPlantModes(c, s), "laminar orifice");

@@ -31,10 +31,10 @@ SUMMARY_FIELDS: tuple[dict, ...] = tuple(
         ("window_end_s", "real", "s", "window end", False, False,
          "end of the window: the last sample's time"),
         ("safe_state_samples", "integer", "", "safe-state samples", True, True,
-         "samples of the window in which the controller was in its safe state (status bit 8: "
+         "samples of the window in which the controller was in its safe state (status value 8: "
          "valve centred, no adaptation)"),
         ("fault_samples", "integer", "", "fault samples", True, True,
-         "samples of the window with a measurement or reference fault (status bits 16, 32, 64, "
+         "samples of the window with a measurement or reference fault (status values 16, 32, 64, "
          "128, 2048)"),
         ("saturated_window_fraction", "real", "", "saturated fraction of the window", True, True,
          "fraction of the window's samples with a clipped command"),

@@ -444,12 +444,40 @@ def numeric_draws(spec: Mapping[str, Any]) -> dict[str, bool]:
 
 
 def _split_header(columns: list[str], where: str) -> list[str]:
-    n0, n1 = len(RUNS_LEADING), len(RUNS_TRAILING)
-    if (len(columns) < n0 + n1 or tuple(columns[:n0]) != RUNS_LEADING
-            or tuple(columns[-n1:]) != RUNS_TRAILING):
+    """The drawn columns of a runs table. Its metric columns are the results schema's, or,
+    in a table written before fields were added to it, a leading part of them
+    (_missing_metrics tells which are absent)."""
+    n0 = len(RUNS_LEADING)
+    tail = _metric_tail(columns)
+    if len(columns) < n0 + 2 or tuple(columns[:n0]) != RUNS_LEADING or tail is None:
         raise ValueError(f"{where}: not a campaign's runs table (columns "
                          f"{','.join(RUNS_LEADING)},<draws>,{','.join(RUNS_TRAILING)} expected)")
-    return columns[n0:-n1]
+    return columns[n0:len(columns) - tail]
+
+
+def _metric_tail(columns: list[str]) -> int | None:
+    """How many trailing columns are status, metrics and message, or None."""
+    for k in range(len(RUNS_METRICS), 0, -1):
+        trailing = ("status",) + RUNS_METRICS[:k] + ("message",)
+        if tuple(columns[-len(trailing):]) == trailing:
+            return len(trailing)
+    return None
+
+
+def _missing_metrics(columns: list[str]) -> tuple[str, ...]:
+    """The schema's fields an older runs table lacks (read as NaN)."""
+    return tuple(m for m in RUNS_METRICS if m not in columns)
+
+
+def _with_missing_metrics(columns: list[str], data: dict[str, np.ndarray]) -> list[str]:
+    """Adds the fields an older table lacks as NaN columns, before message."""
+    missing = _missing_metrics(columns)
+    if not missing:
+        return columns
+    n = len(next(iter(data.values()))) if data else 0
+    for m in missing:
+        data[m] = np.full(n, math.nan)
+    return columns[:-1] + list(missing) + columns[-1:]
 
 
 def _floats(values: list[str], where: str, column: str) -> np.ndarray:
@@ -502,7 +530,7 @@ def parse_runs(header: str, lines, spec: Mapping[str, Any] | str | None = None,
             data[name] = _floats(vals, where, name)
         else:
             data[name] = np.array(vals, dtype=object)
-    return CampaignRuns(columns, data, draws, spec)
+    return CampaignRuns(_with_missing_metrics(columns, data), data, draws, spec)
 
 
 def _h5_strings(ds) -> np.ndarray:
@@ -552,7 +580,7 @@ def read_runs_h5(path: Path) -> CampaignRuns:
         lengths = {len(v) for v in data.values()}
         if len(lengths) > 1:
             raise ValueError(f"{path}: datasets of different lengths {sorted(lengths)}")
-    return CampaignRuns(columns, data, draws, spec)
+    return CampaignRuns(_with_missing_metrics(columns, data), data, draws, spec)
 
 
 def read_runs(d: Path) -> CampaignRuns:

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <complex>
 #include <cstdio>
+#include <functional>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -40,42 +42,42 @@ double fastestRate(const SwingCylinderParams& p) {
   return std::max(std::abs(m.hydraulic), std::fabs(m.spool));
 }
 
+// Every real plant key with its value, from the plant's own schema
+// (swing_cylinder.hpp): the candidates of keysSettingFastestMode.
+struct PlantRealKeys {
+  std::vector<std::pair<std::string, std::function<double&(SwingCylinderParams&)>>> all;
+  template <class Get>
+  void field(const ParamInfo& info, Get get) {
+    using T = std::remove_cvref_t<decltype(get(std::declval<SwingCylinderParams&>()))>;
+    if constexpr (std::is_same_v<T, double>) {
+      all.emplace_back("plant." + info.name,
+                       [get](SwingCylinderParams& q) -> double& { return get(q); });
+    }
+  }
+};
+
 // The plant keys that set the fastest mode: those to which it is most
 // sensitive, by the elasticity d ln|lambda| / d ln value (a relative step of
 // 1e-6), the largest first, each with its elasticity: every key within half
 // of the largest (at most five; several often tie, e.g. beta_e and V_t).
 std::string keysSettingFastestMode(const SwingCylinderParams& p) {
-  struct Key {
-    const char* name;
-    double SwingCylinderParams::*value;
-  };
-  static const Key kKeys[] = {
-      {"plant.bulk_modulus_Pa", &SwingCylinderParams::bulk_modulus_Pa},
-      {"plant.total_volume_m3", &SwingCylinderParams::total_volume_m3},
-      {"plant.inertia_kgm2", &SwingCylinderParams::inertia_kgm2},
-      {"plant.added_inertia_kgm2", &SwingCylinderParams::added_inertia_kgm2},
-      {"plant.ram_area_m2", &SwingCylinderParams::ram_area_m2},
-      {"plant.torque_arm_m", &SwingCylinderParams::torque_arm_m},
-      {"plant.displacement_per_rad_m", &SwingCylinderParams::displacement_per_rad_m},
-      {"plant.viscous_Nms_per_rad", &SwingCylinderParams::viscous_Nms_per_rad},
-      {"plant.leakage_m3_per_sPa", &SwingCylinderParams::leakage_m3_per_sPa},
-      {"plant.valve_gain", &SwingCylinderParams::valve_gain},
-      {"plant.u_max_V", &SwingCylinderParams::u_max_V},
-      {"plant.supply_pressure_Pa", &SwingCylinderParams::supply_pressure_Pa},
-      {"plant.valve_time_constant_s", &SwingCylinderParams::valve_time_constant_s},
-  };
+  static const PlantRealKeys kKeys = [] {
+    PlantRealKeys k;
+    SwingCylinderParams::visitParams(k);
+    return k;
+  }();
   constexpr double kStep = 1e-6;
   const double base = std::log(fastestRate(p));
   std::vector<std::pair<double, std::string>> found;
-  for (const Key& k : kKeys) {
-    if (p.*k.value == 0.0) continue;
+  for (const auto& [name, value] : kKeys.all) {
     SwingCylinderParams q = p;
-    q.*k.value *= 1.0 + kStep;
+    if (value(q) == 0.0) continue;
+    value(q) *= 1.0 + kStep;
     const double e = (std::log(fastestRate(q)) - base) / std::log1p(kStep);
     if (!(std::fabs(e) >= 0.05)) continue;  // and not NaN
     char shown[16];
     std::snprintf(shown, sizeof shown, " (%+.2f)", e);
-    found.emplace_back(std::fabs(e), k.name + std::string(shown));
+    found.emplace_back(std::fabs(e), name + shown);
   }
   std::stable_sort(found.begin(), found.end(),
                    [](const auto& a, const auto& b) { return a.first > b.first; });
@@ -84,7 +86,7 @@ std::string keysSettingFastestMode(const SwingCylinderParams& p) {
        ++i) {
     s += (i ? ", " : "") + found[i].second;
   }
-  return s;
+  return s.empty() ? "no single plant key" : s;
 }
 
 // The two-chamber plant: every mode inside RK4's region at the step, or a

@@ -10,6 +10,7 @@ are small: 1 s runs (window [0.5, 1] s), a few samples.
 
 from __future__ import annotations
 
+import csv
 import json
 import os
 import shutil
@@ -530,3 +531,32 @@ def test_pure_python_and_pandas_only_when_asked(tmp_path):
     r = subprocess.run([sys.executable, "-c", code, str(d)], capture_output=True, text=True,
                        env=env)
     assert r.returncode == 0, r.stderr
+
+
+def test_a_runs_table_of_an_earlier_schema_reads_with_its_new_fields_nan(tmp_path):
+    # A campaign published before safe_state_samples, fault_samples and
+    # saturated_window_fraction joined the schema: its ten metric columns.
+    pytest.importorskip("pandas")
+    from hydroarc import read_campaign
+
+    d = synthetic_campaign(tmp_path / "new")
+    old = tmp_path / "old"
+    old.mkdir()
+    shutil.copy(d / "summary.json", old)
+    shutil.copy(d / "spec.toml", old)
+    added = ("safe_state_samples", "fault_samples", "saturated_window_fraction")
+    with open(d / "runs.csv") as src, open(old / "runs.csv", "w") as dst:
+        rows = list(csv.reader(src))
+        keep = [i for i, c in enumerate(rows[0]) if c not in added]
+        csv.writer(dst, lineterminator="\n").writerows([[r[i] for i in keep] for r in rows])
+    df_old, df_new = read_campaign(old), read_campaign(d)
+    assert list(df_old.columns) == list(df_new.columns)
+    assert df_old[list(added)].isna().all().all()
+    for c in df_new.columns:
+        if c not in added:
+            assert df_old[c].equals(df_new[c]), c
+    # Anything else is still not a runs table.
+    with open(old / "runs.csv", "w") as f:
+        f.write("sample,scenario,controller,status,message\n")
+    with pytest.raises(ValueError, match="not a campaign's runs table"):
+        read_campaign(old)

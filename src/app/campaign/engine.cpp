@@ -380,6 +380,17 @@ Journal::Journal(const fs::path& final_dir, const CampaignPlan& plan, bool resum
                               ": its rows would mix two builds; finish it with that build, or "
                               "start over in another --out");
       }
+      // Rows of another results schema (a journal written before a field was
+      // added) would all fail to parse and run again unsaid: refuse them.
+      const std::string columns = runsCsvHeader(plan) + ",checksum";
+      if (lines[1] != columns) {
+        throw ConfigError("--resume", "\"" + final_dir.string() + "\"",
+                          "a journal of this build's columns: '" + path_.string() +
+                              "' has the columns '" + std::string(lines[1]) + "', this build '" +
+                              columns +
+                              "' (another results schema, docs/results.md); finish it with the "
+                              "build that wrote it, or delete the journal to start over");
+      }
       for (std::size_t i = 2; i < lines.size(); ++i) {
         const std::string_view l = lines[i];
         const std::size_t comma = l.rfind(',');
@@ -505,17 +516,16 @@ CampaignFootprint campaignFootprint(const CampaignPlan& plan) {
 
 namespace {
 
-double availableMemoryBytes() {
+// A line of /proc/meminfo in bytes ("MemTotal:", "MemAvailable:"); -1 if absent.
+double memInfoBytes(const std::string& wanted) {
   std::ifstream in("/proc/meminfo");
   std::string key;
   double kb = 0.0;
   std::string unit;
   while (in >> key >> kb >> unit) {
-    if (key == "MemAvailable:") return kb * 1024.0;
+    if (key == wanted) return kb * 1024.0;
   }
-  const long pages = ::sysconf(_SC_AVPHYS_PAGES);
-  const long page = ::sysconf(_SC_PAGESIZE);
-  return pages > 0 && page > 0 ? static_cast<double>(pages) * static_cast<double>(page) : -1.0;
+  return -1.0;
 }
 
 std::string gigabytes(double b) {
@@ -530,26 +540,38 @@ void checkCampaignFits(const CampaignPlan& plan, const fs::path& out_dir) {
   const CampaignFootprint f = campaignFootprint(plan);
   const double per_sample =
       static_cast<double>(plan.itemCount()) / static_cast<double>(std::max(1L, plan.spec.samples));
-  const auto refuse = [&](const char* what, double need, double have) {
+  const auto refuse = [&](const std::string& what, double need, double have, const char* has) {
     const double fits = std::floor(have / (need / static_cast<double>(plan.spec.samples)));
     throw ConfigError("campaign.samples", std::to_string(plan.spec.samples),
                       "a campaign that fits: its " + std::to_string(plan.itemCount()) + " runs (" +
                           formatDouble(per_sample) + " a sample, ~" +
                           formatDouble(std::round(f.row_bytes)) + " B a row) need about " +
-                          gigabytes(need) + " of " + what + ", and " + gigabytes(have) +
-                          " is available; at most about " + formatDouble(fits) +
+                          gigabytes(need) + " of " + what + ", which " + has + " " +
+                          gigabytes(have) + "; at most about " + formatDouble(fits) +
                           " samples here, or split it into campaigns with other seeds");
   };
-  const double mem = availableMemoryBytes();
-  if (mem > 0.0 && f.memory_bytes > 0.8 * mem) refuse("memory", f.memory_bytes, 0.8 * mem);
+  // Refused beyond the machine's memory (the same verdict on every run
+  // there); beyond what is free now, only said.
+  const double total = memInfoBytes("MemTotal:");
+  if (total > 0.0 && f.memory_bytes > total) {
+    refuse("memory", f.memory_bytes, total, "this machine has");
+  }
+  const double available = memInfoBytes("MemAvailable:");
+  if (available > 0.0 && f.memory_bytes > available) {
+    std::fprintf(stderr,
+                 "hydroarc campaign: warning: its rows need about %s of memory, more than the "
+                 "%s available now (the machine has %s)\n",
+                 gigabytes(f.memory_bytes).c_str(), gigabytes(available).c_str(),
+                 gigabytes(total).c_str());
+  }
   if (out_dir.empty()) return;  // rows in memory only (the Python bindings)
   std::error_code ec;
   fs::path p = fs::absolute(out_dir, ec);
   while (!p.empty() && !fs::exists(p, ec) && p != p.root_path()) p = p.parent_path();
   const fs::space_info si = fs::space(p, ec);
   if (!ec && f.disk_bytes > static_cast<double>(si.available)) {
-    refuse(("disk on '" + p.string() + "'").c_str(), f.disk_bytes,
-           static_cast<double>(si.available));
+    refuse("disk on '" + p.string() + "'", f.disk_bytes, static_cast<double>(si.available),
+           "has free");
   }
 }
 

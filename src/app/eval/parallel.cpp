@@ -27,11 +27,15 @@ unsigned resolveThreads(unsigned requested, std::size_t work) {
 std::string describeThreads(unsigned requested, std::size_t work) {
   const unsigned n = resolveThreads(requested, work);
   std::string s = std::to_string(n) + (n == 1 ? " thread" : " threads");
-  if (requested > n) {
+  if (requested > n && work > 0) {
+    // The work's cap when it is the tighter one; the machine's otherwise.
     s += " (--threads " + std::to_string(requested) + " capped at ";
-    s += requested > machineCores() && n == machineCores()
-             ? "the machine's " + std::to_string(machineCores()) + " cores)"
-             : "the " + std::to_string(work) + " runs to do)";
+    if (work <= machineCores()) {
+      s += work == 1 ? "the 1 run to do)" : "the " + std::to_string(work) + " runs to do)";
+    } else {
+      s += "the machine's " + std::to_string(machineCores()) +
+           (machineCores() == 1 ? " core)" : " cores)");
+    }
   }
   return s;
 }

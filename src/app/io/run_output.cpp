@@ -520,6 +520,36 @@ bool isRunDirectoryFile(const std::string& name) {
   return isKnownOrItsTemporary(name, kKnown);
 }
 
+namespace {
+
+bool allOf(std::string_view s, std::string_view chars) {
+  return !s.empty() && s.find_first_not_of(chars) == std::string_view::npos;
+}
+
+}  // namespace
+
+std::string temporaryBase(const std::string& name) {
+  if (name.size() < 2 || name[0] != '.') return "";
+  const std::string_view n(name);
+  // C++ writers: ".NAME.tmp.<pid>".
+  const std::size_t t = n.rfind(".tmp.");
+  if (t != std::string_view::npos && t > 1 && allOf(n.substr(t + 5), "0123456789")) {
+    return std::string(n.substr(1, t - 1));
+  }
+  // hydroarc.plot (rundir.atomic_output): ".NAME.<pid>.<8 hex>.tmp".
+  if (n.size() > 5 && n.substr(n.size() - 4) == ".tmp") {
+    const std::string_view body = n.substr(1, n.size() - 5);  // NAME.<pid>.<hex>
+    const std::size_t h = body.rfind('.');
+    if (h == std::string_view::npos || !allOf(body.substr(h + 1), "0123456789abcdef")) return "";
+    const std::size_t p = body.rfind('.', h - 1);
+    if (p == std::string_view::npos || p == 0 ||
+        !allOf(body.substr(p + 1, h - p - 1), "0123456789"))
+      return "";
+    return std::string(body.substr(0, p));
+  }
+  return "";
+}
+
 bool isKnownOrItsTemporary(const std::string& name, std::span<const char* const> known) {
   for (const char* k : known) {
     if (name == k) return true;
@@ -545,7 +575,12 @@ RunDirectory::RunDirectory(const std::string& out_dir, OwnFile own_file)
   // The lock file goes away with its run (the destructor unlinks it while it
   // still holds the lock), so a lock taken on a file another run has just
   // unlinked is no lock: take it again on the file the path names now.
-  for (;;) {
+  for (int attempt = 0;; ++attempt) {
+    if (attempt == 100) {
+      throw std::runtime_error("cannot take the lock '" + lock_path_.string() +
+                               "': it was replaced under this run 100 times (a file system "
+                               "whose inodes are not stable?); nothing written");
+    }
     lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
     if (lock_fd_ < 0) throwOs("cannot create the lock file", lock_path_, errno);
     if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
@@ -574,10 +609,17 @@ RunDirectory::RunDirectory(const std::string& out_dir, OwnFile own_file)
       if (!fs::is_directory(final_, ec)) throwOs("cannot use as a run directory", final_, ENOTDIR);
       for (const auto& e : fs::directory_iterator(final_, ec)) {
         const std::string f = e.path().filename().string();
-        if (!own_file(f) || e.is_directory(ec)) {
-          throw std::runtime_error("'" + final_.string() + "' holds '" + f +
-                                   "', which no hydroarc run wrote; a run replaces the whole "
-                                   "directory, so it refuses: choose another --out or move it");
+        // A writer's temporary of one of this directory's files (a killed
+        // `hydroarc plot` leaves its figure's) belongs to it too.
+        const std::string base = temporaryBase(f);
+        const bool own = own_file(f) || (!base.empty() && own_file(base));
+        if (!own || e.is_directory(ec)) {
+          // Bad input (exit 2): another command's result, or not hydroarc's.
+          throw std::invalid_argument(
+              "'" + final_.string() + "' holds '" + f +
+              "', which this command does not write (another command's result, or not "
+              "hydroarc's); it replaces the whole directory, so it refuses: choose another "
+              "--out or move it");
         }
       }
       if (ec) throwOs("cannot read", final_, ec.value());

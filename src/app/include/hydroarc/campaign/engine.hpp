@@ -120,8 +120,9 @@ struct CampaignFootprint {
 CampaignFootprint campaignFootprint(const CampaignPlan& plan);
 
 /// Refuses (ConfigError, key campaign.samples, exit 2) a campaign that would
-/// not fit in the memory available now or on the disk of `out_dir`, with the
-/// estimates and the largest sample count that fits, before anything runs.
+/// not fit in the machine's memory (MemTotal) or on the disk of `out_dir`,
+/// with the estimates and the largest sample count that fits, before anything
+/// runs; beyond the memory available now it only warns on stderr.
 /// An empty out_dir: memory only.
 void checkCampaignFits(const CampaignPlan& plan, const std::filesystem::path& out_dir);
 

@@ -67,6 +67,9 @@ bool isRunDirectoryFile(const std::string& name);
 /// Whether `name` is one of `known` or the temporary an atomic writer of one
 /// leaves when killed ("." + name + ".tmp." + digits).
 bool isKnownOrItsTemporary(const std::string& name, std::span<const char* const> known);
+/// The file a writer's temporary stands for: ".NAME.tmp.<pid>" (C++) and
+/// ".NAME.<pid>.<hex>.tmp" (hydroarc.plot) give NAME; anything else "".
+std::string temporaryBase(const std::string& name);
 
 /// A run directory being written. The constructor takes the lock, checks that
 /// an existing directory holds only run files, and creates the temporary

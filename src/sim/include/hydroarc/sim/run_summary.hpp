@@ -2,9 +2,10 @@
 // The results schema: every field of a run's summary, declared once
 // (X-list: type, name, default, unit, label, outputs, description), and the
 // one status vocabulary of a run. runs.csv and runs.h5, summary.json,
-// comparison.csv, the command line's table and the Python dicts all take
-// their fields, names, units and labels from here (docs/results.md); a new
-// metric is its line here, its computation and its test.
+// comparison.csv and the Python dicts and lists take their fields, names,
+// units and labels from here (docs/results.md); a new metric is its line
+// here, its computation and its test (and its row in the Python mirror and
+// results.md, which tests hold to this list).
 
 #include <array>
 #include <cstddef>
@@ -29,37 +30,37 @@ enum SummaryOutputs : unsigned {
 // X(type, name, default, unit, label, outputs, description), in the column
 // order of runs.csv. summary.json and the dict give the window as one pair
 // "window_s": [window_start_s, window_end_s] after the fields they carry.
-#define HYDROARC_RUN_SUMMARY(X)                                                                  \
-  X(double, rms_error_rad, 0.0, "rad", "RMS tracking error",                                     \
-    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                         \
-    "RMS of theta - theta_ref over the window")                                                  \
-  X(double, max_error_rad, 0.0, "rad", "max tracking error",                                     \
-    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                         \
-    "max |theta - theta_ref| over the window")                                                   \
-  X(double, max_abs_u_V, 0.0, "V", "max |u|", kInComparison | kInSummaryJson,                    \
-    "largest |u| over the whole run")                                                            \
-  X(double, u_total_variation_V_per_s, 0.0, "V/s", "u total variation",                          \
-    kInComparison | kInSummaryJson,                                                              \
-    "sum |u_k - u_{k-1}| over the window divided by its length (chattering above 20 V/s)")       \
-  X(double, saturated_fraction, 0.0, "", "saturated fraction", kInComparison | kInSummaryJson,   \
-    "fraction of the run's samples with a clipped command")                                      \
-  X(long, samples, 0, "", "samples", kInSummaryJson, "control samples of the run")               \
-  X(long, non_finite_values, 0, "", "non-finite values", kInComparison | kInSummaryJson,         \
-    "non-finite entries in the reference, plant and command columns")                            \
-  X(double, first_non_finite_t_s, std::numeric_limits<double>::quiet_NaN(), "s",                 \
-    "first non-finite value", kInRunsOnly,                                                       \
-    "time of the first sample with a non-finite entry; NaN if none")                             \
-  X(double, window_start_s, 0.0, "s", "window start", kInRunsOnly,                               \
-    "start of the steady-state window [window_start_s, window_end_s]")                           \
-  X(double, window_end_s, 0.0, "s", "window end", kInRunsOnly,                                   \
-    "end of the window: the last sample's time")                                                 \
-  X(long, safe_state_samples, 0, "", "safe-state samples", kInComparison | kInSummaryJson,       \
-    "samples of the window in which the controller was in its safe state (status bit 8: valve "  \
-    "centred, no adaptation)")                                                                   \
-  X(long, fault_samples, 0, "", "fault samples", kInComparison | kInSummaryJson,                 \
-    "samples of the window with a measurement or reference fault (status bits 16, 32, 64, 128, " \
-    "2048)")                                                                                     \
-  X(double, saturated_window_fraction, 0.0, "", "saturated fraction of the window",              \
+#define HYDROARC_RUN_SUMMARY(X)                                                                    \
+  X(double, rms_error_rad, 0.0, "rad", "RMS tracking error",                                       \
+    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                           \
+    "RMS of theta - theta_ref over the window")                                                    \
+  X(double, max_error_rad, 0.0, "rad", "max tracking error",                                       \
+    kInComparison | kInSummaryJson | kNullWhenNonFinite,                                           \
+    "max |theta - theta_ref| over the window")                                                     \
+  X(double, max_abs_u_V, 0.0, "V", "max |u|", kInComparison | kInSummaryJson,                      \
+    "largest |u| over the whole run")                                                              \
+  X(double, u_total_variation_V_per_s, 0.0, "V/s", "u total variation",                            \
+    kInComparison | kInSummaryJson,                                                                \
+    "sum |u_k - u_{k-1}| over the window divided by its length (chattering above 20 V/s)")         \
+  X(double, saturated_fraction, 0.0, "", "saturated fraction", kInComparison | kInSummaryJson,     \
+    "fraction of the run's samples with a clipped command")                                        \
+  X(long, samples, 0, "", "samples", kInSummaryJson, "control samples of the run")                 \
+  X(long, non_finite_values, 0, "", "non-finite values", kInComparison | kInSummaryJson,           \
+    "non-finite entries in the reference, plant and command columns")                              \
+  X(double, first_non_finite_t_s, std::numeric_limits<double>::quiet_NaN(), "s",                   \
+    "first non-finite value", kInRunsOnly,                                                         \
+    "time of the first sample with a non-finite entry; NaN if none")                               \
+  X(double, window_start_s, 0.0, "s", "window start", kInRunsOnly,                                 \
+    "start of the steady-state window [window_start_s, window_end_s]")                             \
+  X(double, window_end_s, 0.0, "s", "window end", kInRunsOnly,                                     \
+    "end of the window: the last sample's time")                                                   \
+  X(long, safe_state_samples, 0, "", "safe-state samples", kInComparison | kInSummaryJson,         \
+    "samples of the window in which the controller was in its safe state (status value 8: valve "  \
+    "centred, no adaptation)")                                                                     \
+  X(long, fault_samples, 0, "", "fault samples", kInComparison | kInSummaryJson,                   \
+    "samples of the window with a measurement or reference fault (status values 16, 32, 64, 128, " \
+    "2048)")                                                                                       \
+  X(double, saturated_window_fraction, 0.0, "", "saturated fraction of the window",                \
     kInComparison | kInSummaryJson, "fraction of the window's samples with a clipped command")
 
 #define HYDROARC_SUMMARY_MEMBER(type, name, value, unit, label, outputs, doc) type name = value;
