@@ -76,7 +76,7 @@ check "hydroarc::c consumer: bad commands 0" "grep -q 'bad commands 0' '$tmp/c_l
 check "hydroarc::c consumer: hydroarc_version() is the project version" \
   "grep -q '^c_loop: hydroarc $version,' '$tmp/c_loop.out'"
 check "hydroarc::c consumer runs the installed library" \
-  "ldd '$tmp/consumer/c_loop_consumer' | grep -q 'libhydroarc_c.so => $libdir/'"
+  "ldd '$tmp/consumer/c_loop_consumer' | grep -q 'libhydroarc_c.so.2 => $libdir/'"
 
 # 3. pkg-config.
 export PKG_CONFIG_PATH="$libdir/pkgconfig"
@@ -90,7 +90,7 @@ LD_LIBRARY_PATH="$libdir" "$tmp/c_loop_pc" > "$tmp/c_loop_pc.out" 2>&1
 check "pkg-config build runs: bad commands 0" "grep -q 'bad commands 0' '$tmp/c_loop_pc.out'" ||
   cat "$tmp/c_loop_pc.out"
 check "pkg-config build runs the installed library" \
-  "LD_LIBRARY_PATH='$libdir' ldd '$tmp/c_loop_pc' | grep -q 'libhydroarc_c.so => $libdir/'"
+  "LD_LIBRARY_PATH='$libdir' ldd '$tmp/c_loop_pc' | grep -q 'libhydroarc_c.so.2 => $libdir/'"
 
 # 4a. Link interfaces in the installed export: every LINK property of a target
 # (INTERFACE_LINK_LIBRARIES, IMPORTED_LINK_*), from all hydroarcTargets*.cmake.

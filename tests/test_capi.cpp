@@ -168,6 +168,11 @@ TEST(CApi, ChamberPressuresReachTheControllerWithTheBitsOfCpp) {
 
 // A chamber field without its bit is absent, whatever it holds: a
 // zero-initialised measurement never reads as p_A = p_B = 0 Pa (p_L = 0).
+TEST(CApi, TheLibrarysAbiIsTheHeaders) {
+  EXPECT_EQ(hydroarc_c_abi(), HYDROARC_C_ABI);
+  EXPECT_EQ(HYDROARC_C_ABI, 2);
+}
+
 TEST(CApi, AChamberPressureWithoutItsBitIsAbsent) {
   char err[256];
   hydroarc_controller* a = hydroarc_controller_create("", err, sizeof err);

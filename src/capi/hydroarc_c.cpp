@@ -185,6 +185,10 @@ void hydroarc_plant_destroy(hydroarc_plant* p) {
   delete p;
 }
 
+int hydroarc_c_abi(void) {
+  return HYDROARC_C_ABI;
+}
+
 const char* hydroarc_version(void) {
   return HYDROARC_VERSION;
 }

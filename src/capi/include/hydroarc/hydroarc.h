@@ -120,6 +120,9 @@ double hydroarc_plant_true_rate(const hydroarc_plant* p);
 /* Frees the plant; NULL is ignored. */
 void hydroarc_plant_destroy(hydroarc_plant* p);
 
+/* The C ABI revision the library was built with (HYDROARC_C_ABI of its header): a
+ * program can check it against the HYDROARC_C_ABI it was compiled with. */
+int hydroarc_c_abi(void);
 /* The library's version (project(VERSION)), a static string. */
 const char* hydroarc_version(void);
 
