@@ -79,6 +79,19 @@ bad "step ratio" "simulation.plant_step_s" --set simulation.plant_step_s=3e-5
 printf '[plant]\nbulk_modulus_Pa = "stiff"\n' > "$tmp/bad.toml"
 bad "bad file value" "plant.bulk_modulus_Pa" "$tmp/bad.toml"
 bad "missing file" "nope.toml" "$tmp/nope.toml"
+# A regular file its reader may not open: only a user without the right meets it,
+# so as root the check runs the binary as nobody (when nobody can run it at all).
+as_nobody=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+if [ "$(id -u)" -eq 0 ] && command -v setpriv > /dev/null &&
+  "${as_nobody[@]}" "$bin" --version > /dev/null 2>&1; then
+  chmod 755 "$tmp" && mkdir -m 755 "$tmp/unreadable"
+  printf '[plant]\ninertia_kgm2 = 0.03\n' > "$tmp/unreadable/secret.toml"
+  chmod 000 "$tmp/unreadable/secret.toml"
+  "${as_nobody[@]}" "$bin" run "$tmp/unreadable/secret.toml" --out "$tmp/unreadable/out" \
+    > /dev/null 2> "$tmp/unreadable.err"
+  check "an unreadable file: exit 2, says why" \
+    "[ $? -eq 2 ] && grep -q 'a readable TOML file (Permission denied)' '$tmp/unreadable.err'"
+fi
 # A run that no longer follows (finite, max error >= 0.1 rad: "unstable" in the one
 # status vocabulary, docs/results.md) says so and exits 1 (its files are kept).
 "$bin" run --set plant.u_max_V=0.01 --set controller.u_max_V=0.01 --set simulation.duration_s=2 \
