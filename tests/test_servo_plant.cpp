@@ -214,16 +214,20 @@ TEST(ServoOil, BulkModulusIsMinusVdpdVOfTheMixture) {
   servo::OilParams o;
   o.air_fraction = 0.01;
   o.air_reference_pressure_Pa = 1e5;
-  o.air_polytropic_index = 1.2;
   const double beta = 1.5e9;
-  for (double p : {2e5, 1e6, 8e6}) {
-    // V(p) = (1 - eps) exp(-(p - p0)/beta) + eps (p0/p)^(1/n), per unit mixture volume at p0.
-    const auto vol = [&](double q) {
-      return (1 - 0.01) * std::exp(-(q - 1e5) / beta) + 0.01 * std::pow(1e5 / q, 1 / 1.2);
-    };
-    const double d = 1e-4 * p;
-    const double dvdp = (vol(p + d) - vol(p - d)) / (2 * d);
-    EXPECT_NEAR(servo::airBulkModulus(o, beta, p) / (-vol(p) / dvdp), 1.0, 1e-6) << p;
+  // Isothermal (n = 1, the default's shortcut), adiabatic-like and a large index.
+  for (const double n : {1.0, 1.2, 10.0}) {
+    o.air_polytropic_index = n;
+    for (double p : {2e5, 1e6, 8e6}) {
+      // V(p) = (1 - eps) exp(-(p - p0)/beta) + eps (p0/p)^(1/n), per unit mixture volume at p0.
+      const auto vol = [&](double q) {
+        return (1 - 0.01) * std::exp(-(q - 1e5) / beta) + 0.01 * std::pow(1e5 / q, 1 / n);
+      };
+      const double d = 1e-4 * p;
+      const double dvdp = (vol(p + d) - vol(p - d)) / (2 * d);
+      EXPECT_NEAR(servo::airBulkModulus(o, beta, p) / (-vol(p) / dvdp), 1.0, 1e-6)
+          << "n " << n << ", p " << p;
+    }
   }
   o.air_fraction = 0.0;
   EXPECT_EQ(servo::airBulkModulus(o, beta, 3e6), beta);
