@@ -195,6 +195,21 @@ TEST(Config, TheStatedStableStepBoundIsTheBound) {
   }
 }
 
+TEST(Config, TheStepRefusalNamesTheSpoolLagOnlyWhenThereIsOne) {
+  const auto allowed = [](const std::string& toml) {
+    try {
+      loadScenarioString(toml);
+    } catch (const ConfigError& e) {
+      return e.allowed();
+    }
+    return std::string("accepted");
+  };
+  const std::string stiff = "[simulation]\ncontrol_period_s = 1e-3\nplant_step_s = 1e-3\n";
+  EXPECT_EQ(allowed(stiff).find("spool lag"), std::string::npos) << allowed(stiff);
+  const std::string lag = stiff + "[plant]\nvalve_time_constant_s = 2e-3\n";
+  EXPECT_NE(allowed(lag).find("spool lag 0.002 s"), std::string::npos) << allowed(lag);
+}
+
 TEST(Config, APlantStepOutsideRk4sStableRegionIsRefusedWithTheBound) {
   // 5e-4 at 1 kHz gave RMS 0.34 rad with exit 0, 1e-3 NaN.
   for (const char* step : {"5e-4", "1e-3"}) {

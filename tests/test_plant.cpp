@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <complex>
 
 #include "hydroarc/model/swing_cylinder.hpp"
 #include "hydroarc/sim/rk4.hpp"
@@ -168,4 +169,28 @@ TEST(Plant, SemiStrictTermsWithLeakageByHand) {
   // The plant's own pressure equation with the valve closed: dp_L/dt = S_c f3.
   const PlantState d = plant.derivative(PlantState{0.1, w, pl, 0.0}, 0.0, 30.0);
   EXPECT_NEAR(d.p_load_Pa, sc * s.f3, 1e-9 * std::fabs(sc * s.f3));
+}
+
+// The fastest linearised mode against the closed form of the 2x2 system
+// d/dt [w, p_L] = M [w, p_L]: a complex pair (the paper's plant) and, with a
+// stiff oil, a real pair, whose faster root is the one that limits RK4.
+TEST(Plant, FastestModeIsTheClosedFormRootOfTheLinearisedSystem) {
+  for (const double beta : {7e8, 1e11}) {
+    SwingCylinderParams p;
+    p.bulk_modulus_Pa = beta;
+    const double I = p.inertia_kgm2, stiff = 4.0 * beta / p.total_volume_m3;
+    const double kc = p.valve_gain * p.u_max_V / (2.0 * std::sqrt(p.supply_pressure_Pa / 3.0));
+    const double m11 = -p.viscous_Nms_per_rad / I, m12 = p.torque_arm_m * p.ram_area_m2 / I;
+    const double m21 = -stiff * p.ram_area_m2 * p.displacement_per_rad_m;
+    const double m22 = -stiff * (p.leakage_m3_per_sPa + kc);
+    const double tr = m11 + m22, det = m11 * m22 - m12 * m21;
+    const double disc = tr * tr / 4.0 - det;
+    const std::complex<double> want =
+        disc < 0.0 ? std::complex<double>(tr / 2.0, std::sqrt(-disc))
+                   : std::complex<double>(tr / 2.0 - std::sqrt(disc), 0.0);  // the faster
+    const std::complex<double> got = plantModes(p).hydraulic;
+    EXPECT_NEAR(got.real(), want.real(), 1e-9 * std::abs(want)) << beta;
+    EXPECT_NEAR(got.imag(), want.imag(), 1e-9 * std::abs(want)) << beta;
+    EXPECT_EQ(beta > 1e10, disc > 0.0) << "the stiff oil's pair is real";
+  }
 }

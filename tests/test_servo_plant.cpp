@@ -662,6 +662,11 @@ TEST(ServoValidate, RefusesRelationsNamingTheKeys) {
   sc.servo.valve.overlap_bt_V = 1.5;
   EXPECT_EQ(refusedKey(sc), "plant.valve.overlap_bt_V");
   sc = twoChamberScenario();
+  sc.servo.valve.null_bias_V = sc.plant.u_max_V;  // a bias of the whole stroke: refused
+  EXPECT_EQ(refusedKey(sc), "plant.valve.null_bias_V");
+  sc.servo.valve.null_bias_V = std::nextafter(sc.plant.u_max_V, 0.0);
+  EXPECT_EQ(refusedKey(sc), "");
+  sc = twoChamberScenario();
   sc.servo.oil.vapour_pressure_Pa = 3e5;
   EXPECT_EQ(refusedKey(sc), "plant.oil.vapour_pressure_Pa");
   sc = twoChamberScenario();

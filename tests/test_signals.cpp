@@ -331,3 +331,17 @@ TEST(BandLimitedNoise, StreamsAreTheSaltedSeedsOfTheirSources) {
   const Measurement m = sensor.measure(0.0, PlantState{0.0, 0.0, 0.0, 0.0});
   EXPECT_EQ(m.p_load_Pa, zs.next());
 }
+
+// Outside [0, 1] the profile rests at its ends: s = 0 before a move, s = 1
+// after it, every derivative 0 (the move never overshoots, whoever calls it).
+TEST(Reference, SepticRestsAtItsEndsOutsideTheMove) {
+  const auto start = PointToPointReference::septic(0.0);
+  const auto end = PointToPointReference::septic(1.0);
+  for (double tau : {1.0 + 1e-12, 1.5, 3.0, 20.0}) {
+    EXPECT_EQ(PointToPointReference::septic(tau), end) << tau;
+  }
+  for (double tau : {-1e-12, -0.5, -7.0}) {
+    EXPECT_EQ(PointToPointReference::septic(tau), start) << tau;
+  }
+  EXPECT_EQ(end[0], 1.0);
+}
