@@ -795,6 +795,9 @@ TEST(ServoSensors, RefusedOnTheLoadPressurePlant) {
   Scenario sc;
   sc.sensors.chamber_b.enabled = true;
   EXPECT_EQ(refusedKey(sc), "sensors.chamber_b.enabled");
+  Scenario a;  // each sensor on its own
+  a.sensors.chamber_a.enabled = true;
+  EXPECT_EQ(refusedKey(a), "sensors.chamber_a.enabled");
 }
 
 // ---------------------------------------------------------------- controllers
