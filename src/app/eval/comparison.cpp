@@ -169,7 +169,7 @@ bool isComparisonDirectoryFile(const std::string& name) {
   static const char* const kKnown[] = {"comparison.csv", "comparison.md", "report.html"};
   const bool figure =
       name.rfind("comparison_", 0) == 0 && (name.ends_with(".png") || name.ends_with(".svg"));
-  return figure || isKnownOrItsTemporary(name, kKnown);
+  return figure || isOneOf(name, kKnown);
 }
 
 std::string renderComparisonCsv(const Comparison& c) {
@@ -190,11 +190,7 @@ std::string renderComparisonCsv(const Comparison& c) {
     forEachSummaryField(s, [&o](const SummaryField& f, auto v) {
       if (!f.in(kInComparison)) return;
       o += ',';
-      if constexpr (std::is_same_v<decltype(v), long>) {
-        o += std::to_string(v);
-      } else {
-        o += formatDouble(v);
-      }
+      o += summaryFieldText(v);
     });
     o += std::string(",") + (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
          formatDouble(e.rms_ratio) + "," + formatDouble(e.max_ratio) + "," + (e.best ? "1" : "0") +

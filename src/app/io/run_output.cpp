@@ -517,7 +517,7 @@ bool isRunDirectoryFile(const std::string& name) {
       "timeseries.csv",     "timeseries.h5",      "summary.json",
       "config.toml",        "fig2_tracking.png",  "fig2_tracking.svg",
       "fig3_estimates.png", "fig3_estimates.svg", "report.html"};
-  return isKnownOrItsTemporary(name, kKnown);
+  return isOneOf(name, kKnown);
 }
 
 namespace {
@@ -550,20 +550,19 @@ std::string temporaryBase(const std::string& name) {
   return "";
 }
 
-bool isKnownOrItsTemporary(const std::string& name, std::span<const char* const> known) {
+bool isOneOf(const std::string& name, std::span<const char* const> known) {
   for (const char* k : known) {
     if (name == k) return true;
   }
-  // Temporaries left by an atomic writer that was killed: "." + a known name
-  // + ".tmp." + digits.
-  for (const char* k : known) {
-    const std::string prefix = std::string(".") + k + ".tmp.";
-    if (name.size() > prefix.size() && name.rfind(prefix, 0) == 0 &&
-        name.find_first_not_of("0123456789", prefix.size()) == std::string::npos) {
-      return true;
-    }
-  }
   return false;
+}
+
+std::string summaryFieldText(double v) {
+  return formatDouble(v);
+}
+
+std::string summaryFieldText(long v) {
+  return std::to_string(v);
 }
 
 RunDirectory::RunDirectory(const std::string& out_dir, OwnFile own_file)

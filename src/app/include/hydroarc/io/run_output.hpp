@@ -64,9 +64,13 @@ void checkFreeSpace(const std::string& out_dir, std::uintmax_t bytes);
 /// and what `hydroarc plot` writes there. Anything else makes RunDirectory
 /// refuse to replace the directory.
 bool isRunDirectoryFile(const std::string& name);
-/// Whether `name` is one of `known` or the temporary an atomic writer of one
-/// leaves when killed ("." + name + ".tmp." + digits).
-bool isKnownOrItsTemporary(const std::string& name, std::span<const char* const> known);
+/// Whether `name` is one of `known` (a writer's temporary of one is its own
+/// too: RunDirectory checks temporaryBase(name) as well).
+bool isOneOf(const std::string& name, std::span<const char* const> known);
+/// A field of the results schema as runs.csv and comparison.csv write it: a
+/// real in shortest round-trip form, a count in digits.
+std::string summaryFieldText(double v);
+std::string summaryFieldText(long v);
 /// The file a writer's temporary stands for: ".NAME.tmp.<pid>" (C++) and
 /// ".NAME.<pid>.<hex>.tmp" (hydroarc.plot) give NAME; anything else "".
 std::string temporaryBase(const std::string& name);
