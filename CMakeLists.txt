@@ -65,7 +65,8 @@ set_target_properties(c_loop PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_link_libraries(c_loop PRIVATE hydroarc::c m)
 target_compile_options(c_loop PRIVATE ${HYDROARC_WARNINGS})
 
-add_executable(hydroarc_cli apps/hydroarc_main.cpp)
+add_executable(hydroarc_cli apps/cli/main.cpp apps/cli/common.cpp apps/cli/run.cpp
+  apps/cli/tune.cpp apps/cli/compare.cpp apps/cli/campaign.cpp apps/cli/plot.cpp apps/cli/keys.cpp)
 set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
 target_link_libraries(hydroarc_cli PRIVATE hydroarc::app CLI11::CLI11)
 target_compile_options(hydroarc_cli PRIVATE ${HYDROARC_WARNINGS})

@@ -1,0 +1,90 @@
+// hydroarc plot DIR: figures and report.html of a run, comparison or campaign
+// directory, by python3 -m hydroarc.plot.
+#include <spawn.h>
+#include <sys/wait.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "command.hpp"
+
+// The interpreter and the source tree's python/ directory, set by CMake.
+#ifndef HYDROARC_PYTHON_EXECUTABLE
+#define HYDROARC_PYTHON_EXECUTABLE "/usr/bin/python3"
+#endif
+#ifndef HYDROARC_PYTHON_DIR
+#error "HYDROARC_PYTHON_DIR (the source python/ directory) must be defined by the build"
+#endif
+
+extern char** environ;
+
+namespace hydroarc::cli {
+namespace {
+
+// PYTHONPATH=<source python/>[:$PYTHONPATH] python3 -m hydroarc.plot DIR, with
+// no shell in between; returns the child's exit code.
+int plotCommand(const std::string& dir) {
+  const std::string python = HYDROARC_PYTHON_EXECUTABLE;
+  std::string pythonpath = std::string("PYTHONPATH=") + HYDROARC_PYTHON_DIR;
+  std::vector<std::string> env_store;
+  for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
+    if (std::strncmp(*e, "PYTHONPATH=", 11) == 0) {
+      if ((*e)[11] != '\0') pythonpath += std::string(":") + (*e + 11);
+    } else {
+      env_store.emplace_back(*e);
+    }
+  }
+  env_store.push_back(pythonpath);
+  std::vector<char*> envp;
+  for (auto& e : env_store) envp.push_back(e.data());
+  envp.push_back(nullptr);
+
+  std::vector<std::string> args_store = {python, "-m", "hydroarc.plot", dir};
+  std::vector<char*> argv;
+  for (auto& a : args_store) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  std::fflush(stdout);
+  std::fflush(stderr);
+  pid_t pid = 0;
+  const int err = ::posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv.data(), envp.data());
+  if (err != 0) {
+    std::fprintf(stderr, "hydroarc: failure: cannot run %s: %s\n", python.c_str(),
+                 std::strerror(err));
+    return 1;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      std::fprintf(stderr, "hydroarc: failure: waiting for %s: %s\n", python.c_str(),
+                   std::strerror(errno));
+      return 1;
+    }
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) {
+    std::fprintf(stderr, "hydroarc: failure: %s killed by signal %d\n", python.c_str(),
+                 WTERMSIG(status));
+    return 128 + WTERMSIG(status);
+  }
+  return 1;
+}
+
+}  // namespace
+
+Command addPlotCommand(CLI::App& app) {
+  auto dir = std::make_shared<std::string>();
+  CLI::App* plot = app.add_subcommand(
+      "plot",
+      "figures and report.html of a run, comparison or campaign directory (python3 -m "
+      "hydroarc.plot)");
+  plot->add_option("dir", *dir, "run, comparison or campaign directory")->required();
+  plot->footer("Example: hydroarc plot results/paper");
+  return {plot, [dir] { return plotCommand(*dir); }};
+}
+
+}  // namespace hydroarc::cli
