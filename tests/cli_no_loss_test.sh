@@ -157,4 +157,19 @@ check "every command's --help ends with an example" \
   [ "${COMPREPLY[*]}" = plant.inertia_kgm2= ]
 ) 2> /dev/null
 check "bash completion: commands and --set keys" "[ $? -eq 0 ]"
+# --- a --set the chosen controller never reads: a warning, the run unchanged
+"$bin" run --out "$tmp/unread" "${short[@]}" --set pid.kp=3 --quiet > /dev/null 2> "$tmp/unread.err"
+check "run nnarc --set pid.kp: exit 0 with a warning naming the key and its reader" \
+  "[ $? -eq 0 ] && grep -q 'warning: --set pid.kp=3 has no effect: controller nnarc never reads it (read by pid only)' '$tmp/unread.err'"
+"$bin" run --controller nnarc_dc --out "$tmp/unread2" "${short[@]}" --set controller.adapt=false \
+  --quiet > /dev/null 2> "$tmp/unread2.err"
+check "nnarc_dc --set controller.adapt: warned (the nnarc networks' switch)" \
+  "grep -q 'controller nnarc_dc never reads it' '$tmp/unread2.err'"
+"$bin" run --controller pid --out "$tmp/unread3" "${short[@]}" --set pid.kp=3 \
+  --set plant.inertia_kgm2=0.9 --quiet > /dev/null 2> "$tmp/unread3.err"
+check "a key the controller reads, or a plant key: no warning" "[ ! -s '$tmp/unread3.err' ]"
+"$bin" campaign "$tmp/a.toml" --set arc.k2=2 --set campaign.samples=1 --quiet --out "$tmp/unread4" \
+  > /dev/null 2> "$tmp/unread4.err"
+check "campaign of pid --set arc.k2: warned, campaign.samples not" \
+  "grep -q 'arc.k2=2 has no effect' '$tmp/unread4.err' && ! grep -q 'campaign.samples' '$tmp/unread4.err'"
 exit $fail

@@ -88,6 +88,7 @@ int campaignCommand(const CampaignArgs& a) {
   }
 #endif
   const CampaignPlan plan = make_plan();
+  warnUnreadSets(a.sets, plan.controllers);
   if (a.print_scenario || a.sample >= 0) {
     if (!a.print_scenario || !a.out_dir.empty()) {
       throw ConfigError("--sample", std::to_string(a.sample),

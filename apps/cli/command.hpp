@@ -47,6 +47,11 @@ std::vector<std::string> controllerNames();
 // --controller values (names or "all"; empty = all), without repeats.
 std::vector<ControllerType> controllerList(const std::vector<std::string>& names);
 
+// A warning on stderr for each --set of a scenario key that none of `types`
+// reads (pid.kp with controller nnarc): the run is right, the --set does nothing.
+// Other keys (campaign.*, draw.*) are the caller's to check.
+void warnUnreadSets(const std::vector<std::string>& sets, const std::vector<ControllerType>& types);
+
 // " (did you mean 'run'?)" for the nearest of `words` within two edits, or a
 // word it begins; "" when none is near.
 std::string didYouMean(const std::string& word, const std::vector<std::string>& words);

@@ -1,6 +1,7 @@
 // What several commands share: the scenario a run resolves, controller names,
 // the provenance comment, and the "did you mean" of a mistyped word.
 #include <algorithm>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,29 @@ std::vector<ControllerType> controllerList(const std::vector<std::string>& names
   }
   if (out.empty()) out.assign(kAllControllerTypes.begin(), kAllControllerTypes.end());
   return out;
+}
+
+void warnUnreadSets(const std::vector<std::string>& sets,
+                    const std::vector<ControllerType>& types) {
+  for (const auto& set : sets) {
+    std::vector<ControllerType> readers;
+    try {
+      readers = controllersReadingKey(splitAssignment(set).key);
+    } catch (const ConfigError&) {
+      continue;  // not a scenario key
+    }
+    const bool read = std::any_of(types.begin(), types.end(), [&](ControllerType t) {
+      return std::find(readers.begin(), readers.end(), t) != readers.end();
+    });
+    if (read) continue;
+    std::vector<std::string> chosen, by;
+    for (ControllerType t : types) chosen.emplace_back(controllerName(t));
+    for (ControllerType t : readers) by.emplace_back(controllerName(t));
+    std::fprintf(
+        stderr, "hydroarc: warning: --set %s has no effect: %s %s never %s it (read by %s only)\n",
+        set.c_str(), chosen.size() == 1 ? "controller" : "controllers", joinWords(chosen).c_str(),
+        chosen.size() == 1 ? "reads" : "read", joinWords(by).c_str());
+  }
 }
 
 namespace {

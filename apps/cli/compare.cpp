@@ -24,6 +24,7 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
   opt.threads = threads;
   opt.overrides = sets;
   opt.controllers = controllerList(names);
+  warnUnreadSets(sets, opt.controllers);
   // Created once every run has loaded and validated, so bad input prints no
   // progress; one step per finished simulation (controller x scenario).
   std::unique_ptr<Progress> progress;

@@ -35,6 +35,7 @@ int runCommand(const RunArgs& a) {
   std::vector<std::string> sets = a.sets;
   if (!a.controller.empty()) sets.insert(sets.begin(), "controller.type=" + a.controller);
   const Scenario sc = resolveScenario(a.config, a.withs, sets, a.force_gains);
+  warnUnreadSets(a.sets, {sc.controller.type});
   const std::string& out_dir = a.out_dir;
   const bool quiet = a.quiet;
   const OutputParams& op = sc.output;

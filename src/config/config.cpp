@@ -16,6 +16,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/scenario_schema.hpp"
 
 namespace hydroarc {
@@ -336,18 +337,43 @@ void applyScenarioFile(Scenario& sc, const std::string& path) {
   applyScenarioString(sc, ss.str(), path);
 }
 
-void applyOverride(Scenario& sc, std::string_view assignment) {
+Assignment splitAssignment(std::string_view assignment, std::string_view option) {
   const auto eq = assignment.find('=');
-  if (eq == std::string_view::npos || eq == 0) {
-    throw ConfigError("--set", "\"" + std::string(assignment) + "\"", "the form key=value");
-  }
   auto trim = [](std::string_view s) {
     while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
     while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
     return s;
   };
-  const std::string key(trim(assignment.substr(0, eq)));
-  const std::string text(trim(assignment.substr(eq + 1)));
+  if (eq == std::string_view::npos || trim(assignment.substr(0, eq)).empty()) {
+    throw ConfigError(std::string(option), "\"" + std::string(assignment) + "\"",
+                      "the form key=value");
+  }
+  return {std::string(trim(assignment.substr(0, eq))),
+          std::string(trim(assignment.substr(eq + 1)))};
+}
+
+std::vector<ControllerType> controllersReadingKey(std::string_view key) {
+  const Spec* spec = registry().find(key);
+  if (spec == nullptr) {
+    throw ConfigError(std::string(key), "(a key)",
+                      "no such key (run 'hydroarc keys' for the list)");
+  }
+  // Where the key's value lives says which controller reads it.
+  static Scenario probe;
+  const void* field = spec->real      ? static_cast<const void*>(&spec->real(probe))
+                      : spec->integer ? static_cast<const void*>(&spec->integer(probe))
+                      : spec->boolean ? static_cast<const void*>(&spec->boolean(probe))
+                      : spec->text    ? static_cast<const void*>(&spec->text(probe))
+                                      : nullptr;  // a choice: controller.type, the plant's
+  std::vector<ControllerType> out;
+  for (ControllerType t : kAllControllerTypes) {
+    if (field == nullptr || controllerReadsField(probe.controller, t, field)) out.push_back(t);
+  }
+  return out;
+}
+
+void applyOverride(Scenario& sc, std::string_view assignment) {
+  const auto [key, text] = splitAssignment(assignment);
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {
     throw ConfigError(key, "\"" + text + "\"", "no such key (run 'hydroarc keys' for the list)");

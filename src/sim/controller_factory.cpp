@@ -1,5 +1,7 @@
 #include "hydroarc/sim/controller_factory.hpp"
 
+#include <functional>
+
 #include "hydroarc/control/arc.hpp"
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/control/nnarc_dc.hpp"
@@ -38,6 +40,31 @@ BuiltController makeController(const Scenario& sc) {
       break;
   }
   return b;
+}
+
+namespace {
+
+// Whether p lies in the storage of block (std::less: a total order on pointers).
+template <class Block>
+bool inside(const Block& block, const void* p) {
+  const auto* begin = reinterpret_cast<const unsigned char*>(&block);
+  const auto* q = static_cast<const unsigned char*>(p);
+  std::less<const unsigned char*> lt;
+  return !lt(q, begin) && lt(q, begin + sizeof(Block));
+}
+
+}  // namespace
+
+bool controllerReadsField(const ControllerConfig& c, ControllerType t, const void* field) {
+  using T = ControllerType;
+  if (inside(c.nnarc, field)) {
+    if (t == T::kDrc && field == &c.nnarc.adapt) return false;
+    return t == T::kNnarc || t == T::kDrc || t == T::kNnarcState;
+  }
+  if (inside(c.pid, field)) return t == T::kPid;
+  if (inside(c.arc, field)) return t == T::kArc;
+  if (inside(c.nnarc_dc, field)) return t == T::kNnarcDc;
+  return true;
 }
 
 Recording simulateScenario(const Scenario& sc) {

@@ -365,17 +365,7 @@ bool isArrayField(std::string_view f) {
 
 void applySet(toml::table& doc, std::vector<std::string>& scenario_sets,
               const std::string& assignment) {
-  const auto eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) {
-    throw ConfigError("--set", "\"" + assignment + "\"", "the form key=value");
-  }
-  auto trim = [](std::string s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.erase(s.begin());
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.pop_back();
-    return s;
-  };
-  const std::string key = trim(assignment.substr(0, eq));
-  const std::string value = trim(assignment.substr(eq + 1));
+  const auto [key, value] = splitAssignment(assignment);
   const std::string allowed =
       "campaign.<" + listText(kCampaignKeys) + ">, draw.<N>.<" + listText(kDrawKeys) +
       "> (N from 0, in file order) or a scenario key (applied to every base)";

@@ -50,6 +50,20 @@ void applyScenarioFile(Scenario& sc, const std::string& path);
 /// Applies "key=value" with the key's type and range; throws ConfigError.
 void applyOverride(Scenario& sc, std::string_view assignment);
 
+/// "key = value" split at its first '=', blanks around each part trimmed: the
+/// one parser of --set for scenarios and campaign specs. ConfigError naming
+/// `option` unless the form is key=value with a key.
+struct Assignment {
+  std::string key;
+  std::string value;
+};
+Assignment splitAssignment(std::string_view assignment, std::string_view option = "--set");
+
+/// The controllers that read a key: all of them for a key outside the gains
+/// blocks (the plant, the nominal model...), else those of its block (pid.* only
+/// pid; see controllerReadsField). ConfigError for an unknown key.
+std::vector<ControllerType> controllersReadingKey(std::string_view key);
+
 /// The fully resolved scenario as TOML (every key, full precision).
 std::string toToml(const Scenario& sc);
 

@@ -24,6 +24,13 @@ struct BuiltController {
 /// Throws ConfigError for parameters a controller rejects.
 BuiltController makeController(const Scenario& sc);
 
+/// Whether controller t reads the value at `field`, an address inside c (or
+/// outside it: then true). Mirrors makeController: every controller reads the
+/// nominal model; nnarc, drc and nnarc_state read c.nnarc (drc not its adapt,
+/// which it forces off), pid c.pid, arc c.arc, nnarc_dc c.nnarc_dc. For the
+/// warning of a --set that the chosen controller would never read.
+bool controllerReadsField(const ControllerConfig& c, ControllerType t, const void* field);
+
 /// Builds the controller of sc and runs the closed loop with it.
 Recording simulateScenario(const Scenario& sc);
 
