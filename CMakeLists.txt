@@ -59,6 +59,7 @@ add_subdirectory(src/sim)
 add_subdirectory(src/config)
 add_subdirectory(src/app)
 add_subdirectory(src/capi)
+add_subdirectory(src/matlab)  # hydroarc_mex.mex when Octave is found (HYDROARC_BUILD_OCTAVE)
 
 add_executable(c_loop examples/c_loop.c)
 set_target_properties(c_loop PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
