@@ -51,7 +51,7 @@ sanitize: deps
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPython3_EXECUTABLE=$(PYTHON) \
 	  -DCMAKE_C_FLAGS="$(SAN_FLAGS)" -DCMAKE_CXX_FLAGS="$(SAN_FLAGS)" \
 	  -DCMAKE_EXE_LINKER_FLAGS="$(SAN_FLAGS)" -DCMAKE_SHARED_LINKER_FLAGS="$(SAN_FLAGS)" \
-	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_BUILD_BENCH=OFF
+	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_BUILD_OCTAVE=OFF -DHYDROARC_BUILD_BENCH=OFF
 	cmake --build build-asan -j $(JOBS)
 	ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 	  ctest --test-dir build-asan --output-on-failure -j $(JOBS) -LE 'long|mpi'
@@ -66,7 +66,7 @@ fuzz: deps
 	  -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
 	  -DCMAKE_C_FLAGS="$(FUZZ_FLAGS)" -DCMAKE_CXX_FLAGS="$(FUZZ_FLAGS)" \
 	  -DHYDROARC_FUZZ=ON -DHYDROARC_BUILD_TESTS=OFF -DHYDROARC_BUILD_BENCH=OFF \
-	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_WARNINGS_AS_ERRORS=OFF
+	  -DHYDROARC_BUILD_PYTHON=OFF -DHYDROARC_BUILD_OCTAVE=OFF -DHYDROARC_WARNINGS_AS_ERRORS=OFF
 	cmake --build build-fuzz -j $(JOBS) --target fuzz_config fuzz_set fuzz_campaign
 	for t in config set campaign; do \
 	  mkdir -p build-fuzz/corpus/$$t && \

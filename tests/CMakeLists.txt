@@ -138,6 +138,36 @@ add_test(NAME python.pytest
   WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
+# Octave through hydroarc_mex.mex (src/matlab, docs/matlab.md): the paper loop
+# stepped from Octave (examples/octave/paper_loop.m) has `hydroarc run`'s
+# summary.json bit for bit; every error path is an Octave error, never a crash.
+# --no-history: Octave 7 otherwise reports a failed history save at exit.
+if(TARGET hydroarc_mex AND HYDROARC_OCTAVE_CLI)
+  foreach(t paper_loop errors)
+    add_test(NAME octave.${t}
+      COMMAND ${CMAKE_COMMAND} -E env HYDROARC_MEX_DIR=$<TARGET_FILE_DIR:hydroarc_mex>
+              HYDROARC_BIN=$<TARGET_FILE:hydroarc_cli> HYDROARC_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+              ${HYDROARC_OCTAVE_CLI} --norc --quiet --no-history
+              ${CMAKE_CURRENT_SOURCE_DIR}/octave/test_${t}.m
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+endif()
+
+# The notebooks of examples/notebooks, stored without outputs, executed with
+# nbclient (Debian's python3-nbclient, python3-ipykernel) against this build's
+# package; any error or failed assert fails the test.
+if(HYDROARC_BUILD_PYTHON)
+  foreach(nb paper campaign)
+    add_test(NAME notebooks.${nb}
+      COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
+              HYDROARC_BIN=$<TARGET_FILE:hydroarc_cli> MPLBACKEND=Agg
+              PYDEVD_DISABLE_FILE_VALIDATION=1
+              ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/notebooks/run_notebook.py
+              ${PROJECT_SOURCE_DIR}/examples/notebooks/${nb}.ipynb 120
+      WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endforeach()
+endif()
+
 # Layering enforced by the build: a layer sees only the headers of the layers
 # it links. The first two probes must fail to compile, for exactly the header
 # they reach for; the third (the same includes through hydroarc::sim) must build.
