@@ -141,4 +141,33 @@ check "libhydroarc_c.so defines none of them" "[ ! -s '$tmp/both' ]" || cat "$tm
 check "libhydroarc_core.a: no toml++ or std::thread symbol" \
   "! nm -C '$libdir/libhydroarc_core.a' | grep -Eq 'toml::|std::thread'"
 
+# 5. hydroarc_mex.mex (when the build has it: Octave's mkoctfile was found):
+# installed with the Octave examples, exporting mexFunction alone, holding
+# nothing of app (as libhydroarc_c.so), needing no hydroarc library, and
+# loading in Octave from the installed directory, outside the tree.
+if [ -f "$build/matlab/hydroarc_mex.mex" ]; then
+  mex="$libdir/hydroarc/matlab/hydroarc_mex.mex"
+  check "installed lib/hydroarc/matlab/hydroarc_mex.mex" "[ -f '$mex' ]"
+  check "installed share/hydroarc/examples/octave/paper_loop.m" \
+    "[ -f '$prefix/share/hydroarc/examples/octave/paper_loop.m' ]"
+  check "hydroarc_mex.mex exports mexFunction alone" \
+    "[ \"\$(nm -D --defined-only '$mex' | awk '\$2 ~ /^[TW]\$/ {print \$3}')\" = mexFunction ]"
+  nm -C --defined-only "$mex" > "$tmp/mex.syms"
+  check "hydroarc_mex.mex holds the core" "grep -q 'hydroarc::RbfNetwork<1>::evaluate' '$tmp/mex.syms'"
+  check "hydroarc_mex.mex: no tuner, comparison or thread-pool symbol by name" \
+    "! grep -Eq '$forbidden' '$tmp/mex.syms'"
+  sed -E 's/^[0-9a-f]+ [A-Za-z] //' "$tmp/mex.syms" | sort -u | comm -12 - "$tmp/app.syms" \
+    > "$tmp/mex_both"
+  check "hydroarc_mex.mex defines none of app's eval functions" "[ ! -s '$tmp/mex_both' ]" ||
+    cat "$tmp/mex_both"
+  check "hydroarc_mex.mex needs no hydroarc library and no build path" \
+    "! readelf -d '$mex' | grep -Eq 'hydroarc|$build'"
+  if command -v octave-cli > /dev/null; then
+    out=$(cd "$tmp" && octave-cli --norc --quiet --no-history --eval \
+      "addpath('$libdir/hydroarc/matlab'); printf('%s\n', hydroarc_mex('version')); r = hydroarc_mex('run', '', {'simulation.duration_s', 0.01; 'simulation.window_start_s', 0}); printf('%d\n', r.summary.samples);" 2>&1)
+    check "installed hydroarc_mex runs in Octave: its version, a 100-sample run" \
+      "[ \"\$out\" = \"$version"$'\n'"100\" ]" || echo "$out"
+  fi
+fi
+
 exit $fail
