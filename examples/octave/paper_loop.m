@@ -1,7 +1,8 @@
-function [summary, cols, wall_s] = paper_loop(config)
+function [summary, cols, wall_s] = paper_loop(varargin)
 % PAPER_LOOP  The paper's closed loop stepped from Octave or MATLAB through hydroarc_mex.
 %   summary = paper_loop()                      % the built-in paper scenario
 %   summary = paper_loop('configs/paper.toml')  % the same values, from the file
+%   summary = paper_loop('', {'controller.type', 'pid'})  % SOURCE and OVERRIDES as hydroarc_mex's
 %   [summary, cols, wall_s] = paper_loop(...)   % also the recorded columns and the loop's time
 %
 % The same sequence as the C++ closed loop (src/sim/closed_loop.cpp), so the
@@ -14,10 +15,10 @@ function [summary, cols, wall_s] = paper_loop(config)
 % The 'vector' forms of measure/reference/state avoid building a struct per
 % call (about 5x cheaper in Octave); the struct forms carry the same values.
 if nargin < 1
-  config = '';  % '' = the built-in paper scenario (configs/paper.toml writes it out)
+  varargin = {''};  % '' = the built-in paper scenario (configs/paper.toml writes it out)
 end
-c = hydroarc_mex('controller_create', config);
-p = hydroarc_mex('plant_create', config);
+c = hydroarc_mex('controller_create', varargin{:});
+p = hydroarc_mex('plant_create', varargin{:});
 % Freed however the function ends (an error, Ctrl-C): handles are not objects.
 cleanup = onCleanup(@() free_handles(c, p));
 
