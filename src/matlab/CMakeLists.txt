@@ -44,8 +44,12 @@ target_link_options(hydroarc_mex PRIVATE -Wl,-Bsymbolic -Wl,--exclude-libs,ALL)
 set_target_properties(hydroarc_mex PROPERTIES PREFIX "" SUFFIX ".mex"
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/matlab)
+# `help hydroarc_mex`: the .m beside the .mex holds the help text (the MEX
+# file takes precedence when called).
+configure_file(hydroarc_mex.m ${PROJECT_BINARY_DIR}/matlab/hydroarc_mex.m COPYONLY)
 # Installed beside the library, with the examples (not part of the CMake package).
 install(TARGETS hydroarc_mex LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/hydroarc/matlab)
+install(FILES hydroarc_mex.m DESTINATION ${CMAKE_INSTALL_LIBDIR}/hydroarc/matlab)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/examples/octave/
         DESTINATION ${CMAKE_INSTALL_DATADIR}/hydroarc/examples/octave)
 

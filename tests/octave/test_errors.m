@@ -128,6 +128,7 @@ try
   m2 = mx('measure', p2);
   check(isfinite(m2.p_A_Pa) && isfinite(m2.p_B_Pa) && m2.p_A_Pa > 0, 'two-chamber: p_A_Pa, p_B_Pa measured');
   mx('destroy', p2);
+  check(~isempty(strfind(evalc('help hydroarc_mex'), 'controller_create')), 'help hydroarc_mex');
   k = mx('keys');
   check(numel(k) > 100 && any(strcmp({k.key}, 'controller.type')), 'keys lists the schema');
 
