@@ -1,5 +1,5 @@
 # Scenario files (TOML), --set, the resolved config.toml and the key listing.
 hydroarc_layer(config STATIC
-  SOURCES config.cpp
+  SOURCES config.cpp keys.cpp registry.cpp
   LINK hydroarc::sim
   PRIVATE_LINK tomlplusplus::tomlplusplus)

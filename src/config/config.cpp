@@ -16,139 +16,17 @@
 #include <type_traits>
 #include <utility>
 
-#include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/scenario_schema.hpp"
+#include "registry.hpp"
 
 namespace hydroarc {
 
 namespace {
 
-/// One key: its schema entry and a typed accessor into the scenario tree.
-struct Spec {
-  std::string key;
-  ParamType type = ParamType::kReal;
-  ParamInfo info;
-  std::string allowed;
-  std::function<double&(Scenario&)> real;
-  std::function<int&(Scenario&)> integer;
-  std::function<bool&(Scenario&)> boolean;
-  std::function<std::string&(Scenario&)> text;
-  std::vector<std::string> choices;
-  std::function<void(Scenario&, std::string_view)> set_choice;
-  std::function<std::string(Scenario&)> get_choice;
-};
-
-/// Visits the scenario's schema (Scenario::visitParams) and records one Spec
-/// per key, its accessor composed from the path of blocks that leads to it.
-template <class Path>
-struct Registrar {
-  std::vector<Spec>& out;
-  Path path;  ///< Scenario& -> the block being visited
-  std::string prefix;
-  std::string root;
-
-  template <class Get>
-  void field(const ParamInfo& info, Get get) {
-    add(prefix + info.name, info, get);
-  }
-  template <class Get>
-  void rootField(const ParamInfo& info, Get get) {
-    add(root + info.name, info, get);
-  }
-  template <class Get>
-  void block(std::string_view p, Get get) {
-    sub(prefix + std::string(p), get);
-  }
-  template <class Get>
-  void rootBlock(std::string_view p, Get get) {
-    sub(root + std::string(p), get);
-  }
-
- private:
-  template <class Get>
-  auto compose(Get get) const {
-    return [ path = path, get ](Scenario & s) -> auto& {
-      return get(path(s));
-    };
-  }
-  template <class Get>
-  void sub(std::string p, Get get) {
-    auto inner = compose(get);
-    using Sub = std::remove_reference_t<decltype(inner(std::declval<Scenario&>()))>;
-    Registrar<decltype(inner)> r{out, inner, std::move(p), root};
-    Sub::visitParams(r);
-  }
-  template <class Get>
-  void add(std::string key, const ParamInfo& info, Get get) {
-    auto acc = compose(get);
-    using T = std::remove_cvref_t<decltype(acc(std::declval<Scenario&>()))>;
-    Spec s;
-    s.key = std::move(key);
-    s.type = paramTypeOf<T>();
-    s.info = info;
-    s.allowed = allowedText<T>(info);
-    if constexpr (std::is_same_v<T, double>) {
-      s.real = acc;
-    } else if constexpr (std::is_same_v<T, int>) {
-      s.integer = acc;
-    } else if constexpr (std::is_same_v<T, bool>) {
-      s.boolean = acc;
-    } else if constexpr (std::is_same_v<T, std::string>) {
-      s.text = acc;
-    } else {
-      for (const auto& c : ChoiceNames<T>::values) s.choices.emplace_back(c.second);
-      s.set_choice = [acc](Scenario& sc, std::string_view v) {
-        for (const auto& [value, name] : ChoiceNames<T>::values) {
-          if (name == v) acc(sc) = value;
-        }
-      };
-      s.get_choice = [acc](Scenario& sc) { return std::string(choiceName(acc(sc))); };
-    }
-    out.push_back(std::move(s));
-  }
-};
-
-std::string table(const std::string& key) {
-  return key.substr(0, key.rfind('.'));
-}
-
-class Registry {
- public:
-  Registry() {
-    const auto identity = [](Scenario& s) -> Scenario& { return s; };
-    Registrar<decltype(identity)> r{specs_, identity, "", ""};
-    Scenario::visitParams(r);
-    // Keys of one table together, tables in the order they first appear (a
-    // block may declare a key of another table: simulation.control_period_s
-    // lives in the nominal model). One [table] each in config.toml.
-    std::map<std::string, std::size_t> first;
-    for (std::size_t i = 0; i < specs_.size(); ++i) first.emplace(table(specs_[i].key), i);
-    std::stable_sort(specs_.begin(), specs_.end(), [&first](const Spec& a, const Spec& b) {
-      return first.at(table(a.key)) < first.at(table(b.key));
-    });
-    for (std::size_t i = 0; i < specs_.size(); ++i) {
-      // Two blocks share the controller. prefix: a name declared twice would
-      // shadow one entry and write the key twice into config.toml.
-      if (!index_.emplace(specs_[i].key, i).second) {
-        throw std::logic_error("schema: key '" + specs_[i].key + "' is declared twice");
-      }
-    }
-  }
-  const std::vector<Spec>& specs() const { return specs_; }
-  const Spec* find(std::string_view key) const {
-    const auto it = index_.find(std::string(key));
-    return it == index_.end() ? nullptr : &specs_[it->second];
-  }
-
- private:
-  std::vector<Spec> specs_;
-  std::map<std::string, std::size_t> index_;
-};
-
-const Registry& registry() {
-  static const Registry r;
-  return r;
-}
+using config_detail::currentValue;
+using config_detail::registry;
+using config_detail::Spec;
+using config_detail::table;
 
 std::string describe(const toml::node& n) {
   std::ostringstream os;
@@ -237,53 +115,7 @@ void applyTable(Scenario& sc, const toml::table& t, const std::string& prefix) {
   }
 }
 
-std::string currentValue(const Spec& s, const Scenario& sc_in) {
-  Scenario& sc = const_cast<Scenario&>(sc_in);  // accessors are shared by get and set
-  switch (s.type) {
-    case ParamType::kReal: {
-      return formatTomlFloat(s.real(sc));
-    }
-    case ParamType::kInteger:
-      return std::to_string(s.integer(sc));
-    case ParamType::kBool:
-      return s.boolean(sc) ? "true" : "false";
-    case ParamType::kString: {
-      std::ostringstream os;
-      os << toml::value<std::string>(s.text(sc));
-      return os.str();
-    }
-    case ParamType::kChoice: {
-      // Built in place: GCC 12's -Wrestrict misfires on "\"" + std::string (PR 105329).
-      std::string v(1, '"');
-      v += s.get_choice(sc);
-      v += '"';
-      return v;
-    }
-  }
-  return "";
-}
-
 }  // namespace
-
-std::vector<KeyInfo> schema() {
-  static const char* kTypes[] = {"real", "integer", "bool", "string", "choice"};
-  const Scenario defaults;
-  std::vector<KeyInfo> out;
-  for (const Spec& s : registry().specs()) {
-    out.push_back(KeyInfo{s.key, kTypes[static_cast<int>(s.type)], s.allowed, s.info.unit,
-                          s.info.source, s.info.doc, currentValue(s, defaults)});
-  }
-  return out;
-}
-
-KeyDomain keyDomain(std::string_view key) {
-  const Spec* spec = registry().find(key);
-  if (spec == nullptr) {
-    throw ConfigError(std::string(key), "(a drawn key)",
-                      "no such key (run 'hydroarc keys' for the list)");
-  }
-  return KeyDomain{spec->type, spec->info.range, spec->allowed};
-}
 
 Scenario loadScenarioString(std::string_view toml_text, std::string_view source_name) {
   Scenario sc;
@@ -352,26 +184,6 @@ Assignment splitAssignment(std::string_view assignment, std::string_view option)
           std::string(trim(assignment.substr(eq + 1)))};
 }
 
-std::vector<ControllerType> controllersReadingKey(std::string_view key) {
-  const Spec* spec = registry().find(key);
-  if (spec == nullptr) {
-    throw ConfigError(std::string(key), "(a key)",
-                      "no such key (run 'hydroarc keys' for the list)");
-  }
-  // Where the key's value lives says which controller reads it.
-  static Scenario probe;
-  const void* field = spec->real      ? static_cast<const void*>(&spec->real(probe))
-                      : spec->integer ? static_cast<const void*>(&spec->integer(probe))
-                      : spec->boolean ? static_cast<const void*>(&spec->boolean(probe))
-                      : spec->text    ? static_cast<const void*>(&spec->text(probe))
-                                      : nullptr;  // a choice: controller.type, the plant's
-  std::vector<ControllerType> out;
-  for (ControllerType t : kAllControllerTypes) {
-    if (field == nullptr || controllerReadsField(probe.controller, t, field)) out.push_back(t);
-  }
-  return out;
-}
-
 void applyOverride(Scenario& sc, std::string_view assignment) {
   const auto [key, text] = splitAssignment(assignment);
   const Spec* spec = registry().find(key);
@@ -404,14 +216,6 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
     throw ConfigError(key, "\"" + text + "\"", spec->allowed);
   }
   applyNode(sc, key, *n);
-}
-
-std::string keyValue(const Scenario& sc, std::string_view key) {
-  const Spec* spec = registry().find(key);
-  if (spec == nullptr) {
-    throw ConfigError(std::string(key), "(read)", "no such key (run 'hydroarc keys' for the list)");
-  }
-  return currentValue(*spec, sc);
 }
 
 std::string toToml(const Scenario& sc) {

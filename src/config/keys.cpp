@@ -1,0 +1,65 @@
+// The key listing (hydroarc keys, docs/parameters.md), a key's domain and
+// current value, and which controllers read it.
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "hydroarc/io/config.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
+#include "registry.hpp"
+
+namespace hydroarc {
+
+using config_detail::currentValue;
+using config_detail::registry;
+using config_detail::Spec;
+
+std::vector<KeyInfo> schema() {
+  static const char* kTypes[] = {"real", "integer", "bool", "string", "choice"};
+  const Scenario defaults;
+  std::vector<KeyInfo> out;
+  for (const Spec& s : registry().specs()) {
+    out.push_back(KeyInfo{s.key, kTypes[static_cast<int>(s.type)], s.allowed, s.info.unit,
+                          s.info.source, s.info.doc, currentValue(s, defaults)});
+  }
+  return out;
+}
+
+KeyDomain keyDomain(std::string_view key) {
+  const Spec* spec = registry().find(key);
+  if (spec == nullptr) {
+    throw ConfigError(std::string(key), "(a drawn key)",
+                      "no such key (run 'hydroarc keys' for the list)");
+  }
+  return KeyDomain{spec->type, spec->info.range, spec->allowed};
+}
+
+std::vector<ControllerType> controllersReadingKey(std::string_view key) {
+  const Spec* spec = registry().find(key);
+  if (spec == nullptr) {
+    throw ConfigError(std::string(key), "(a key)",
+                      "no such key (run 'hydroarc keys' for the list)");
+  }
+  // Where the key's value lives says which controller reads it.
+  static Scenario probe;
+  const void* field = spec->real      ? static_cast<const void*>(&spec->real(probe))
+                      : spec->integer ? static_cast<const void*>(&spec->integer(probe))
+                      : spec->boolean ? static_cast<const void*>(&spec->boolean(probe))
+                      : spec->text    ? static_cast<const void*>(&spec->text(probe))
+                                      : nullptr;  // a choice: controller.type, the plant's
+  std::vector<ControllerType> out;
+  for (ControllerType t : kAllControllerTypes) {
+    if (field == nullptr || controllerReadsField(probe.controller, t, field)) out.push_back(t);
+  }
+  return out;
+}
+
+std::string keyValue(const Scenario& sc, std::string_view key) {
+  const Spec* spec = registry().find(key);
+  if (spec == nullptr) {
+    throw ConfigError(std::string(key), "(read)", "no such key (run 'hydroarc keys' for the list)");
+  }
+  return currentValue(*spec, sc);
+}
+
+}  // namespace hydroarc
