@@ -66,6 +66,9 @@ set_target_properties(c_loop PROPERTIES C_STANDARD 11 C_STANDARD_REQUIRED ON)
 target_link_libraries(c_loop PRIVATE hydroarc::c m)
 target_compile_options(c_loop PRIVATE ${HYDROARC_WARNINGS})
 
+# Where cmake --install puts the Python package, relative to the prefix: Debian's
+# dist-packages, on the path of Debian's python3 for the prefixes /usr and /usr/local.
+set(HYDROARC_INSTALL_PYTHONDIR lib/python3/dist-packages)
 add_executable(hydroarc_cli apps/cli/main.cpp apps/cli/common.cpp apps/cli/run.cpp
   apps/cli/tune.cpp apps/cli/compare.cpp apps/cli/campaign.cpp apps/cli/plot.cpp apps/cli/keys.cpp)
 set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
@@ -90,7 +93,8 @@ endif()
 # `hydroarc plot DIR` runs this interpreter on the source tree's python/ package.
 target_compile_definitions(hydroarc_cli PRIVATE
   HYDROARC_PYTHON_EXECUTABLE="${Python3_EXECUTABLE}"
-  HYDROARC_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python")
+  HYDROARC_PYTHON_DIR="${PROJECT_SOURCE_DIR}/python"
+  HYDROARC_PYTHON_INSTALL_DIR="${HYDROARC_INSTALL_PYTHONDIR}")
 
 # Python package: build/python/hydroarc = the pure-Python modules + the _core extension.
 if(HYDROARC_BUILD_PYTHON)
@@ -100,7 +104,9 @@ if(HYDROARC_BUILD_PYTHON)
   target_link_libraries(hydroarc_python PRIVATE hydroarc::app)
   target_compile_options(hydroarc_python PRIVATE -Wall -Wextra)
   set(HYDROARC_PYDIR ${CMAKE_BINARY_DIR}/python/hydroarc)
-  set_target_properties(hydroarc_python PROPERTIES OUTPUT_NAME _core
+  # INSTALL_RPATH_USE_LINK_PATH: the installed module keeps the HDF5 directory it
+  # links from (Debian puts libhdf5_serial outside the loader's default path).
+  set_target_properties(hydroarc_python PROPERTIES OUTPUT_NAME _core INSTALL_RPATH_USE_LINK_PATH ON
     LIBRARY_OUTPUT_DIRECTORY ${HYDROARC_PYDIR})
   file(GLOB HYDROARC_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/hydroarc/*.py)
   add_custom_target(hydroarc_python_files ALL

@@ -18,6 +18,13 @@ install(TARGETS hydroarc_interface hydroarc_core hydroarc_model hydroarc_sim hyd
 install(FILES ${HYDROARC_GENERATED_INCLUDE_DIR}/hydroarc/version.hpp
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/hydroarc)
 install(TARGETS hydroarc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The Python package (the figures of `hydroarc plot` and the bindings): the
+# installed CLI runs the installed package, never the source tree.
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/hydroarc DESTINATION ${HYDROARC_INSTALL_PYTHONDIR}
+        FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
+if(TARGET hydroarc_python)
+  install(TARGETS hydroarc_python LIBRARY DESTINATION ${HYDROARC_INSTALL_PYTHONDIR}/hydroarc)
+endif()
 install(FILES ${PROJECT_SOURCE_DIR}/share/hydroarc-completion.bash
         DESTINATION ${CMAKE_INSTALL_DATADIR}/bash-completion/completions RENAME hydroarc)
 

@@ -170,4 +170,22 @@ if [ -f "$build/matlab/hydroarc_mex.mex" ]; then
   fi
 fi
 
+
+# 6. The Python package: the installed CLI plots with the installed package,
+# not the source tree's (a marker appended to the installed copy proves which
+# one ran); with the bindings built, the installed package imports its core.
+pydir="$prefix/lib/python3/dist-packages"
+check "installed lib/python3/dist-packages/hydroarc/plot.py" "[ -f '$pydir/hydroarc/plot.py' ]"
+echo 'import os, pathlib; pathlib.Path(os.environ["HYDROARC_INSTALL_MARK"]).touch()' \
+  >> "$pydir/hydroarc/__init__.py"
+"$prefix/bin/hydroarc" run --set simulation.duration_s=0.2 --set simulation.window_start_s=0.1 \
+  --out "$tmp/run" --quiet > /dev/null 2>&1
+HYDROARC_INSTALL_MARK="$tmp/mark" "$prefix/bin/hydroarc" plot "$tmp/run" > /dev/null 2>&1
+check "installed hydroarc plot: figures made by the installed package" \
+  "[ -f '$tmp/run/fig2_tracking.png' ] && [ -f '$tmp/mark' ]"
+if [ -n "$(find "$build/python/hydroarc" -name '_core*.so' 2> /dev/null)" ]; then
+  check "installed package imports its compiled core" \
+    "HYDROARC_INSTALL_MARK=$tmp/mark2 PYTHONPATH='$pydir' '$(cache Python3_EXECUTABLE)' -c 'import hydroarc; hydroarc.Scenario()' "
+fi
+
 exit $fail

@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,17 +20,34 @@
 #ifndef HYDROARC_PYTHON_DIR
 #error "HYDROARC_PYTHON_DIR (the source python/ directory) must be defined by the build"
 #endif
+#ifndef HYDROARC_PYTHON_INSTALL_DIR
+#error "HYDROARC_PYTHON_INSTALL_DIR (the package's directory under the prefix) must be defined"
+#endif
 
 extern char** environ;
 
 namespace hydroarc::cli {
 namespace {
 
-// PYTHONPATH=<source python/>[:$PYTHONPATH] python3 -m hydroarc.plot DIR, with
-// no shell in between; returns the child's exit code.
+// The directory that holds the hydroarc package this binary runs: the installed
+// one (PREFIX/lib/python3/dist-packages beside PREFIX/bin/hydroarc) when the
+// binary is installed, else the source tree's python/ (a build tree).
+std::string pythonPackageDir() {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path installed = exe.parent_path().parent_path() / HYDROARC_PYTHON_INSTALL_DIR;
+    if (fs::is_regular_file(installed / "hydroarc" / "plot.py", ec)) return installed.string();
+  }
+  return HYDROARC_PYTHON_DIR;
+}
+
+// PYTHONPATH=<package dir>[:$PYTHONPATH] python3 -m hydroarc.plot DIR, with no
+// shell in between; returns the child's exit code.
 int plotCommand(const std::string& dir) {
   const std::string python = HYDROARC_PYTHON_EXECUTABLE;
-  std::string pythonpath = std::string("PYTHONPATH=") + HYDROARC_PYTHON_DIR;
+  std::string pythonpath = "PYTHONPATH=" + pythonPackageDir();
   std::vector<std::string> env_store;
   for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
     if (std::strncmp(*e, "PYTHONPATH=", 11) == 0) {

@@ -61,7 +61,7 @@ _STYLE = {
     "grid.alpha": 0.35,
     "grid.linewidth": 0.6,
     "lines.linewidth": 1.3,
-    "axes.formatter.use_mathtext": True,
+    "axes.formatter.use_mathtext": False,  # mathtext tick labels cost ~2 s a run (issue 17)
 }
 
 # --------------------------------------------------------------------------- helpers
@@ -83,7 +83,7 @@ def minmax_decimate(t: np.ndarray, y: np.ndarray, max_points: int = MAX_POINTS):
 
 
 def _sci(ax, axis: str = "y") -> None:
-    fmt = ScalarFormatter(useMathText=True)
+    fmt = ScalarFormatter(useMathText=False)
     fmt.set_powerlimits((-2, 3))
     (ax.yaxis if axis == "y" else ax.xaxis).set_major_formatter(fmt)
 
@@ -100,13 +100,19 @@ def save_figure(fig: Figure, path: Path) -> Path:
     fmt = path.suffix.lstrip(".").lower()
     metadata = {"Date": None} if fmt == "svg" else None
     # reproducible SVG: no date, fixed salt for the element ids
-    with rundir.atomic_output(path) as f, matplotlib.rc_context({"svg.hashsalt": "hydroarc"}):
+    with rundir.atomic_output(path) as f, matplotlib.rc_context(
+        {"svg.hashsalt": "hydroarc", "svg.fonttype": "none"}  # text as text: no glyph paths
+    ):
         fig.savefig(f, format=fmt, dpi=DPI, metadata=metadata)
     return path
 
 
 def _save_both(fig: Figure, directory: Path, stem: str) -> list[Path]:
-    return [save_figure(fig, directory / f"{stem}.png"), save_figure(fig, directory / f"{stem}.svg")]
+    """PNG, then SVG with the PNG's layout: constrained layout runs once, not twice
+    (it is most of a figure's time)."""
+    png = save_figure(fig, directory / f"{stem}.png")
+    fig.set_layout_engine("none")
+    return [png, save_figure(fig, directory / f"{stem}.svg")]
 
 
 def _fmt(v: Any, spec: str = ".3g") -> str:
