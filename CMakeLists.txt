@@ -70,7 +70,7 @@ target_compile_options(c_loop PRIVATE ${HYDROARC_WARNINGS})
 # dist-packages, on the path of Debian's python3 for the prefixes /usr and /usr/local.
 set(HYDROARC_INSTALL_PYTHONDIR lib/python3/dist-packages)
 add_executable(hydroarc_cli apps/cli/main.cpp apps/cli/common.cpp apps/cli/run.cpp
-  apps/cli/tune.cpp apps/cli/compare.cpp apps/cli/campaign.cpp apps/cli/plot.cpp apps/cli/keys.cpp)
+  apps/cli/tune.cpp apps/cli/compare.cpp apps/cli/campaign.cpp apps/cli/python_commands.cpp apps/cli/keys.cpp)
 set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
 target_link_libraries(hydroarc_cli PRIVATE hydroarc::app CLI11::CLI11)
 target_compile_options(hydroarc_cli PRIVATE ${HYDROARC_WARNINGS})

@@ -6,7 +6,7 @@ _hydroarc() {
   cur=${COMP_WORDS[COMP_CWORD]}
   prev=${COMP_WORDS[COMP_CWORD-1]}
   cmd=${COMP_WORDS[1]}
-  local commands="run tune compare campaign plot keys list"
+  local commands="run tune compare campaign plot keys list diff"
   if [ "$COMP_CWORD" -eq 1 ]; then
     COMPREPLY=($(compgen -W "$commands --help --version" -- "$cur"))
     return
@@ -33,7 +33,7 @@ _hydroarc() {
     tune) opts="--controller --config --budget --out --threads --campaign --set --quiet --help" ;;
     compare) opts="--suite --tuned --controller --out --threads --set --quiet --help" ;;
     campaign) opts="--out --threads --resume --quiet --set --print-scenario --sample --controller --scenario --help" ;;
-    plot) opts="--help" ;;
+    plot|diff) opts="--help" ;;
     keys) opts="--markdown --help" ;;
     list) opts="scenarios controllers profiles --suite --tuned --help" ;;
   esac

@@ -146,7 +146,7 @@ check "list profiles of the shipped suite" \
 "$bin" run --controller arc --out "$tmp/rc" "${short[@]}" --quiet > /dev/null 2>&1
 check "run --controller NAME" "[ $? -eq 0 ] && grep -q '^type = \"arc\"' '$tmp/rc/config.toml'"
 check "every command's --help ends with an example" \
-  "for c in run tune compare campaign plot keys list; do \"$bin\" \$c --help | grep -q '^Example: hydroarc '\$c || exit 1; done"
+  "for c in run tune compare campaign plot keys list diff; do \"$bin\" \$c --help | grep -q '^Example: hydroarc '\$c || exit 1; done"
 # bash completion: commands, and --set KEY= from hydroarc keys.
 (
   PATH="$(dirname "$bin"):$PATH"
@@ -172,4 +172,24 @@ check "a key the controller reads, or a plant key: no warning" "[ ! -s '$tmp/unr
   > /dev/null 2> "$tmp/unread4.err"
 check "campaign of pid --set arc.k2: warned, campaign.samples not" \
   "grep -q 'arc.k2=2 has no effect' '$tmp/unread4.err' && ! grep -q 'campaign.samples' '$tmp/unread4.err'"
+# --- hydroarc diff: two runs or comparisons side by side (exit as diff(1))
+"$bin" run --out "$tmp/da" "${short[@]}" --quiet > /dev/null 2>&1
+"$bin" run --out "$tmp/db" "${short[@]}" --quiet > /dev/null 2>&1
+"$bin" run --out "$tmp/dc" "${short[@]}" --set reference.amplitude_rad=0.4 --quiet > /dev/null 2>&1
+"$bin" diff "$tmp/da" "$tmp/db" > "$tmp/dab.out" 2>&1
+check "diff of two runs of one scenario: exit 0, identical series" \
+  "[ $? -eq 0 ] && grep -q '^time series: identical' '$tmp/dab.out' && grep -q '^no difference' '$tmp/dab.out'"
+"$bin" diff "$tmp/da" "$tmp/dc" > "$tmp/dac.out" 2>&1
+check "diff with another amplitude: exit 1, the key, the metrics and the first differing sample" \
+  "[ $? -eq 1 ] && grep -q 'reference.amplitude_rad: 0.5 -> 0.4' '$tmp/dac.out' && grep -Eq '^  rms_error_rad .*[*]$' '$tmp/dac.out' && grep -q '^time series: first difference at row 0, t = 0 s, column u' '$tmp/dac.out'"
+mkdir -p "$tmp/suite1"
+printf '[scenario]\nname = "short"\n[simulation]\nduration_s = 0.2\nwindow_start_s = 0.1\n' > "$tmp/suite1/short.toml"
+"$bin" compare --suite "$tmp/suite1" --tuned "" --controller pid --controller arc --quiet --out "$tmp/ca" > /dev/null 2>&1
+"$bin" compare --suite "$tmp/suite1" --tuned "" --controller pid --quiet --out "$tmp/cb" > /dev/null 2>&1
+"$bin" diff "$tmp/ca" "$tmp/cb" > "$tmp/cab.out" 2>&1
+check "diff of two comparisons: exit 1, the pair only one has" \
+  "[ $? -eq 1 ] && grep -q '^short / arc: only in A' '$tmp/cab.out' && ! grep -q 'short / pid' '$tmp/cab.out'"
+"$bin" diff "$tmp/da" "$tmp/ca" > /dev/null 2> "$tmp/dbad.err"
+check "diff of a run and a comparison: exit 2, saying so" \
+  "[ $? -eq 2 ] && grep -q 'give two of one kind' '$tmp/dbad.err'"
 exit $fail

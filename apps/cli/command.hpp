@@ -30,6 +30,11 @@ Command addCampaignCommand(CLI::App& app);
 Command addPlotCommand(CLI::App& app);
 Command addKeysCommand(CLI::App& app);
 Command addListCommand(CLI::App& app);
+Command addDiffCommand(CLI::App& app);
+
+// PYTHONPATH=<the package's directory>[:$PYTHONPATH] python3 -m MODULE ARGS...,
+// no shell in between (python_commands.cpp); returns the child's exit code.
+int runPythonModule(const std::string& module, const std::vector<std::string>& args);
 
 // --- shared by several commands (common.cpp) ---
 

@@ -41,7 +41,7 @@ int main(int argc, char** argv) {
   // In the order of `hydroarc --help`.
   const std::vector<Command> commands = {
       addRunCommand(app),  addTuneCommand(app), addCompareCommand(app), addCampaignCommand(app),
-      addPlotCommand(app), addKeysCommand(app), addListCommand(app)};
+      addPlotCommand(app), addKeysCommand(app), addListCommand(app),    addDiffCommand(app)};
 
   // A first word that is no command and no option: name the nearest command.
   if (argc > 1 && argv[1][0] != '-') {

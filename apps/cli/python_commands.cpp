@@ -1,5 +1,6 @@
-// hydroarc plot DIR: figures and report.html of a run, comparison or campaign
-// directory, by python3 -m hydroarc.plot.
+// The commands that run a module of the Python package: hydroarc plot DIR
+// (figures and report.html of a run, comparison or campaign directory) and
+// hydroarc diff A B (two run or comparison directories side by side).
 #include <spawn.h>
 #include <sys/wait.h>
 
@@ -43,9 +44,9 @@ std::string pythonPackageDir() {
   return HYDROARC_PYTHON_DIR;
 }
 
-// PYTHONPATH=<package dir>[:$PYTHONPATH] python3 -m hydroarc.plot DIR, with no
-// shell in between; returns the child's exit code.
-int plotCommand(const std::string& dir) {
+}  // namespace
+
+int runPythonModule(const std::string& module, const std::vector<std::string>& args) {
   const std::string python = HYDROARC_PYTHON_EXECUTABLE;
   std::string pythonpath = "PYTHONPATH=" + pythonPackageDir();
   std::vector<std::string> env_store;
@@ -61,7 +62,8 @@ int plotCommand(const std::string& dir) {
   for (auto& e : env_store) envp.push_back(e.data());
   envp.push_back(nullptr);
 
-  std::vector<std::string> args_store = {python, "-m", "hydroarc.plot", dir};
+  std::vector<std::string> args_store = {python, "-m", module};
+  args_store.insert(args_store.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : args_store) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -92,8 +94,6 @@ int plotCommand(const std::string& dir) {
   return 1;
 }
 
-}  // namespace
-
 Command addPlotCommand(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   CLI::App* plot = app.add_subcommand(
@@ -102,7 +102,19 @@ Command addPlotCommand(CLI::App& app) {
       "hydroarc.plot)");
   plot->add_option("dir", *dir, "run, comparison or campaign directory")->required();
   plot->footer("Example: hydroarc plot results/paper");
-  return {plot, [dir] { return plotCommand(*dir); }};
+  return {plot, [dir] { return runPythonModule("hydroarc.plot", {*dir}); }};
+}
+
+Command addDiffCommand(CLI::App& app) {
+  auto dirs = std::make_shared<std::vector<std::string>>(2);
+  CLI::App* diff = app.add_subcommand(
+      "diff",
+      "two run or comparison directories side by side: every metric with B/A, the config keys "
+      "that differ, the first differing sample (exit 0 same, 1 different, 2 bad input)");
+  diff->add_option("a", (*dirs)[0], "run or comparison directory A")->required();
+  diff->add_option("b", (*dirs)[1], "run or comparison directory B, of the same kind")->required();
+  diff->footer("Example: hydroarc diff results/paper results/paper_pid");
+  return {diff, [dirs] { return runPythonModule("hydroarc.diff", *dirs); }};
 }
 
 }  // namespace hydroarc::cli
