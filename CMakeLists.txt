@@ -100,7 +100,8 @@ target_compile_definitions(hydroarc_cli PRIVATE
 if(HYDROARC_BUILD_PYTHON)
   set(PYBIND11_FINDPYTHON ON)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(hydroarc_python NO_EXTRAS src/python/bindings.cpp)
+  pybind11_add_module(hydroarc_python NO_EXTRAS src/python/bindings.cpp src/python/scenario.cpp
+    src/python/loop.cpp src/python/campaign.cpp)
   target_link_libraries(hydroarc_python PRIVATE hydroarc::app)
   target_compile_options(hydroarc_python PRIVATE -Wall -Wextra)
   set(HYDROARC_PYDIR ${CMAKE_BINARY_DIR}/python/hydroarc)

@@ -30,6 +30,28 @@ TEST(CApi, BadTomlGivesNullAndAMessageNamingTheKey) {
   EXPECT_EQ(hydroarc_controller_create("[plant]\nx = 1\n", nullptr, 0), nullptr);
 }
 
+// A controller's configuration needs none of the simulation's relations: a
+// file with a run too short for the default metrics window (refused as a
+// scenario) makes the same controller as the C++ factory; its own relations
+// and ranges are still checked.
+TEST(CApi, AControllerOnlyConfigurationNeedsNoMetricsWindow) {
+  const char* text =
+      "[controller]\ntype = \"pid\"\n[simulation]\ncontrol_period_s = 0.001\nduration_s = 1.0\n";
+  EXPECT_THROW(hydroarc::loadScenarioString(text), hydroarc::ConfigError);  // window 5 s > 1 s
+  char err[256];
+  hydroarc_controller* c = hydroarc_controller_create(text, err, sizeof err);
+  ASSERT_NE(c, nullptr) << err;
+  EXPECT_EQ(hydroarc_controller_period(c), 0.001);
+  hydroarc_controller_destroy(c);
+  EXPECT_EQ(hydroarc_controller_create("[pid]\nkp = -1\n", err, sizeof err), nullptr);
+  EXPECT_NE(std::string(err).find("pid.kp"), std::string::npos) << err;
+  // ARC's divisors: a relation of the controller's own keys, refused as before.
+  EXPECT_EQ(hydroarc_controller_create(
+                "[controller]\ntype = \"arc\"\n[arc.b2]\ninitial = 30000.0\n", err, sizeof err),
+            nullptr);
+  EXPECT_NE(std::string(err).find("arc.b2.initial"), std::string::npos) << err;
+}
+
 TEST(CApi, NullArgumentsAreRefused) {
   hydroarc_command u{};
   hydroarc_measurement m{};

@@ -34,7 +34,7 @@ for k = 1:n
   if k == 1
     hydroarc_mex('reset', c, m);
   end
-  r = hydroarc_mex('reference', p, 'vector');  % [theta dtheta ddtheta d3theta]
+  r = hydroarc_mex('reference', p, 'vector');  % [theta_rad dtheta_rad_s ddtheta_rad_s2 d3theta_rad_s3]
   [u(k), status(k)] = hydroarc_mex('step', c, m, r);
   hydroarc_mex('advance', p, u(k));
   theta_ref(k) = r(1); theta(k) = x(1); omega(k) = x(2); p_load(k) = x(3);

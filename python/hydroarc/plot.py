@@ -22,17 +22,16 @@ from typing import Any
 
 import matplotlib
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.ticker import ScalarFormatter
 
 from hydroarc import rundir
+from hydroarc.figure_files import _STYLE, DPI, _new_figure, _save_both, save_figure  # noqa: F401
 
 #: Size and resolution of the run figures: 1080 x 960 pixels.
 RUN_FIGSIZE_IN = (9.0, 8.0)
 #: Size of each comparison bar chart: 1080 x 540 pixels.
 COMPARISON_FIGSIZE_IN = (9.0, 4.5)
-DPI = 120
 #: Points kept per plotted trace (min and max of each bucket, so no peak is lost).
 MAX_POINTS = 5000
 
@@ -50,19 +49,6 @@ METRIC_AXES: dict[str, tuple[str, str, bool]] = {
     "saturated_fraction": ("Fraction of samples with saturated u", "saturated fraction [-]", False),
 }
 
-_STYLE = {
-    "font.size": 9.5,
-    "axes.titlesize": 10,
-    "axes.titleweight": "bold",
-    "axes.labelsize": 9.5,
-    "legend.fontsize": 8.5,
-    "legend.framealpha": 0.9,
-    "axes.grid": True,
-    "grid.alpha": 0.35,
-    "grid.linewidth": 0.6,
-    "lines.linewidth": 1.3,
-    "axes.formatter.use_mathtext": False,  # mathtext tick labels cost ~2 s a run (issue 17)
-}
 
 # --------------------------------------------------------------------------- helpers
 
@@ -86,33 +72,6 @@ def _sci(ax, axis: str = "y") -> None:
     fmt = ScalarFormatter(useMathText=False)
     fmt.set_powerlimits((-2, 3))
     (ax.yaxis if axis == "y" else ax.xaxis).set_major_formatter(fmt)
-
-
-def _new_figure(figsize) -> Figure:
-    fig = Figure(figsize=figsize, dpi=DPI, layout="constrained")
-    FigureCanvasAgg(fig)  # Agg, whatever backend pyplot may be using
-    return fig
-
-
-def save_figure(fig: Figure, path: Path) -> Path:
-    """Saves fig to path (format from the suffix), atomically."""
-    path = Path(path)
-    fmt = path.suffix.lstrip(".").lower()
-    metadata = {"Date": None} if fmt == "svg" else None
-    # reproducible SVG: no date, fixed salt for the element ids
-    with rundir.atomic_output(path) as f, matplotlib.rc_context(
-        {"svg.hashsalt": "hydroarc", "svg.fonttype": "none"}  # text as text: no glyph paths
-    ):
-        fig.savefig(f, format=fmt, dpi=DPI, metadata=metadata)
-    return path
-
-
-def _save_both(fig: Figure, directory: Path, stem: str) -> list[Path]:
-    """PNG, then SVG with the PNG's layout: constrained layout runs once, not twice
-    (it is most of a figure's time)."""
-    png = save_figure(fig, directory / f"{stem}.png")
-    fig.set_layout_engine("none")
-    return [png, save_figure(fig, directory / f"{stem}.svg")]
 
 
 def _fmt(v: Any, spec: str = ".3g") -> str:

@@ -62,6 +62,17 @@ hydroarc::Scenario scenarioFromText(const char* text) {
   return hydroarc::loadScenarioString(text, "<toml_text>");
 }
 
+// A controller's configuration: each key checked against its range and the
+// controller's own relations, none of the simulation's (a controller-only file
+// needs no metrics window or plant step that fits).
+hydroarc::Scenario controllerScenarioFromText(const char* text) {
+  if (text == nullptr) throw std::invalid_argument("toml_text is NULL");
+  hydroarc::Scenario sc;
+  hydroarc::applyScenarioString(sc, text, "<toml_text>");
+  hydroarc::validateController(sc);
+  return sc;
+}
+
 // Any deployable controller.type; the upper bound needs the plant's true rate,
 // which a real arm does not have, so it is refused here.
 hydroarc_controller* makeHandle(const hydroarc::Scenario& sc) {
@@ -92,13 +103,16 @@ hydroarc::Measurement toCpp(const hydroarc_measurement& m) {
 extern "C" {
 
 hydroarc_controller* hydroarc_controller_create(const char* toml_text, char* err, size_t n) {
-  return guarded(err, n, [&] { return makeHandle(scenarioFromText(toml_text)); });
+  return guarded(err, n, [&] { return makeHandle(controllerScenarioFromText(toml_text)); });
 }
 
 hydroarc_controller* hydroarc_controller_create_from_file(const char* path, char* err, size_t n) {
   return guarded(err, n, [&]() -> hydroarc_controller* {
     if (path == nullptr) throw std::invalid_argument("path is NULL");
-    return makeHandle(hydroarc::loadScenarioFile(path));
+    hydroarc::Scenario sc;
+    hydroarc::applyScenarioFile(sc, path);
+    hydroarc::validateController(sc);
+    return makeHandle(sc);
   });
 }
 

@@ -62,4 +62,17 @@ std::string keyValue(const Scenario& sc, std::string_view key) {
   return currentValue(*spec, sc);
 }
 
+KeyValue typedKeyValue(const Scenario& sc_in, std::string_view key) {
+  const Spec* spec = registry().find(key);
+  if (spec == nullptr) {
+    throw ConfigError(std::string(key), "(read)", "no such key (run 'hydroarc keys' for the list)");
+  }
+  Scenario& sc = const_cast<Scenario&>(sc_in);  // the accessors are shared by get and set
+  if (spec->real) return spec->real(sc);
+  if (spec->integer) return spec->integer(sc);
+  if (spec->boolean) return spec->boolean(sc);
+  if (spec->text) return spec->text(sc);
+  return spec->get_choice(sc);
+}
+
 }  // namespace hydroarc

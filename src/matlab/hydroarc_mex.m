@@ -6,7 +6,7 @@
 %       checked as `hydroarc run --set` checks them.
 %   hydroarc_mex('reset', c, m0)            [u_V, status, u_unsat_V] = hydroarc_mex('step', c, m, r)
 %   m = hydroarc_mex('measure', p [, 'vector'])    % t_s theta_rad p_load_Pa p_supply_Pa p_A_Pa p_B_Pa
-%   r = hydroarc_mex('reference', p [, 'vector'])  % theta dtheta ddtheta d3theta
+%   r = hydroarc_mex('reference', p [, 'vector'])  % theta_rad dtheta_rad_s ddtheta_rad_s2 d3theta_rad_s3
 %   x = hydroarc_mex('state', p [, 'vector'])      % true theta_rad omega_rad_s p_load_Pa (logging)
 %   u = hydroarc_mex('advance', p, u_V)     hydroarc_mex('time' | 'info' | 'period', p)
 %   s = hydroarc_mex('metrics', cols, p)    % cols: t theta_ref theta omega p_load u status

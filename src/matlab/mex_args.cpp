@@ -279,13 +279,15 @@ Measurement measurementArg(const mxArray* a, const std::string& what) {
 }
 
 ReferenceSample referenceArg(const mxArray* a, const std::string& what) {
-  static constexpr std::array<const char*, 4> kFields = {"theta", "dtheta", "ddtheta", "d3theta"};
+  // Each field carries its unit, as in Python and the C++ struct.
+  static constexpr std::array<const char*, 4> kFields = {"theta_rad", "dtheta_rad_s",
+                                                         "ddtheta_rad_s2", "d3theta_rad_s3"};
   if (a != nullptr && mxIsStruct(a)) {
     checkFields(a, kFields, 4, what);
-    return ReferenceSample{.theta_rad = fieldScalar(a, "theta", what),
-                           .dtheta_rad_s = fieldScalar(a, "dtheta", what),
-                           .ddtheta_rad_s2 = fieldScalar(a, "ddtheta", what),
-                           .d3theta_rad_s3 = fieldScalar(a, "d3theta", what)};
+    return ReferenceSample{.theta_rad = fieldScalar(a, "theta_rad", what),
+                           .dtheta_rad_s = fieldScalar(a, "dtheta_rad_s", what),
+                           .ddtheta_rad_s2 = fieldScalar(a, "ddtheta_rad_s2", what),
+                           .d3theta_rad_s3 = fieldScalar(a, "d3theta_rad_s3", what)};
   }
   if (a == nullptr) throw ArgError(what + ": missing");
   const double* v = vectorArg(a, 4, 4, what);

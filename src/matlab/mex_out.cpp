@@ -36,7 +36,7 @@ mxArray* measurementOut(const Measurement& m, bool vector) {
 }
 
 mxArray* referenceOut(const ReferenceSample& r, bool vector) {
-  return scalars({"theta", "dtheta", "ddtheta", "d3theta"},
+  return scalars({"theta_rad", "dtheta_rad_s", "ddtheta_rad_s2", "d3theta_rad_s3"},
                  {r.theta_rad, r.dtheta_rad_s, r.ddtheta_rad_s2, r.d3theta_rad_s3}, vector);
 }
 
@@ -46,8 +46,9 @@ mxArray* stateOut(const PlantState& x, bool vector) {
 }
 
 mxArray* estimatesOut(const ControllerEstimates& e) {
-  return scalars({"omega_hat", "f2_hat", "b2_hat", "f3_hat", "b3_hat"},
-                 {e.omega_hat, e.f2_hat, e.b2_hat, e.f3_hat, e.b3_hat}, false);
+  return scalars(
+      {"omega_hat_rad_s", "f2_hat_rad_s2", "b2_hat_rad_s2", "f3_hat_per_s", "b3_hat_per_m3"},
+      {e.omega_hat, e.f2_hat, e.b2_hat, e.f3_hat, e.b3_hat}, false);
 }
 
 mxArray* summaryOut(const RunSummary& s, double saturation_limit, const double* wall_s) {

@@ -184,6 +184,10 @@ void validate(const Scenario& sc) {
         "<= 0.5 / disturbance.noise_cutoff_rad_s = " + formatDouble(0.5 / d.noise_cutoff_rad_s) +
             " s (the noise must be resolved)");
   }
+  validateController(sc);
+}
+
+void validateController(const Scenario& sc) {
   checkArcDivisors(sc.controller.arc, sc.controller.nominal);
 }
 

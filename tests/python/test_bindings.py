@@ -77,7 +77,13 @@ def test_python_loop_equals_the_built_in_loop():
         us.append(u)
         plant.advance(u)
     assert np.array_equal(np.array(us), ref["u"])
-    assert math.isfinite(ctrl.estimates()["b2_hat"])
+    est = ctrl.estimates()
+    # One naming rule: every key carries its unit.
+    assert sorted(est) == ["b2_hat_rad_s2", "b3_hat_per_m3", "f2_hat_rad_s2", "f3_hat_per_s",
+                           "omega_hat_rad_s"]
+    assert math.isfinite(est["b2_hat_rad_s2"])
+    assert sorted(plant.reference()) == ["d3theta_rad_s3", "ddtheta_rad_s2", "dtheta_rad_s",
+                                         "theta_rad"]
 
 
 @pytest.mark.parametrize("key,value", [
@@ -169,8 +175,9 @@ def test_c_api_through_ctypes():
         cmd = Cmd()
         lib.hydroarc_controller_step(c, ctypes.byref(Meas(m["t_s"], m["theta_rad"], m["p_load_Pa"],
                                                           float("nan"))),
-                                     ctypes.byref(Ref(r["theta"], r["dtheta"], r["ddtheta"],
-                                                      r["d3theta"])), ctypes.byref(cmd))
+                                     ctypes.byref(Ref(r["theta_rad"], r["dtheta_rad_s"],
+                                                      r["ddtheta_rad_s2"], r["d3theta_rad_s3"])),
+                                     ctypes.byref(cmd))
         u, _ = py_ctrl.step(m, r)
         assert cmd.u_V == u
         plant.advance(u)
@@ -217,7 +224,10 @@ def test_wrong_values_raise_config_error_and_wrong_types_type_error():
         with pytest.raises(TypeError):
             sc.set(key, wrong)
     c = hydroarc.Controller(sc)
-    ref = {"theta": 0.0, "dtheta": 0.0, "ddtheta": 0.0, "d3theta": 0.0}
+    old = {"theta": 0.0, "dtheta": 0.0, "ddtheta": 0.0, "d3theta": 0.0}
+    with pytest.raises(KeyError, match="'theta' is now 'theta_rad'"):
+        c.step({"t_s": 0.0, "theta_rad": 0.0, "p_load_Pa": 0.0}, old)
+    ref = {"theta_rad": 0.0, "dtheta_rad_s": 0.0, "ddtheta_rad_s2": 0.0, "d3theta_rad_s3": 0.0}
     with pytest.raises(TypeError):
         c.step({"t_s": "0", "theta_rad": 0.0, "p_load_Pa": 0.0}, ref)
     with pytest.raises(KeyError):
@@ -228,3 +238,31 @@ def test_a_directory_is_not_a_scenario_file(tmp_path):
     with pytest.raises(hydroarc.ConfigError) as e:
         hydroarc.Scenario.from_file(str(tmp_path))
     assert "directory" in str(e.value)
+
+
+def test_get_returns_each_key_typed():
+    sc = hydroarc.Scenario()
+    sc.set("plant.inertia_kgm2", 0.03)
+    assert sc.get("plant.inertia_kgm2") == 0.03 and isinstance(sc.get("plant.inertia_kgm2"), float)
+    assert sc.get("simulation.computation_delay_samples") == 0
+    assert isinstance(sc.get("simulation.computation_delay_samples"), int)
+    assert sc.get("controller.adapt") is True
+    assert sc.get("controller.type") == "nnarc"  # a choice by its name
+    assert sc.get("scenario.name") == "paper"
+    with pytest.raises(hydroarc.ConfigError) as e:
+        sc.get("plant.inertia")
+    assert e.value.key == "plant.inertia"
+
+
+def test_run_honours_output_decimation_and_columns():
+    base = {"simulation": {"duration_s": 0.2, "window_start_s": 0.1}}
+    full = hydroarc.run(hydroarc.Scenario.from_dict(base))
+    sc = hydroarc.Scenario.from_dict({**base, "output": {"decimation": 7, "columns": "u, t"}})
+    part = hydroarc.run(sc)
+    assert list(part["columns"]) == ["u", "t"]  # the order of output.columns
+    assert np.array_equal(part["columns"]["t"], full["columns"]["t"][::7])
+    assert np.array_equal(part["columns"]["u"], full["columns"]["u"][::7])
+    # The summary is over every sample, whatever is kept.
+    a, b = dict(full["summary"]), dict(part["summary"])
+    a.pop("wall_time_s"), b.pop("wall_time_s")
+    assert a == b

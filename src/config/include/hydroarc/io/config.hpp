@@ -5,6 +5,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <variant>
 #include <string_view>
 #include <vector>
 
@@ -66,6 +67,11 @@ std::vector<ControllerType> controllersReadingKey(std::string_view key);
 
 /// The fully resolved scenario as TOML (every key, full precision).
 std::string toToml(const Scenario& sc);
+
+/// The current value of one key, typed: a real, an integer, a bool, or a
+/// string (a string key, or a choice by its name); ConfigError for an unknown key.
+using KeyValue = std::variant<double, int, bool, std::string>;
+KeyValue typedKeyValue(const Scenario& sc, std::string_view key);
 
 /// The current value of one key as it would be written in TOML (e.g. "200.0",
 /// "true", "\"pid\""); throws ConfigError for an unknown key.

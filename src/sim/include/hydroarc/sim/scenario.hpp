@@ -111,4 +111,10 @@ inline constexpr double kMaxPlantSteps = 1e10;  ///< ~35 min at ~0.2 us per RK4 
 /// resolution, ARC's divisors; throws ConfigError naming the key.
 void validate(const Scenario& sc);
 
+/// The relations among the controller's own keys only (ARC's divisors), for a
+/// controller that runs on a real arm (the C API): none of the simulation's
+/// (plant step, metrics window, initial state), which it never uses. The
+/// values' ranges are the loader's, key by key. Part of validate().
+void validateController(const Scenario& sc);
+
 }  // namespace hydroarc

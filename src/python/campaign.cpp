@@ -1,0 +1,160 @@
+// hydroarc.campaign's engine (hydroarc._core._campaign): the CLI's loader,
+// checks and engine; Ctrl-C acted on between items.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <atomic>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bindings.hpp"
+#include "hydroarc/campaign/draw.hpp"
+#include "hydroarc/campaign/engine.hpp"
+#include "hydroarc/campaign/spec.hpp"
+#include "hydroarc/version.hpp"
+
+namespace hydroarc::python {
+
+namespace {
+
+// Ctrl-C while the GIL is released: Python only records the signal. Each item
+// taken checks it (with the GIL, on the main thread; microseconds against a
+// run's tenth of a second); once raised, no more items are taken, the items in
+// flight finish, and the KeyboardInterrupt is raised again after the run.
+class SignalCheck {
+ public:
+  SignalCheck() = default;
+  SignalCheck(const SignalCheck&) = delete;
+  SignalCheck& operator=(const SignalCheck&) = delete;
+  /// With the GIL held (it is a local of a bound function): a recorded
+  /// exception that was not raised is released.
+  ~SignalCheck() {
+    Py_XDECREF(type_);
+    Py_XDECREF(value_);
+    Py_XDECREF(trace_);
+  }
+  bool stop() {
+    if (stopped_.load()) return true;
+    py::gil_scoped_acquire gil;
+    if (stopped_.load()) return true;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Fetch(&type_, &value_, &trace_);
+      stopped_ = true;
+    }
+    return stopped_.load();
+  }
+  bool stopped() const { return stopped_.load(); }
+  /// With the GIL held: raises the recorded exception (if any).
+  void rethrow() {
+    if (!stopped_.load()) return;
+    PyErr_Restore(type_, value_, trace_);
+    type_ = value_ = trace_ = nullptr;
+    throw py::error_already_set();
+  }
+
+ private:
+  std::atomic<bool> stopped_{false};
+  PyObject* type_ = nullptr;
+  PyObject* value_ = nullptr;
+  PyObject* trace_ = nullptr;
+};
+
+// hydroarc.campaign's engine: the spec loaded and checked as by `hydroarc
+// campaign` (loadCampaignSpec with the --set overrides, planCampaign), then
+// either the CLI's directory run (lock, journal, resume, one published
+// directory) or, without `out`, the items in memory on `threads` threads.
+// Returns {"header", "rows" (the row lines of runs.csv, in item order, or
+// None when out is given: read DIR/runs.csv), "spec_toml", "published"}.
+py::dict campaignRun(const std::string& spec_path, const std::optional<std::string>& out,
+                     unsigned threads, const std::vector<std::string>& sets, bool resume,
+                     bool quiet) {
+  std::optional<CampaignPlan> plan_store;
+  {
+    py::gil_scoped_release release;  // the bases load and validate in C++ only
+    plan_store.emplace(planCampaign(loadCampaignSpec(spec_path, sets)));
+  }
+  const CampaignPlan& plan = *plan_store;
+  py::dict result;
+  result["header"] = runsCsvHeader(plan);
+  result["spec_toml"] = plan.spec_toml;
+  SignalCheck signal;
+  if (out) {
+    CampaignOptions opt;
+    opt.out_dir = *out;
+    opt.threads = threads;
+    opt.resume = resume;
+    opt.quiet = quiet;
+    opt.program = programLine();
+    std::optional<CampaignRun> run;
+    {
+      py::gil_scoped_release release;
+      run.emplace(plan, opt);
+      if (!run->alreadyPublished()) {
+        runItems(
+            plan, threads, run->pending().size(),
+            [&]() -> std::optional<std::size_t> {
+              if (signal.stop()) return std::nullopt;
+              return run->next();
+            },
+            [&](std::size_t i, const std::string& row) { run->record(i, row); });
+        if (signal.stopped() && !run->complete()) {
+          run->cancelProgress();
+        } else {
+          run->publish();
+        }
+      }
+    }
+    if (signal.stopped() && !run->alreadyPublished() && !run->complete()) {
+      py::print("hydroarc.campaign: interrupted:", run->journal().finished(), "of",
+                plan.itemCount(), "rows are in the journal", run->journal().path().string(),
+                "; the same call with resume=True finishes it",
+                py::arg("file") = py::module_::import("sys").attr("stderr"));
+      signal.rethrow();
+    }
+    if (!quiet && !run->alreadyPublished()) {
+      py::print(campaignReport(plan, run->results()), py::arg("end") = "");
+    }
+    if (signal.stopped()) {  // Ctrl-C after the last run: published, then raised
+      py::print("hydroarc.campaign: interrupted after the last run; the campaign is published in",
+                *out, py::arg("file") = py::module_::import("sys").attr("stderr"));
+      signal.rethrow();
+    }
+    result["rows"] = py::none();
+    result["published"] = true;
+    return result;
+  }
+  checkCampaignFits(plan, {});
+  std::vector<std::string> rows(plan.itemCount());
+  {
+    py::gil_scoped_release release;
+    std::atomic<std::size_t> next{0};
+    runItems(
+        plan, threads, rows.size(),
+        [&]() -> std::optional<std::size_t> {
+          if (signal.stop()) return std::nullopt;
+          const std::size_t i = next.fetch_add(1);
+          if (i >= rows.size()) return std::nullopt;
+          return i;
+        },
+        [&](std::size_t i, const std::string& row) { rows[i] = row; });  // one writer per i
+  }
+  signal.rethrow();  // interrupted: nothing kept
+  py::list lines;
+  for (const std::string& r : rows) lines.append(py::str(r));
+  result["rows"] = lines;
+  result["published"] = false;
+  return result;
+}
+
+}  // namespace
+
+void bindCampaign(py::module_& mod) {
+  mod.def("_campaign", &campaignRun, py::arg("spec"), py::arg("out"), py::arg("threads"),
+          py::arg("set"), py::arg("resume"), py::arg("quiet"),
+          "Engine of hydroarc.campaign (use that): runs a campaign spec; returns the runs.csv "
+          "header, the row lines (in memory) or None (published in out), and the resolved spec");
+}
+
+}  // namespace hydroarc::python
