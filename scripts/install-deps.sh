@@ -6,7 +6,8 @@ pkgs=(cmake make g++ libeigen3-dev libtomlplusplus-dev libcli11-dev libgtest-dev
       libbenchmark-dev pybind11-dev python3-dev python3-numpy python3-scipy python3-matplotlib python3-pytest
       clang-14 libclang-rt-14-dev pkgconf libhdf5-dev python3-h5py python3-pandas openmpi-bin
       libopenmpi-dev octave octave-dev python3-nbclient python3-nbconvert python3-ipykernel
-      python3-nbformat)
+      python3-nbformat chromium)
+# chromium: tests/python/test_report_browser.py lays out each report.html in headless Chromium.
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -30,8 +30,6 @@ from hydroarc import rundir
 
 #: Size and resolution of the run figures: 1080 x 960 pixels.
 RUN_FIGSIZE_IN = (9.0, 8.0)
-#: Size of each comparison bar chart: 1080 x 540 pixels.
-COMPARISON_FIGSIZE_IN = (9.0, 4.5)
 DPI = 120
 #: Points kept per plotted trace (min and max of each bucket, so no peak is lost).
 MAX_POINTS = 5000
@@ -335,80 +333,6 @@ def plot_run(run_dir) -> list[Path]:
     return out
 
 
-# --------------------------------------------------------------------------- comparison
-
-
-def comparison_figure(rows: list[dict[str, str]], metric: str) -> Figure:
-    """Grouped bars of one metric: a group per scenario, a bar per controller."""
-    scenarios, controllers, values = rundir.comparison_matrix(rows, metric)
-    title, label, log = METRIC_AXES.get(metric, (metric, metric, False))
-    with matplotlib.rc_context(_STYLE):
-        fig = _new_figure(COMPARISON_FIGSIZE_IN)
-        ax = fig.subplots()
-        ns, nc = len(scenarios), max(len(controllers), 1)
-        width = 0.8 / nc
-        x = np.arange(ns)
-        drawable = np.isfinite(values) & ((values > 0) if log else True)
-        if log:
-            ax.set_yscale("log")
-        pos = values[drawable]
-        if log and pos.size:
-            bottom = 10 ** math.floor(math.log10(pos.min()) - 0.3)
-            top = 10 ** math.ceil(math.log10(pos.max()) + 0.5)
-        else:
-            bottom, top = 0.0, (1.1 * float(np.nanmax(np.abs(values))) if drawable.any() else 1.0)
-            if top == 0.0:
-                top = 1.0
-        for j, ctrl in enumerate(controllers):
-            xs = x - 0.4 + width * (j + 0.5)
-            h = np.where(drawable[:, j], values[:, j], np.nan)
-            base = bottom if log else 0.0
-            ax.bar(xs, h - base if log else h, width * 0.92, bottom=base,
-                   color=f"C{j % 10}", edgecolor="black", linewidth=0.5,
-                   # The true-rate controller needs a sensor the arm does not have.
-                   label=f"{ctrl} (upper bound)" if ctrl == "nnarc_state" else ctrl)
-            for xi, v, ok in zip(xs, values[:, j], drawable[:, j]):
-                if ok:
-                    ax.annotate(f"{v:.3g}", (xi, v), xytext=(0, 2), textcoords="offset points",
-                                ha="center", va="bottom", fontsize=7, rotation=90 if nc > 3 else 0)
-                else:
-                    txt = "n/a" if not math.isfinite(v) else f"{v:.3g}"
-                    ax.annotate(txt, (xi, bottom if log else 0.0), xytext=(0, 2),
-                                textcoords="offset points", ha="center", va="bottom",
-                                fontsize=7, color="0.35", rotation=90)
-        ax.set_ylim(bottom, top * (4 if log else 1.1))
-        ax.set_xlim(-0.5, ns - 0.5)
-        ax.set_xticks(x, scenarios, rotation=20 if ns > 4 else 0,
-                      ha="right" if ns > 4 else "center")
-        ax.set_xlabel("scenario")
-        ax.set_ylabel(label)
-        ax.grid(axis="x", visible=False)
-        ax.set_title(title + (" (log scale)" if log else ""), loc="left")
-        ax.legend(title="controller", loc="upper left", bbox_to_anchor=(1.0, 1.0))
-    return fig
-
-
-def comparison_metrics(header: list[str]) -> list[str]:
-    return [m for m in rundir.COMPARISON_METRICS if m in header]
-
-
-def plot_comparison(comparison_dir) -> list[Path]:
-    """Writes comparison_<metric>.png for each metric of comparison.csv.
-
-    Returns [] if comparison_dir holds no comparison.csv.
-    """
-    comparison_dir = Path(comparison_dir)
-    path = comparison_dir / rundir.COMPARISON
-    if not path.is_file():
-        return []
-    header, rows = rundir.read_comparison(path)
-    out = []
-    for metric in comparison_metrics(header):
-        out.append(save_figure(comparison_figure(rows, metric),
-                               comparison_dir / f"comparison_{metric}.png"))
-    return out
-
-
 # --------------------------------------------------------------------------- command line
 
 
@@ -439,7 +363,9 @@ def main(argv: list[str] | None = None) -> int:
         if run:
             written += plot_run(d)
         if comp:
-            written += plot_comparison(d)
+            from hydroarc import compare_plot  # noqa: PLC0415
+
+            written += compare_plot.plot_comparison(d)
         if camp:
             from hydroarc import campaign_plot  # noqa: PLC0415
 

@@ -7,13 +7,18 @@ files beside it are linked. No external resources, no scripts.
 
 from __future__ import annotations
 
-import base64
-import html
 import math
 from pathlib import Path
 from typing import Any
 
 from hydroarc import rundir
+from hydroarc.report_html import cell as _cell
+from hydroarc.report_html import e as _e
+from hydroarc.report_html import figure as _figure
+from hydroarc.report_html import img as _img
+from hydroarc.report_html import num as _num
+from hydroarc.report_html import page as _page
+from hydroarc.report_html import table as _table
 
 REPORT = "report.html"
 
@@ -39,65 +44,6 @@ SUMMARY_FIELDS: dict[str, tuple[str, str]] = {
     "wall_time_s": ("wall time of the simulation", "s"),
 }
 
-#: Units of comparison.csv's columns (the schema's), for the report's table headers.
-COMPARISON_UNITS = {
-    **{f["name"]: f["unit"] or "–" for f in rundir.SUMMARY_FIELDS
-       if f["in_comparison"] and f["type"] == "real"},
-    "wall_time_s": "s",
-}
-
-_CSS = """
-body { font-family: system-ui, -apple-system, "Segoe UI", "DejaVu Sans", sans-serif;
-       max-width: 1150px; margin: 2em auto; padding: 0 1em; color: #222; line-height: 1.45; }
-h1 { font-size: 1.5em; margin-bottom: .2em; }
-h2 { font-size: 1.2em; margin-top: 1.8em; border-bottom: 1px solid #ccc; padding-bottom: .2em; }
-table { border-collapse: collapse; margin: .6em 0; font-size: .93em; }
-th, td { border: 1px solid #ccc; padding: .25em .6em; text-align: left; }
-td.num { text-align: right; font-variant-numeric: tabular-nums; font-family: ui-monospace, monospace; }
-th { background: #f0f0f0; }
-tr.warn td { background: #fde8e8; }
-td.best { font-weight: bold; background: #e8f5e8; }
-figure { margin: 1.2em 0; }
-figure img { max-width: 100%; height: auto; border: 1px solid #ddd; }
-figcaption { font-size: .92em; color: #444; margin-top: .3em; }
-details { margin: .8em 0; }
-summary { cursor: pointer; font-weight: bold; }
-pre { background: #f7f7f7; border: 1px solid #ddd; padding: .8em; overflow-x: auto; font-size: .85em; }
-.muted { color: #666; font-size: .9em; }
-"""
-
-
-def _e(s: Any) -> str:
-    return html.escape(str(s), quote=True)
-
-
-def _num(v: Any) -> str:
-    if isinstance(v, bool):
-        return str(v)
-    if isinstance(v, int):
-        return str(v)
-    if isinstance(v, float):
-        return format(v, ".4g") if math.isfinite(v) else str(v)
-    if v is None:
-        return "n/a"
-    return str(v)
-
-
-def _img(path: Path, alt: str) -> str:
-    data = base64.b64encode(path.read_bytes()).decode("ascii")
-    return f'<img src="data:image/png;base64,{data}" alt="{_e(alt)}">'
-
-
-def _figure(d: Path, stem: str, title: str, caption_html: str) -> str:
-    png, svg = d / f"{stem}.png", d / f"{stem}.svg"
-    if not png.is_file():
-        return (f'<p class="muted">{_e(title)}: {_e(png.name)} not found '
-                f"(make it with <code>python3 -m hydroarc.plot DIR</code>).</p>")
-    links = [f'<a href="{_e(p.name)}">{p.suffix[1:].upper()}</a>' for p in (svg, png) if p.is_file()]
-    return (f"<figure>{_img(png, title)}<figcaption><b>{_e(title)}.</b> {caption_html} "
-            f"Files: {' · '.join(links)}.</figcaption></figure>")
-
-
 def _summary_table(summary: dict[str, Any]) -> str:
     rows = []
     keys = [k for k in SUMMARY_FIELDS if k in summary] + [k for k in summary if k not in SUMMARY_FIELDS]
@@ -118,8 +64,7 @@ def _summary_table(summary: dict[str, Any]) -> str:
         vcls = ' class="num"' if numeric else ""
         rows.append(f"<tr{cls}><td>{_e(label)}</td><td><code>{_e(k)}</code></td>"
                     f"<td{vcls}>{_e(value)}</td><td>{_e(unit)}</td></tr>")
-    return ("<table><thead><tr><th>metric</th><th>key</th><th>value</th><th>unit</th></tr></thead>"
-            f"<tbody>{''.join(rows)}</tbody></table>")
+    return _table(rows, "<th>metric</th><th>key</th><th>value</th><th>unit</th>")
 
 
 def _run_section(d: Path) -> tuple[str, str]:
@@ -142,40 +87,90 @@ def _run_section(d: Path) -> tuple[str, str]:
     return scenario, "\n".join(parts)
 
 
+#: Statuses of a run that may be the best of its scenario (docs/results.md).
+BEST_STATUSES = ("ok", "chattering")
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _upper_bound(r: dict[str, str]) -> bool:
+    """comparison.csv's upper_bound column (1: fed what the arm cannot measure, never the
+    best); a comparison.csv from before that column: the one such controller by name."""
+    if "upper_bound" in r:
+        return (r.get("upper_bound") or "").strip() == "1"
+    return r.get("controller") == "nnarc_state"
+
+
+def comparison_pivot(rows: list[dict[str, str]]) -> tuple[list[str], list[str], dict]:
+    """(scenarios, controllers, cells) of comparison.csv's RMS error: cells[(scenario,
+    controller)] = dict(rms, ratio, status, best, upper_bound). The best of a scenario is
+    the lowest finite RMS among its deployable controllers whose run was ok or chattering
+    (a row without a status column counts as ok); ratio = rms / that best (NaN if none)."""
+    scenarios, controllers, values = rundir.comparison_matrix(rows, "rms_error_rad")
+    cells: dict[tuple[str, str], dict[str, Any]] = {}
+    for r in rows:
+        s, c = r["scenario"], r["controller"]
+        rms = float(values[scenarios.index(s), controllers.index(c)])
+        status = (r.get("status") or "").strip() or ("ok" if "status" not in r else "")
+        cells[(s, c)] = dict(rms=rms, ratio=math.nan, status=status, best=False,
+                             upper_bound=_upper_bound(r))
+    for s in scenarios:
+        mine = [cells[(s, c)] for c in controllers if (s, c) in cells]
+        eligible = [x for x in mine if not x["upper_bound"] and x["status"] in BEST_STATUSES
+                    and math.isfinite(x["rms"])]
+        if not eligible:
+            continue
+        best = min(eligible, key=lambda x: x["rms"])
+        best["best"] = True
+        for x in mine:
+            if math.isfinite(x["rms"]) and best["rms"] > 0:
+                x["ratio"] = x["rms"] / best["rms"]
+    return scenarios, controllers, cells
+
+
+def _pivot_table(rows: list[dict[str, str]]) -> str:
+    scenarios, controllers, cells = comparison_pivot(rows)
+    upper = {c for (_, c), x in cells.items() if x["upper_bound"]}
+    head = "<th>scenario</th>" + "".join(
+        f"<th>{_e(c)}" + (" (upper bound)" if c in upper else "") + "</th>" for c in controllers)
+    body = []
+    for s in scenarios:
+        tds = [f"<td>{_e(s)}</td>"]
+        for c in controllers:
+            x = cells.get((s, c))
+            if x is None:
+                tds.append(_cell("–", "num"))
+                continue
+            inner = _e(_num(x["rms"]) if math.isfinite(x["rms"]) else "n/a")
+            if x["best"]:
+                inner += ' <span class="ratio">best</span>'
+            elif math.isfinite(x["ratio"]):
+                inner += f' <span class="ratio">(×{x["ratio"]:.3g})</span>'
+            if x["status"] != "ok":
+                inner += f' <span class="status">{_e(x["status"] or "no status")}</span>'
+            cls = "num" + (" best" if x["best"] else "") + (" warn" if x["status"] != "ok" else "")
+            tds.append(_cell(inner, cls))
+        body.append("<tr>" + "".join(tds) + "</tr>")
+    return _table(body, head)
+
+
 def _comparison_section(d: Path) -> str:
     header, rows = rundir.read_comparison(d / rundir.COMPARISON)
-    best_cols = [c for c in ("rms_error_rad", "max_error_rad") if c in header]
-    best: set[tuple[int, str]] = set()
-    for c in best_cols:  # lowest error per scenario
-        per: dict[str, tuple[float, int]] = {}
-        for i, r in enumerate(rows):
-            try:
-                v = float(r.get(c) or "nan")
-            except ValueError:
-                continue
-            if math.isfinite(v) and (r["scenario"] not in per or v < per[r["scenario"]][0]):
-                per[r["scenario"]] = (v, i)
-        best |= {(i, c) for _, i in per.values()}
-    head = "".join(
-        f"<th>{_e(c)}" + (f" [{_e(COMPARISON_UNITS[c])}]" if c in COMPARISON_UNITS else "") + "</th>"
-        for c in header)
-    body = []
-    for i, r in enumerate(rows):
-        cells = []
-        for c in header:
-            raw = r.get(c) or ""
-            try:
-                text, cls = _num(float(raw)), "num"
-            except ValueError:
-                text, cls = raw, ""
-            if (i, c) in best:
-                cls += " best"
-            cells.append(f'<td class="{cls.strip()}">{_e(text)}</td>' if cls.strip() else f"<td>{_e(text)}</td>")
-        body.append("<tr>" + "".join(cells) + "</tr>")
-    parts = ["<h2>Comparison (comparison.csv)</h2>",
-             f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"]
-    if best_cols:
-        parts.append('<p class="muted">Highlighted: lowest tracking error of each scenario.</p>')
+    files = " · ".join(f'<a href="{n}">{n}</a>' for n in (rundir.COMPARISON, "comparison.md")
+                       if (d / n).is_file())
+    parts = ["<h2>Comparison</h2>"]
+    if "rms_error_rad" in header:
+        parts += ["<h3>RMS tracking error over the window [rad]</h3>", _pivot_table(rows),
+                  '<p class="muted">A row per scenario, a column per controller. In brackets: '
+                  "the ratio to the best of the scenario, the lowest RMS among the deployable "
+                  "controllers whose run was ok or chattering (highlighted); an upper bound is "
+                  "fed what the arm cannot measure and is never the best. In red: the status "
+                  f"of a run that was not ok. All columns: {files}.</p>"]
+    else:
+        parts.append(f'<p class="muted">{rundir.COMPARISON} has no rms_error_rad column. '
+                     f"All columns: {files}.</p>")
     from_metrics = [c for c in rundir.COMPARISON_METRICS if c in header]
     charts = [m for m in from_metrics if (d / f"comparison_{m}.png").is_file()]
     if charts:
@@ -255,12 +250,11 @@ def _aggregate_table(d: Path) -> str:
                     else _num(_float(raw))
             if (i, col) in best:
                 cls += " best"
-            cls = cls.strip()
-            cells.append(f'<td class="{cls}">{_e(text)}</td>' if cls else f"<td>{_e(text)}</td>")
+            cells.append(_cell(_e(text), cls))
         warn = _float(r.get("failure_rate")) > 0 or (r.get("failed") not in ("0", "", None))
         tr = '<tr class="warn">' if warn else "<tr>"
         body.append(tr + "".join(cells) + "</tr>")
-    return (f"<table><thead><tr>{head}</tr></thead><tbody>{''.join(body)}</tbody></table>"
+    return (_table(body, head) +
             '<p class="muted">Quantiles over the runs that did not fail (type 7; a diverged run '
             "counts as an infinite error); 95 % intervals: percentile bootstrap. failure rate = "
             "(diverged + unstable) / (n − failed). best: share of the samples in which the "
@@ -282,9 +276,9 @@ def _spec_summary(spec: dict[str, Any], summary: dict[str, Any]) -> str:
         ("status counts", ", ".join(f"{k} {v}" for k, v in summary.get("status", {}).items())),
         ("spec hash", summary.get("spec_hash")), ("program", summary.get("program")),
     ]
-    rows = "".join(f"<tr><td>{_e(k)}</td><td>{_e(_num(v))}</td></tr>" for k, v in items
-                   if v is not None)
-    parts = [f"<table><tbody>{rows}</tbody></table>"]
+    rows = [f"<tr><td>{_e(k)}</td>" + _cell(_e(_num(v)), "num" if _is_number(v) else "") + "</tr>"
+            for k, v in items if v is not None]
+    parts = [_table(rows)]
     draws = spec.get("draw", []) if isinstance(spec, dict) else []
     if draws:
         drows = []
@@ -308,9 +302,9 @@ def _spec_summary(spec: dict[str, Any], summary: dict[str, Any]) -> str:
             drows.append(f"<tr><td><code>{_e(dr.get('name', ''))}</code></td>"
                          f"<td>{_e(', '.join(map(str, keys)))}</td><td>{_e(dist)}</td>"
                          f"<td>{_e(params)}</td><td>{_e(how)}</td></tr>")
-        parts.append("<h3>Drawn parameters</h3><table><thead><tr><th>column</th><th>keys</th>"
-                     "<th>distribution</th><th>parameters</th><th>value of each key</th></tr>"
-                     f"</thead><tbody>{''.join(drows)}</tbody></table>")
+        parts.append("<h3>Drawn parameters</h3>" + _table(
+            drows, "<th>column</th><th>keys</th><th>distribution</th><th>parameters</th>"
+                   "<th>value of each key</th>"))
     return "\n".join(parts)
 
 
@@ -375,20 +369,5 @@ def write_report(dir) -> Path:
         sections.append(_comparison_section(d))
         if not run:
             title = f"hydroarc comparison — {d.name}"
-    doc = f"""<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<title>{_e(title)}</title>
-<style>{_CSS}</style>
-</head>
-<body>
-<h1>{_e(title)}</h1>
-<p class="muted">Neural-network adaptive robust control of a hydraulic swing cylinder.
-Generated by <code>hydroarc.report</code> from <code>{_e(d.name)}</code>; figures are embedded.</p>
-{chr(10).join(sections)}
-</body>
-</html>
-"""
+    doc = _page(title, d.name, sections)
     return rundir.write_text_atomic(d / REPORT, doc)

@@ -39,11 +39,11 @@ matplotlib.use("Agg")
 import matplotlib.image  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from hydroarc import plot, report, rundir  # noqa: E402
+from hydroarc import compare_plot, plot, report, rundir  # noqa: E402
 
 RUN_PX = (round(plot.RUN_FIGSIZE_IN[0] * plot.DPI), round(plot.RUN_FIGSIZE_IN[1] * plot.DPI))
-CMP_PX = (round(plot.COMPARISON_FIGSIZE_IN[0] * plot.DPI),
-          round(plot.COMPARISON_FIGSIZE_IN[1] * plot.DPI))
+CMP_PX = (round(compare_plot.COMPARISON_FIGSIZE_IN[0] * plot.DPI),
+          round(compare_plot.COMPARISON_FIGSIZE_IN[1] * plot.DPI))
 RUN_FILES = ("fig2_tracking.png", "fig2_tracking.svg", "fig3_estimates.png",
              "fig3_estimates.svg", "report.html")
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -439,7 +439,7 @@ def test_comparison_charts_and_report(comparison_dir):
         assert png_size(png) == CMP_PX
         rgb = load_rgb(png)
         assert_not_blank(rgb)
-        fig = plot.comparison_figure(rows, metric)
+        fig = compare_plot.comparison_figure(rows, metric)
         assert_axes_have_data(fig, rgb, min_span=0.3)
         ax = fig.axes[0]
         log_metrics = ("rms_error_rad", "max_error_rad", "u_total_variation_V_per_s")
@@ -450,16 +450,16 @@ def test_comparison_charts_and_report(comparison_dir):
     p = check_report(comparison_dir)
     assert len(p.imgs) == len(rundir.COMPARISON_METRICS)
     text = (comparison_dir / report.REPORT).read_text(encoding="utf-8")
-    assert text.count("<tr>") >= len(COMPARISON_ROWS) + 1
-    assert "a &lt;b&gt; &amp; &#x27;c&#x27;" in text  # escaped, not markup
+    assert text.count("<tr>") == len({r[1] for r in COMPARISON_ROWS}) + 1  # a row per scenario
+    assert "a &lt;b&gt;" not in text and "<b> &" not in text  # a pivot, not the CSV's columns
     assert "timeseries.csv" not in text
 
 
 def test_plot_comparison_function(comparison_dir, tmp_path):
-    written = plot.plot_comparison(comparison_dir)
+    written = compare_plot.plot_comparison(comparison_dir)
     assert sorted(p.name for p in written) == sorted(
         f"comparison_{m}.png" for m in rundir.COMPARISON_METRICS)
-    assert plot.plot_comparison(tmp_path / "nowhere") == []
+    assert compare_plot.plot_comparison(tmp_path / "nowhere") == []
     out = report.write_report(comparison_dir)
     assert out == comparison_dir / report.REPORT and out.is_file()
 
@@ -467,7 +467,7 @@ def test_plot_comparison_function(comparison_dir, tmp_path):
 def test_comparison_with_only_some_metrics(tmp_path):
     (tmp_path / rundir.COMPARISON).write_text(
         "scenario,controller,rms_error_rad\npaper,nnarc,1e-5\npaper,pid,1e-3\n")
-    written = plot.plot_comparison(tmp_path)
+    written = compare_plot.plot_comparison(tmp_path)
     assert [p.name for p in written] == ["comparison_rms_error_rad.png"]
     report.write_report(tmp_path)
     check_report(tmp_path)
