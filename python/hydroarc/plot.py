@@ -1,11 +1,12 @@
-"""Figures of hydroarc runs (the paper's Figs. 2 and 3) and of comparisons.
+"""Figures of hydroarc runs (the paper's Figs. 2 and 3); the command line for every kind.
 
 Command line (PYTHONPATH=python, Debian's /usr/bin/python3)::
 
     python3 -m hydroarc.plot DIR
 
 DIR is a run directory (``hydroarc run --out DIR``: timeseries.csv or .h5,
-summary.json, config.toml), a comparison directory (comparison.csv) or a
+summary.json, config.toml), a comparison directory (comparison.csv; bar charts in
+hydroarc.compare_plot) or a
 campaign directory (``hydroarc campaign --out DIR``: summary.json with a
 "campaign" key and runs.csv or runs.h5; figures in hydroarc.campaign_plot).
 The figures and report.html are written into DIR. Exit code 2 if DIR holds

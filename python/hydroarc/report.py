@@ -147,7 +147,9 @@ def _pivot_table(rows: list[dict[str, str]]) -> str:
             if x["best"]:
                 inner += ' <span class="ratio">best</span>'
             elif math.isfinite(x["ratio"]):
-                inner += f' <span class="ratio">(×{x["ratio"]:.3g})</span>'
+                r = x["ratio"]  # 3 digits, never an exponent: ×0.0123, ×1.8, ×1316
+                ratio = f"{r:.3g}" if 1e-3 <= r < 1e3 else (f"{r:.0f}" if r >= 1e3 else f"{r:.1e}")
+                inner += f' <span class="ratio">(×{ratio})</span>'
             if x["status"] != "ok":
                 inner += f' <span class="status">{_e(x["status"] or "no status")}</span>'
             cls = "num" + (" best" if x["best"] else "") + (" warn" if x["status"] != "ok" else "")
