@@ -4,6 +4,7 @@
 // accept every scenario that validation accepted.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 
 #include "hydroarc/io/config.hpp"
@@ -14,6 +15,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   hydroarc::Scenario sc;
   try {
     hydroarc::applyOverride(sc, text);
+    // The key read back typed, and who reads it (the warning of a --set that
+    // does nothing): for every key applyOverride accepted.
+    const std::string key = hydroarc::splitAssignment(text).key;
+    (void)hydroarc::typedKeyValue(sc, key);
+    if (hydroarc::controllersReadingKey(key).empty()) __builtin_trap();  // nobody reads it?
     hydroarc::validate(sc);
   } catch (const hydroarc::ConfigError&) {
     return 0;
