@@ -20,6 +20,7 @@ add_executable(hydroarc_tests
   test_guard.cpp
   test_golden.cpp
   test_servo_plant.cpp
+  test_servo_truth.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_tests PRIVATE ${HYDROARC_WARNINGS})

@@ -11,7 +11,10 @@ ServoPlant::ServoPlant(const SwingCylinderParams& cylinder, const ServoPlantPara
       s_(servo),
       ps_(servo.return_pressure_Pa + cylinder.supply_pressure_Pa),
       akt_(cylinder.ram_area_m2 * cylinder.displacement_per_rad_m),
-      kta_(cylinder.torque_arm_m * cylinder.ram_area_m2) {
+      kta_(cylinder.torque_arm_m * cylinder.ram_area_m2),
+      oil_(servo.oil, cylinder.bulk_modulus_Pa),
+      va0_(servo.chambers.dead_volume_a_m3 + servo.oil.hose_volume_m3),
+      vb0_(servo.chambers.dead_volume_b_m3 + servo.oil.hose_volume_m3) {
   const servo::ServoValveParams& v = servo.valve;
   edges_.k = std::sqrt(2.0) * cylinder.valve_gain;
   edges_.p_cr = v.critical_drop_Pa;
@@ -25,6 +28,10 @@ ServoPlant::ServoPlant(const SwingCylinderParams& cylinder, const ServoPlantPara
   edges_.o_pb = v.overlap_pb_V;
   edges_.o_bt = v.overlap_bt_V;
   spool_order_ = v.natural_frequency_rad_s > 0.0 ? 2 : cylinder.valve_time_constant_s > 0.0 ? 1 : 0;
+  // w_v^2 and 2 zeta w_v, formed as the spool's equation writes them: the same bits.
+  const double wv = v.natural_frequency_rad_s;
+  spool_wv2_ = wv * wv;
+  spool_2zwv_ = 2.0 * v.damping * wv;
 }
 
 ServoVector ServoPlant::initialState(double theta_rad, double omega_rad_s, double p_load_Pa,
@@ -39,8 +46,10 @@ ServoVector ServoPlant::initialState(double theta_rad, double omega_rad_s, doubl
   return x;
 }
 
-ServoVector ServoPlant::derivative(const ServoVector& x, double u_V, double tau_d_Nm,
-                                   ServoTerms* terms) const {
+// The right-hand side, inlined into rk4Step (the hot path: 4 stages x 10 per control sample).
+[[gnu::always_inline]] inline ServoVector ServoPlant::rate(const ServoVector& x, double u_V,
+                                                           double tau_d_Nm,
+                                                           ServoTerms* terms) const {
   const SwingCylinderParams& c = mech_.params();
   const double u = saturate(u_V, c.u_max_V);
   const double theta = x(kTheta), w = x(kOmega), pa = x(kPa), pb = x(kPb);
@@ -54,18 +63,16 @@ ServoVector ServoPlant::derivative(const ServoVector& x, double u_V, double tau_
     dx(kSpool) = (u - spool) / c.valve_time_constant_s;
   } else if (spool_order_ == 2) {
     spool = x(kSpool);
-    const double wv = s_.valve.natural_frequency_rad_s;
     dx(kSpool) = x(kSpoolRate);
-    dx(kSpoolRate) = wv * wv * (u - spool) - 2.0 * s_.valve.damping * wv * x(kSpoolRate);
+    dx(kSpoolRate) = spool_wv2_ * (u - spool) - spool_2zwv_ * x(kSpoolRate);
   }
   const servo::ValveFlows q = edges_.flows(spool, ps_, pr, pa, pb);
 
   // Chambers (chamber.hpp, oil.hpp).
-  const double hose = s_.oil.hose_volume_m3;
-  const double va = s_.chambers.dead_volume_a_m3 + hose + akt_ * theta;
-  const double vb = s_.chambers.dead_volume_b_m3 + hose - akt_ * theta;
-  const double beta_a = servo::effectiveBulkModulus(s_.oil, c.bulk_modulus_Pa, pa, va);
-  const double beta_b = servo::effectiveBulkModulus(s_.oil, c.bulk_modulus_Pa, pb, vb);
+  const double va = va0_ + akt_ * theta;
+  const double vb = vb0_ - akt_ * theta;
+  const double beta_a = oil_.modulus(pa, va);
+  const double beta_b = oil_.modulus(pb, vb);
   const double qi = s_.chambers.internal_leakage_m3_per_sPa * (pa - pb);
   const double qea = s_.chambers.external_leakage_m3_per_sPa * (pa - pr);
   const double qeb = s_.chambers.external_leakage_m3_per_sPa * (pb - pr);
@@ -108,6 +115,62 @@ ServoVector ServoPlant::derivative(const ServoVector& x, double u_V, double tau_
     terms->stop_torque_Nm = stop;
   }
   return dx;
+}
+
+ServoVector ServoPlant::derivative(const ServoVector& x, double u_V, double tau_d_Nm,
+                                   ServoTerms* terms) const {
+  return rate(x, u_V, tau_d_Nm, terms);
+}
+
+ServoVector ServoPlant::rk4Step(const ServoVector& x, double u_V, double h_s,
+                                const StageTorques& tau_d_Nm) const {
+  // sim/rk4.hpp's rk4Step with rate() inlined into its four stages: the same operations in
+  // the same order, element by element (the same bits, tested), without a call per stage.
+  const ServoVector k1 = rate(x, u_V, tau_d_Nm.start, nullptr);
+  const ServoVector k2 = rate(ServoVector(x + (0.5 * h_s) * k1), u_V, tau_d_Nm.mid, nullptr);
+  const ServoVector k3 = rate(ServoVector(x + (0.5 * h_s) * k2), u_V, tau_d_Nm.mid, nullptr);
+  const ServoVector k4 = rate(ServoVector(x + h_s * k3), u_V, tau_d_Nm.end, nullptr);
+  return x + (h_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+// The load-pressure form of the two chambers (docs/plant.md, "True terms"): each chamber's
+// continuity equation (Merritt 1967) with its own volume and effective modulus, a = beta_A/V_A
+// and b = beta_B/V_B [Pa/m^3], subtracted for p_L = p_A - p_B (Jelali & Kroll 2003, the
+// asymmetric cylinder):
+//   dp_L/dt = a Q_A - b Q_B - (a + b)(A K_theta w + C_i p_L) - C_e (a (p_A - P_r) - b (p_B - P_r))
+//           = (a + b) q + S_c f3,   q = (a Q_A - b Q_B)/(a + b).
+// f3 and b3 do not depend on the spool or the command; rate() is asked at the spool the state
+// holds (0 V without a spool state) and only its state-only parts are read.
+SemiStrictTerms ServoPlant::semiStrictTerms(const ServoVector& x, double tau_d_Nm,
+                                            double pressure_scale_Pa) const {
+  const SwingCylinderParams& c = mech_.params();
+  ServoTerms t;
+  rate(x, spool_order_ > 0 ? x(kSpool) : 0.0, tau_d_Nm, &t);
+  const double a = t.beta_a_Pa / t.volume_a_m3, b = t.beta_b_Pa / t.volume_b_m3;
+  const double theta = x(kTheta), w = x(kOmega);
+  SemiStrictTerms s;
+  s.b3 = (a + b) / pressure_scale_Pa;
+  s.f3 = -s.b3 * (akt_ * w + t.internal_leak_m3_s) -
+         (a * t.external_leak_a_m3_s - b * t.external_leak_b_m3_s) / pressure_scale_Pa;
+  // I(theta) dw/dt = K_T A p_L + (everything but the oil and tau_d) + tau_d.
+  double rest = -c.viscous_Nms_per_rad * w - c.torque_arm_m * t.friction_N + t.stop_torque_Nm;
+  double inertia = c.inertia_kgm2;
+  if (mech_.hasArmEffects()) {
+    rest +=
+        mech_.gravityTorque(theta) + mech_.dragTorque(w) - 0.5 * mech_.inertiaSlope(theta) * w * w;
+    inertia = mech_.inertiaAt(theta);
+  }
+  s.b2 = kta_ * pressure_scale_Pa / inertia;
+  s.f2 = rest / inertia;
+  s.d2 = tau_d_Nm / inertia;
+  return s;
+}
+
+double ServoPlant::loadFlow(const ServoVector& x, double u_V) const {
+  ServoTerms t;
+  rate(x, u_V, 0.0, &t);
+  const double a = t.beta_a_Pa / t.volume_a_m3, b = t.beta_b_Pa / t.volume_b_m3;
+  return (a * t.valve.into_a - b * t.valve.into_b) / (a + b);
 }
 
 }  // namespace hydroarc

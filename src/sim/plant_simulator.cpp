@@ -66,7 +66,9 @@ void PlantSimulator::sample() {
 }
 
 SemiStrictTerms PlantSimulator::truth() const {
-  return plant_.semiStrictTerms(x_, tau_, sc_.controller.nominal.pressure_scale_Pa);
+  const double scale = sc_.controller.nominal.pressure_scale_Pa;
+  if (two_chamber_) return servo_.semiStrictTerms(xs_, tau_, scale);
+  return plant_.semiStrictTerms(x_, tau_, scale);
 }
 
 double PlantSimulator::advance(double u_V) {
@@ -106,11 +108,15 @@ double PlantSimulator::advance(double u_V) {
   const double u = delay_.push(u_V);  // held by the valve over [t, t + T)
   const double t0 = time();
   const double h = sc_.controlPeriod() / static_cast<double>(substeps_);
-  const auto f = [&](double t, const ServoVector& x) {
-    return servo_.derivative(x, u, disturbance_.torque(t));
-  };
+  // rk4Step(f) of sim/rk4.hpp with f = servo_.derivative, bit for bit (tested): the stage
+  // times are rk4Step's (t, t + h/2 twice, t + h) and the torque a function of time alone.
   for (long i = 0; i < substeps_; ++i) {
-    xs_ = rk4Step(f, t0 + static_cast<double>(i) * h, xs_, h);
+    const double t = t0 + static_cast<double>(i) * h;
+    ServoPlant::StageTorques tau;
+    tau.start = disturbance_.torque(t);
+    tau.mid = disturbance_.torque(t + 0.5 * h);
+    tau.end = disturbance_.torque(t + h);
+    xs_ = servo_.rk4Step(xs_, u, h, tau);
   }
   x_ = projectServo(xs_);
   ++k_;

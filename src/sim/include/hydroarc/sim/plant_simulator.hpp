@@ -29,7 +29,8 @@ class PlantSimulator {
   const ServoVector& servoState() const { return xs_; }
   /// Disturbance torque at the current sample [N m] (logging only).
   double disturbanceTorque() const { return tau_; }
-  /// True terms of eq. 10 at the current sample (logging only).
+  /// True terms of eq. 10 at the current sample (logging only); on the two-chamber plant
+  /// those of its load-pressure equivalent (ServoPlant::semiStrictTerms, docs/plant.md).
   SemiStrictTerms truth() const;
 
   /// Passes the controller's command through the computation delay and holds

@@ -43,7 +43,9 @@ struct LugreParams {
 /// g(v, p) [N] for the piston speed v [m/s] and p_A + p_B [Pa abs] (a sum below
 /// zero, impossible with the pressure floor on, counts as zero).
 inline double lugreLevel(const LugreParams& f, double v_m_s, double p_sum_Pa) {
-  const double fc = f.coulomb_N + f.pressure_coefficient_N_per_Pa * std::fmax(p_sum_Pa, 0.0);
+  // max(p_sum, 0) as a select, NaN to 0 as fmax does: fmax is a libm call here.
+  const double p_sum = p_sum_Pa > 0.0 ? p_sum_Pa : 0.0;
+  const double fc = f.coulomb_N + f.pressure_coefficient_N_per_Pa * p_sum;
   const double r = v_m_s / f.stribeck_velocity_m_s;
   return fc + f.stiction_excess_N * std::exp(-r * r);
 }

@@ -45,38 +45,89 @@ struct OilParams {
   HYDROARC_PARAMS(OilParams, HYDROARC_SERVO_OIL)
 };
 
-/// beta_air(p) [Pa] for the absolute pressure p [Pa] (p <= 0 treated as the
-/// floor: the air term is taken at a tiny positive pressure).
+/// exp(x) for the liquid term of the air's modulus, whose argument -(p - p_0)/beta_oil is
+/// small (|x| <= 1/32 up to 22 MPa from p_0 at beta_oil = 7e8 Pa): there by its Taylor
+/// series to x^8/8! in Horner form, whose remainder |x|^9/9! e^|x| < 8e-20 is far below an
+/// ulp (1.1e-16), so the result is exp(x) to within the rounding of the sums (at most 1 ulp
+/// from std::exp, tested); std::exp beyond. Why: a libm call spills every live register of
+/// the plant's derivative and costs ~60 instructions; the series ~20.
+inline double liquidExp(double x) {
+  if (!(std::fabs(x) <= 0.03125)) return std::exp(x);  // NaN too
+  constexpr double c2 = 1.0 / 2.0, c3 = 1.0 / 6.0, c4 = 1.0 / 24.0, c5 = 1.0 / 120.0,
+                   c6 = 1.0 / 720.0, c7 = 1.0 / 5040.0, c8 = 1.0 / 40320.0;
+  return 1.0 + x * (1.0 + x * (c2 + x * (c3 + x * (c4 + x * (c5 + x * (c6 + x * (c7 + x * c8)))))));
+}
+
+/// The oil of one plant, with what depends on the parameters alone formed once (the
+/// derivative runs 4 x 10 times per control sample): the same operations, in the same order,
+/// as the equations above.
+class OilModel {
+ public:
+  OilModel() = default;
+  OilModel(const OilParams& o, double beta_oil_Pa)
+      : beta_oil_(beta_oil_Pa),
+        air_(o.air_fraction != 0.0),
+        isothermal_(o.air_polytropic_index == 1.0),
+        a_(air_ ? o.air_fraction / (1.0 - o.air_fraction) : 0.0),
+        n_(o.air_polytropic_index),
+        inv_n_(1.0 / o.air_polytropic_index),
+        p0_(o.air_reference_pressure_Pa),
+        hose_(o.hose_volume_m3 > 0.0),
+        hose_volume_(o.hose_volume_m3),
+        hose_beta_(o.hose_bulk_modulus_Pa),
+        floor_(o.floor_width_Pa != 0.0),
+        p_v_(o.vapour_pressure_Pa),
+        width_(o.floor_width_Pa) {}
+
+  /// beta_air(p) [Pa] for the absolute pressure p [Pa] (p <= 0 treated as the floor: the
+  /// air term is taken at a tiny positive pressure).
+  double air(double p_Pa) const {
+    if (!air_) return beta_oil_;
+    const double p = std::max(p_Pa, 1.0);
+    const double ratio = p0_ / p;
+    // (p_0/p)^(1/n): isothermal air (n = 1, the default) without the pow.
+    const double r = isothermal_ ? ratio : std::pow(ratio, inv_n_);
+    const double e = liquidExp(-(p - p0_) / beta_oil_);
+    return (e + a_ * r) / (e / beta_oil_ + a_ * r / (n_ * p));
+  }
+
+  /// s((p - p_v)/w): 0 at and below the floor, 1 from p_v + w up (1 when w = 0).
+  double floor(double p_Pa) const {
+    if (!floor_) return 1.0;
+    const double u = (p_Pa - p_v_) / width_;
+    if (u >= 1.0) return 1.0;
+    if (u <= 0.0) return 0.0;
+    return u * u * (3.0 - 2.0 * u);
+  }
+
+  /// The chamber's effective bulk modulus [Pa] at pressure p [Pa abs] and total volume V
+  /// [m^3]: air, hose in series, floor.
+  double modulus(double p_Pa, double volume_m3) const {
+    double beta = air(p_Pa);
+    if (hose_) beta = 1.0 / (1.0 / beta + (hose_volume_ / volume_m3) / hose_beta_);
+    return floor(p_Pa) * beta;
+  }
+
+ private:
+  double beta_oil_ = 1.0;
+  bool air_ = false, isothermal_ = true;
+  double a_ = 0.0, n_ = 1.0, inv_n_ = 1.0, p0_ = 1e5;  // a = eps_0/(1 - eps_0)
+  bool hose_ = false;
+  double hose_volume_ = 0.0, hose_beta_ = 1.0;
+  bool floor_ = false;
+  double p_v_ = 0.0, width_ = 1.0;
+};
+
+/// The OilModel's parts for one set of parameters (tests, checks; the plant keeps its model).
 inline double airBulkModulus(const OilParams& o, double beta_oil_Pa, double p_Pa) {
-  if (o.air_fraction == 0.0) return beta_oil_Pa;
-  const double p = std::max(p_Pa, 1.0);
-  const double a = o.air_fraction / (1.0 - o.air_fraction);
-  const double ratio = o.air_reference_pressure_Pa / p;
-  // (p_0/p)^(1/n): isothermal air (n = 1, the default) without the pow.
-  const double r =
-      o.air_polytropic_index == 1.0 ? ratio : std::pow(ratio, 1.0 / o.air_polytropic_index);
-  const double e = std::exp(-(p - o.air_reference_pressure_Pa) / beta_oil_Pa);
-  return (e + a * r) / (e / beta_oil_Pa + a * r / (o.air_polytropic_index * p));
+  return OilModel(o, beta_oil_Pa).air(p_Pa);
 }
-
-/// s((p - p_v)/w): 0 at and below the floor, 1 from p_v + w up (1 when w = 0).
 inline double floorFactor(const OilParams& o, double p_Pa) {
-  if (o.floor_width_Pa == 0.0) return 1.0;
-  const double u = (p_Pa - o.vapour_pressure_Pa) / o.floor_width_Pa;
-  if (u >= 1.0) return 1.0;
-  if (u <= 0.0) return 0.0;
-  return u * u * (3.0 - 2.0 * u);
+  return OilModel(o, 1.0).floor(p_Pa);
 }
-
-/// The chamber's effective bulk modulus [Pa] at pressure p [Pa abs] and total
-/// volume V [m^3]: air, hose in series, floor.
 inline double effectiveBulkModulus(const OilParams& o, double beta_oil_Pa, double p_Pa,
                                    double volume_m3) {
-  double beta = airBulkModulus(o, beta_oil_Pa, p_Pa);
-  if (o.hose_volume_m3 > 0.0) {
-    beta = 1.0 / (1.0 / beta + (o.hose_volume_m3 / volume_m3) / o.hose_bulk_modulus_Pa);
-  }
-  return floorFactor(o, p_Pa) * beta;
+  return OilModel(o, beta_oil_Pa).modulus(p_Pa, volume_m3);
 }
 
 }  // namespace hydroarc::servo

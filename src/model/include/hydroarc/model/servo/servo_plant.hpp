@@ -113,14 +113,41 @@ class ServoPlant {
   ServoVector derivative(const ServoVector& x, double u_V, double tau_d_Nm,
                          ServoTerms* terms = nullptr) const;
 
+  /// The true terms of the paper's eq. 10 for the two-chamber plant (logging only), in the
+  /// controller's scaled units x3 = p_L/S_c, p_L = p_A - p_B: the load-pressure equivalent
+  /// of the two chambers (docs/plant.md, "True terms"), with a = beta_A/V_A, b = beta_B/V_B,
+  ///   dx3/dt = f3 + b3 q,   b3 = (a + b)/S_c,   q = (a Q_A - b Q_B)/(a + b),
+  ///   f3 = -b3 (A K_theta w + C_i p_L) - C_e (a (p_A - P_r) - b (p_B - P_r))/S_c,
+  ///   dw/dt = f2 + b2 x3 + d2,  b2 = K_T A S_c/I(theta),  d2 = tau_d/I(theta),
+  ///   f2 = (-b w + tau_arm - K_T F_f + tau_stop)/I(theta).
+  /// f3 and b3 depend on the state alone; the command enters dx3/dt through q alone.
+  SemiStrictTerms semiStrictTerms(const ServoVector& x, double tau_d_Nm,
+                                  double pressure_scale_Pa) const;
+  /// q [m^3/s] of semiStrictTerms at the state x with the command u_V [V] held.
+  double loadFlow(const ServoVector& x, double u_V) const;
+
+  /// The disturbance torque [N m] at the start, the middle and the end of an RK4 step.
+  struct StageTorques {
+    double start = 0.0, mid = 0.0, end = 0.0;
+  };
+  /// One RK4 step of h_s [s] with the command u_V held: sim/rk4.hpp's rk4Step of
+  /// derivative(), bit for bit, with the derivative inlined into the stages.
+  ServoVector rk4Step(const ServoVector& x, double u_V, double h_s,
+                      const StageTorques& tau_d_Nm) const;
+
  private:
+  ServoVector rate(const ServoVector& x, double u_V, double tau_d_Nm, ServoTerms* terms) const;
+
   SwingCylinder mech_;  // inertia, arm effects
   ServoPlantParams s_;
   servo::MeteringEdges edges_;
   double ps_ = 0.0;   // P_s [Pa abs]
   double akt_ = 0.0;  // A K_theta [m^3/rad]
   double kta_ = 0.0;  // K_T A [N m/Pa]
+  servo::OilModel oil_;
+  double va0_ = 0.0, vb0_ = 0.0;  // V_A0 + V_hose, V_B0 + V_hose [m^3]
   int spool_order_ = 0;
+  double spool_wv2_ = 0.0, spool_2zwv_ = 0.0;  // w_v^2 [1/s^2], 2 zeta w_v [1/s]
 };
 
 /// One linearised mode of the plant with the keys that set it, for the
