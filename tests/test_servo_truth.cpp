@@ -4,7 +4,7 @@
 // leakage; off centre b3 rises by 1/(1 - eps^2) in closed form), the identities dx3/dt = f3 + b3 q
 // and dw/dt = f2 + b2 x3 + d2 hold against the model's derivative at random states and against
 // a central difference of an RK4 trajectory; the inlined RK4 step has the bits of rk4Step; the
-// liquid term's series is exp within an ulp.
+// liquid term's series and the Stribeck term's inline exp are exp within an ulp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -296,4 +296,28 @@ TEST(ServoOil, LiquidExpIsExpWithinAnUlp) {
   EXPECT_LE(worst, 1.0);
   for (double v : {-0.04, 0.5, -20.0}) EXPECT_EQ(servo::liquidExp(v), std::exp(v));
   EXPECT_TRUE(std::isnan(servo::liquidExp(std::nan(""))));
+}
+
+TEST(ServoLugre, StribeckExpIsExpWithinAnUlp) {
+  // The inline exp of the Stribeck term (lugre_friction.hpp, fdlibm's method) against
+  // std::exp over (-708, 0]: -(v/v_s)^2 for |v/v_s| up to 10 (the usual range, densely) and
+  // the whole range; beyond it (positive, subnormal results, NaN) std::exp itself.
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> ratio(-10.0, 10.0), wide(-707.99, 0.0);
+  const auto ulps = [](double a, double b) {
+    return std::fabs(a - b) / (std::nextafter(b, 2.0 * b + 1.0) - b);
+  };
+  double worst = 0.0;
+  for (int i = 0; i < 1000000; ++i) {
+    const double r = ratio(rng), x = (i % 4 == 0) ? wide(rng) : -r * r;
+    worst = std::max(worst, ulps(servo::stribeckExp(x), std::exp(x)));
+  }
+  for (double x : {0.0, -0.0, -1e-300, -0.5 * std::log(2.0), -std::log(2.0), -707.99}) {
+    worst = std::max(worst, ulps(servo::stribeckExp(x), std::exp(x)));
+  }
+  EXPECT_LE(worst, 1.0);
+  for (double x : {-708.0, -720.0, -800.0, 0.5, 3.0}) {
+    EXPECT_EQ(servo::stribeckExp(x), std::exp(x));
+  }
+  EXPECT_TRUE(std::isnan(servo::stribeckExp(std::nan(""))));
 }
