@@ -168,6 +168,10 @@ check "nnarc_dc --set controller.adapt: warned (the nnarc networks' switch)" \
 "$bin" run --controller pid --out "$tmp/unread3" "${short[@]}" --set pid.kp=3 \
   --set plant.inertia_kgm2=0.9 --quiet > /dev/null 2> "$tmp/unread3.err"
 check "a key the controller reads, or a plant key: no warning" "[ ! -s '$tmp/unread3.err' ]"
+"$bin" run --controller pid --out "$tmp/unread5" "${short[@]}" --set controller.robust_gain=nonlinear \
+  --quiet > /dev/null 2> "$tmp/unread5.err"
+check "pid --set controller.robust_gain (a choice of the nnarc gains): warned" \
+  "grep -q 'controller.robust_gain=nonlinear has no effect: controller pid never reads it' '$tmp/unread5.err'"
 "$bin" campaign "$tmp/a.toml" --set arc.k2=2 --set campaign.samples=1 --quiet --out "$tmp/unread4" \
   > /dev/null 2> "$tmp/unread4.err"
 check "campaign of pid --set arc.k2: warned, campaign.samples not" \

@@ -7,7 +7,9 @@
 //   hydroarc campaign SPEC --out DIR [--threads N] [--resume] (runs.csv, aggregate.csv, .md)
 //   hydroarc campaign SPEC --sample I --print-scenario [--controller NAME] [--scenario STEM]
 //   hydroarc plot DIR                  (figures and report.html: python3 -m hydroarc.plot)
-//   hydroarc keys                      (every scenario key, its range, unit and source)
+//   hydroarc keys [PREFIX]             (every scenario key, its range, unit and source)
+//   hydroarc list scenarios|controllers|profiles
+//   hydroarc diff A B                  (two run or comparison directories side by side)
 // run (after ~2 s), tune and compare report progress on stderr (--quiet: none).
 // Exit codes: 0 success, 2 bad input (nothing written; also a time series that
 // would not fit in the free space), 1 other failure (a write error, another run

@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -33,13 +34,17 @@ namespace {
 // The directory that holds the hydroarc package this binary runs: the installed
 // one (PREFIX/lib/python3/dist-packages beside PREFIX/bin/hydroarc) when the
 // binary is installed, else the source tree's python/ (a build tree).
-std::string pythonPackageDir() {
+std::string pythonPackageDir(const std::string& module) {
   namespace fs = std::filesystem;
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const fs::path installed = exe.parent_path().parent_path() / HYDROARC_PYTHON_INSTALL_DIR;
-    if (fs::is_regular_file(installed / "hydroarc" / "plot.py", ec)) return installed.string();
+    // The module this command runs (hydroarc.diff -> hydroarc/diff.py), so that an
+    // older installed package without it is not taken.
+    std::string file = module;
+    std::replace(file.begin(), file.end(), '.', '/');
+    if (fs::is_regular_file(installed / (file + ".py"), ec)) return installed.string();
   }
   return HYDROARC_PYTHON_DIR;
 }
@@ -48,7 +53,7 @@ std::string pythonPackageDir() {
 
 int runPythonModule(const std::string& module, const std::vector<std::string>& args) {
   const std::string python = HYDROARC_PYTHON_EXECUTABLE;
-  std::string pythonpath = "PYTHONPATH=" + pythonPackageDir();
+  std::string pythonpath = "PYTHONPATH=" + pythonPackageDir(module);
   std::vector<std::string> env_store;
   for (char** e = environ; e != nullptr && *e != nullptr; ++e) {
     if (std::strncmp(*e, "PYTHONPATH=", 11) == 0) {
@@ -114,7 +119,10 @@ Command addDiffCommand(CLI::App& app) {
   diff->add_option("a", (*dirs)[0], "run or comparison directory A")->required();
   diff->add_option("b", (*dirs)[1], "run or comparison directory B, of the same kind")->required();
   diff->footer("Example: hydroarc diff results/paper results/paper_pid");
-  return {diff, [dirs] { return runPythonModule("hydroarc.diff", *dirs); }};
+  // "--": a directory named like an option is still a directory.
+  return {diff, [dirs] {
+            return runPythonModule("hydroarc.diff", {"--", (*dirs)[0], (*dirs)[1]});
+          }};
 }
 
 }  // namespace hydroarc::cli

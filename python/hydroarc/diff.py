@@ -186,8 +186,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         differ = (diff_runs if kinds[0] == "run" else diff_comparisons)(args.a, args.b, sys.stdout)
-    except (OSError, ValueError) as e:
-        print(f"hydroarc diff: error: {e}", file=sys.stderr)
+    except Exception as e:  # noqa: BLE001  (exit 1 means "different": any failure is 2)
+        print(f"hydroarc diff: error: {type(e).__name__}: {e}", file=sys.stderr)
         return 2
     print(f"{differ} difference(s)" if differ else "no difference", file=sys.stdout)
     return 1 if differ else 0

@@ -42,14 +42,10 @@ std::vector<ControllerType> controllersReadingKey(std::string_view key) {
   }
   // Where the key's value lives says which controller reads it.
   static Scenario probe;
-  const void* field = spec->real      ? static_cast<const void*>(&spec->real(probe))
-                      : spec->integer ? static_cast<const void*>(&spec->integer(probe))
-                      : spec->boolean ? static_cast<const void*>(&spec->boolean(probe))
-                      : spec->text    ? static_cast<const void*>(&spec->text(probe))
-                                      : nullptr;  // a choice: controller.type, the plant's
+  const void* field = spec->address(probe);
   std::vector<ControllerType> out;
   for (ControllerType t : kAllControllerTypes) {
-    if (field == nullptr || controllerReadsField(probe.controller, t, field)) out.push_back(t);
+    if (controllerReadsField(probe.controller, t, field)) out.push_back(t);
   }
   return out;
 }

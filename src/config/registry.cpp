@@ -63,6 +63,7 @@ struct Registrar {
     s.type = paramTypeOf<T>();
     s.info = info;
     s.allowed = allowedText<T>(info);
+    s.address = [acc](Scenario& sc) -> const void* { return &acc(sc); };
     if constexpr (std::is_same_v<T, double>) {
       s.real = acc;
     } else if constexpr (std::is_same_v<T, int>) {

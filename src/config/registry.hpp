@@ -26,6 +26,9 @@ struct Spec {
   std::vector<std::string> choices;
   std::function<void(Scenario&, std::string_view)> set_choice;
   std::function<std::string(Scenario&)> get_choice;
+  /// Where the value lives in the scenario, for every type (choices included):
+  /// which block holds a key says which controllers read it.
+  std::function<const void*(Scenario&)> address;
 };
 
 class Registry {

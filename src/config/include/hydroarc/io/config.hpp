@@ -62,7 +62,10 @@ Assignment splitAssignment(std::string_view assignment, std::string_view option 
 
 /// The controllers that read a key: all of them for a key outside the gains
 /// blocks (the plant, the nominal model...), else those of its block (pid.* only
-/// pid; see controllerReadsField). ConfigError for an unknown key.
+/// pid; see controllerReadsField). Conservative: a controller that ignores part
+/// of its block (drc the adaptation gains of the networks, pid the observer) is
+/// still listed, so a warning built on it is never wrong, only sometimes
+/// missing. ConfigError for an unknown key.
 std::vector<ControllerType> controllersReadingKey(std::string_view key);
 
 /// The fully resolved scenario as TOML (every key, full precision).
