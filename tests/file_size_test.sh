@@ -31,9 +31,19 @@ while IFS= read -r -d '' f; do
     echo "FAIL $f: $n lines, over the limit of $limit (split it by job)"
     fail=1
   fi
-done < <(find src apps python tests bench examples fuzz scripts -type f \
-  \( -name '*.cpp' -o -name '*.hpp' -o -name '*.h' -o -name '*.c' -o -name '*.py' -o \
-  -name '*.sh' -o -name '*.m' \) -not -path '*/results/*' -print0)
+done < <(
+  # The tracked files in a git checkout (a developer's scratch files do not
+  # count), every file below the folders otherwise (a source tarball).
+  dirs=(src apps python tests bench examples fuzz scripts)
+  pattern='\.(cpp|hpp|h|c|py|sh|m)$'
+  if git -C "$src" rev-parse --is-inside-work-tree > /dev/null 2>&1; then
+    git -C "$src" ls-files -z -- "${dirs[@]}" | tr '\0' '\n' | grep -E "$pattern" |
+      grep -v '/results/' | tr '\n' '\0'
+  else
+    find "${dirs[@]}" -type f -not -path '*/results/*' -print0 | tr '\0' '\n' |
+      grep -E "$pattern" | tr '\n' '\0'
+  fi
+)
 for f in "${!cap[@]}"; do
   echo "FAIL tests/oversize.txt lists $f, which is gone: remove it"
   fail=1
