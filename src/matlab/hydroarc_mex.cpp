@@ -148,25 +148,28 @@ PlantObject& plantOf(const Call& c) {
   return registry().plant(c.handle(0, "P"), c.what("P"));
 }
 
-void measure(const Call& c) {
+// measure, reference and state: one reading of the plant, as a struct or a vector.
+template <class Read, class Out>
+void plantReading(const Call& c, Read read, Out out) {
   c.arity(1, 2, ", P [, 'struct'|'vector']");
   c.outputs(1);
   const bool vec = vectorForm(c.args, c.nargs, 1, c.cmd);
-  c.plhs[0] = measurementOut(plantOf(c).sim.measure(), vec);
+  c.plhs[0] = out(read(plantOf(c).sim), vec);
+}
+
+void measure(const Call& c) {
+  plantReading(
+      c, [](const auto& sim) { return sim.measure(); }, measurementOut);
 }
 
 void reference(const Call& c) {
-  c.arity(1, 2, ", P [, 'struct'|'vector']");
-  c.outputs(1);
-  const bool vec = vectorForm(c.args, c.nargs, 1, c.cmd);
-  c.plhs[0] = referenceOut(plantOf(c).sim.reference(), vec);
+  plantReading(
+      c, [](const auto& sim) { return sim.reference(); }, referenceOut);
 }
 
 void state(const Call& c) {
-  c.arity(1, 2, ", P [, 'struct'|'vector']");
-  c.outputs(1);
-  const bool vec = vectorForm(c.args, c.nargs, 1, c.cmd);
-  c.plhs[0] = stateOut(plantOf(c).sim.state(), vec);
+  plantReading(
+      c, [](const auto& sim) { return sim.state(); }, stateOut);
 }
 
 void plantTime(const Call& c) {

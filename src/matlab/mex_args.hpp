@@ -49,7 +49,8 @@ Scenario scenarioArgs(const mxArray* const* args, int n, const std::string& what
 /// optionally p_supply_Pa, p_A_Pa, p_B_Pa (absent: NaN, not measured), or a
 /// real double vector of 3 to 6 elements in that order.
 Measurement measurementArg(const mxArray* a, const std::string& what);
-/// A reference: a 1x1 struct {theta_rad, dtheta_rad_s, ddtheta_rad_s2, d3theta_rad_s3} or a 1x4 vector.
+/// A reference: a 1x1 struct {theta_rad, dtheta_rad_s, ddtheta_rad_s2, d3theta_rad_s3} or a 1x4
+/// vector.
 ReferenceSample referenceArg(const mxArray* a, const std::string& what);
 
 /// 'struct' (default) or 'vector': the form of measure/reference/state outputs.

@@ -5,8 +5,8 @@
 
 #include <stdexcept>
 #include <string>
-#include <variant>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "hydroarc/params/param.hpp"  // ConfigError, formatDouble
