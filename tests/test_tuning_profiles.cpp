@@ -308,6 +308,44 @@ TEST(Profiles, AmbiguityIsRefused) {
   }
 }
 
+TEST(Profiles, ANamedProfileIsPickedAmongTwoThatMatch) {
+  TempDir d;
+  writeProfile(d.dir, "a", at(1e-3));
+  writeProfile(d.dir, "b", at(1e-3));
+  Scenario sc = at(1e-3);
+  sc.profile = "b";
+  EXPECT_EQ(tunedProfileFor(sc, d.dir.string(), "x.toml"), "b");
+  sc.profile = "a";
+  EXPECT_EQ(tunedProfileFor(sc, d.dir.string(), "x.toml"), "a");
+}
+
+TEST(Profiles, ANamedProfileOfAnotherLoopOrAbsentIsRefused) {
+  TempDir d;
+  writeProfile(d.dir, "fast", at(1e-4));
+  writeProfile(d.dir, "slow", at(1e-3));
+  Scenario sc = at(1e-3);
+  sc.profile = "fast";  // exists, but tuned at 10 kHz
+  try {
+    tunedProfileFor(sc, d.dir.string(), "x.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.key(), "x.toml: scenario.profile") << m;
+    EXPECT_NE(m.find("simulation.control_period_s = 1e-04, the scenario's 0.001"),
+              std::string::npos)
+        << m;
+  }
+  sc.profile = "medium";
+  try {
+    tunedProfileFor(sc, d.dir.string(), "x.toml");
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(e.key(), "x.toml: scenario.profile") << m;
+    EXPECT_NE(m.find("fast, slow"), std::string::npos) << m;
+  }
+}
+
 TEST(Profiles, CompareRecordsEachRowsProfile) {
   TempDir d;
   fs::create_directories(d.dir / "suite");
@@ -334,6 +372,16 @@ TEST(Profiles, CompareRecordsEachRowsProfile) {
   EXPECT_NE(csv.find("\npid,b_slow,0,tuned,slow,"), std::string::npos) << csv;
   EXPECT_NE(csv.find("\narc,b_slow,0,default,slow,"), std::string::npos) << csv;
   EXPECT_NE(renderComparisonMarkdown(c).find("tuned (slow)"), std::string::npos);
+  // No encoder declared: no count of it.
+  EXPECT_TRUE(std::isnan(c.at(0, 0).rms_counts));
+  EXPECT_NE(csv.find(",,0,0,"), std::string::npos) << csv;  // rms_error_counts empty, unstable, ...
+  // A 10-bit encoder: the RMS in counts is the RMS over 2 pi / 1024.
+  CompareOptions coarse = o;
+  coarse.overrides.push_back("sensors.encoder_bits=10");
+  const Comparison e = runComparison(coarse);
+  EXPECT_DOUBLE_EQ(e.at(1, 0).rms_counts,
+                   e.at(1, 0).summary.rms_error_rad * 1024.0 / (2.0 * std::numbers::pi));
+  EXPECT_GT(e.at(1, 0).rms_counts, 0.0);
   CompareOptions plain = o;
   plain.tuned_dir = "";
   EXPECT_NE(runComparison(plain).at(1, 0).summary.rms_error_rad, c.at(1, 0).summary.rms_error_rad);

@@ -12,6 +12,7 @@
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/run_output.hpp"
+#include "hydroarc/model/sensors.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 
 namespace hydroarc {
@@ -131,6 +132,10 @@ Comparison runComparison(const CompareOptions& opt) {
     out.entries[i].unstable = isUnstable(out.entries[i].summary);
     out.entries[i].status =
         classifyRun(out.entries[i].summary, runs[i].simulation.saturation_limit);
+    const int bits = runs[i].sensors.encoder_bits;
+    out.entries[i].rms_counts =
+        bits > 0 ? out.entries[i].summary.rms_error_rad / SensorModel::encoderStep(bits)
+                 : std::numeric_limits<double>::quiet_NaN();
     if (opt.on_run_done) opt.on_run_done();
   });
 
@@ -181,7 +186,7 @@ std::string renderComparisonCsv(const Comparison& c) {
     o += ',';  // piecewise: GCC 12 warns falsely (-Wrestrict) on "," + std::string
     o += f.name;
   }
-  o += ",unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best,status\n";
+  o += ",rms_error_counts,unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best,status\n";
   for (const CompareEntry& e : c.entries) {
     const RunSummary& s = e.summary;
     o += std::string(controllerName(e.type)) + "," + e.scenario + "," +
@@ -192,6 +197,8 @@ std::string renderComparisonCsv(const Comparison& c) {
       o += ',';
       o += summaryFieldText(v);
     });
+    o += ',';  // empty where the scenario declares no encoder
+    if (std::isfinite(e.rms_counts)) o += formatDouble(e.rms_counts);
     o += std::string(",") + (e.unstable ? "1" : "0") + "," + (isChattering(s) ? "1" : "0") + "," +
          formatDouble(e.rms_ratio) + "," + formatDouble(e.max_ratio) + "," + (e.best ? "1" : "0") +
          "," + std::string(runStatusName(e.status)) + "\n";
@@ -257,18 +264,22 @@ std::string renderComparisonMarkdown(const Comparison& c) {
       o += "Tuned gains of the profile `" + c.at(s, 0).profile +
            "` (the same control period and declared nominal model).\n\n";
     }
-    o += "| controller | gains | RMS error [rad] | max error [rad] | RMS ratio | max ratio | "
-         "max abs u [V] | u TV [V/s] | saturated | non-finite | unstable | chattering |\n";
-    o += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    o += "| controller | gains | RMS error [rad] | RMS [encoder counts] | max error [rad] | RMS "
+         "ratio | max ratio | max abs u [V] | u TV [V/s] | saturated | non-finite | unstable | "
+         "chattering | status |\n";
+    o += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for (std::size_t k = 0; k < nc; ++k) {
       const CompareEntry& e = c.at(s, k);
       const RunSummary& r = e.summary;
       o += "| " + label(e.type) + " | " + (e.tuned ? "tuned (" + e.profile + ")" : "defaults") +
-           " | " + fmt("%.3e", r.rms_error_rad) + " | " + fmt("%.3e", r.max_error_rad) + " | " +
-           ratio(e) + " | " + (std::isfinite(e.max_ratio) ? fmt("%.3gx", e.max_ratio) : "-") +
-           " | " + fmt("%.3f", r.max_abs_u_V) + " | " + fmt("%.3g", r.u_total_variation_V_per_s) +
-           " | " + fmt("%.4f", r.saturated_fraction) + " | " + std::to_string(r.non_finite_values) +
-           " | " + (e.unstable ? "yes" : "no") + " | " + (isChattering(r) ? "yes" : "no") + " |\n";
+           " | " + fmt("%.3e", r.rms_error_rad) + " | " +
+           (std::isfinite(e.rms_counts) ? fmt("%.3g", e.rms_counts) : "-") + " | " +
+           fmt("%.3e", r.max_error_rad) + " | " + ratio(e) + " | " +
+           (std::isfinite(e.max_ratio) ? fmt("%.3gx", e.max_ratio) : "-") + " | " +
+           fmt("%.3f", r.max_abs_u_V) + " | " + fmt("%.3g", r.u_total_variation_V_per_s) + " | " +
+           fmt("%.4f", r.saturated_fraction) + " | " + std::to_string(r.non_finite_values) + " | " +
+           (e.unstable ? "yes" : "no") + " | " + (isChattering(r) ? "yes" : "no") + " | " +
+           std::string(runStatusName(e.status)) + " |\n";
     }
   }
   return o;

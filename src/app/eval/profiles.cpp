@@ -117,6 +117,24 @@ const TunedProfile& pickProfile(const Scenario& sc, const std::vector<TunedProfi
         formatDouble(p.nominal.period_s) + " s" +
         (diff.empty() ? ", matches" : (p.nominal.period_s == n.period_s ? ", " + diff : "")) + ")";
   }
+  if (!sc.profile.empty()) {
+    // Named: that profile, whatever else matches, but still only for the loop
+    // it was tuned for (gains of another period or arm are no gains at all).
+    std::string names;
+    for (const TunedProfile& p : profiles) {
+      if (p.name == sc.profile) {
+        const std::string diff = firstDifference(p.nominal, n);
+        if (diff.empty()) return p;
+        throw ConfigError(where + ": scenario.profile", "\"" + sc.profile + "\"",
+                          "a profile tuned for this scenario's control period and declared "
+                          "model; " +
+                              p.dir + " was tuned for " + diff);
+      }
+      names += (names.empty() ? "" : ", ") + p.name;
+    }
+    throw ConfigError(where + ": scenario.profile", "\"" + sc.profile + "\"",
+                      "a tuned profile of the tuned root: " + names);
+  }
   const std::string key = where + ": simulation.control_period_s";
   if (matches.empty()) {
     throw ConfigError(key, formatDouble(n.period_s),
@@ -130,7 +148,7 @@ const TunedProfile& pickProfile(const Scenario& sc, const std::vector<TunedProfi
                       "profile; " +
                           std::to_string(matches.size()) + " match (" + matches[0]->name + ", " +
                           matches[1]->name + (matches.size() > 2 ? ", ..." : "") +
-                          "): remove all but one");
+                          "): name one with scenario.profile");
   }
   return *matches.front();
 }

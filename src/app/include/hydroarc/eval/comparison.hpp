@@ -50,6 +50,9 @@ struct CompareEntry {
   RunSummary summary{};
   double rms_ratio = 0.0;  ///< rms / best rms of the scenario (NaN if there is no best)
   double max_ratio = 0.0;  ///< max error / best max error
+  /// RMS error in counts of the scenario's encoder (rms / (2 pi / 2^bits));
+  /// NaN where the scenario declares no encoder (sensors.encoder_bits = 0).
+  double rms_counts = 0.0;
   bool best =
       false;  ///< lowest RMS among the deployable controllers whose run was ok or chattering
 };

@@ -36,9 +36,12 @@ std::vector<std::pair<std::string, double>> profileKeys(const NominalModel& n);
 std::vector<TunedProfile> tunedProfiles(const std::string& tuned_root);
 
 /// The profile among `profiles` for a scenario (its nominal model after every
-/// override). Throws ConfigError naming `source` (the scenario file), its
-/// control period and the profiles available (with the first value in which
-/// each differs) when none matches, and when more than one does.
+/// override): the one named by scenario.profile if set (refused if absent or
+/// tuned for another control period or declared model), otherwise the one
+/// whose control period and declared model match. Throws ConfigError naming
+/// `source` (the scenario file), its control period and the profiles
+/// available (with the first value in which each differs) when none matches,
+/// and when more than one does.
 const TunedProfile& pickProfile(const Scenario& sc, const std::vector<TunedProfile>& profiles,
                                 const std::string& source);
 

@@ -82,6 +82,7 @@ struct ControllerConfig {
 
 struct Scenario {
   std::string name = "paper";
+  std::string profile;  ///< scenario.profile: the tuned profile it names ("" = matched by model)
   SimulationParams simulation{};
   Reference reference{};  ///< reference.type selects sine (paper) or another shape
   SeaDisturbance disturbance{};

@@ -45,6 +45,12 @@ void Scenario::visitParams(V& v) {
   v.field(
       P{"scenario.name", anyValue(), "", "ours", "name of the scenario, copied to the outputs"},
       [](auto& s) -> auto& { return s.name; });
+  v.field(
+      P{"scenario.profile", anyValue(), "", "ours",
+        "tuned profile (a folder of the tuned root, e.g. configs/tuned/1khz) whose gains compare "
+        "and campaign give this scenario; its control period and declared model must still be "
+        "the scenario's. Empty = the one profile whose control period and declared model match"},
+      [](auto& s) -> auto& { return s.profile; });
   // simulation (the control period is the controller's: NominalModel)
   v.field(
       P{"simulation.duration_s", above(0.0, 86400.0), "s", "notes", "simulated time"},
