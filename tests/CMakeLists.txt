@@ -12,6 +12,7 @@ add_executable(hydroarc_tests
   test_plant_effects.cpp
   test_sensors.cpp
   test_suite.cpp
+  test_real_suite.cpp
   test_faults.cpp
   test_capi.cpp
   test_progress.cpp

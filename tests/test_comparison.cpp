@@ -242,7 +242,7 @@ TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {
       csv.rfind("controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,"
                 "max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,"
                 "non_finite_values,safe_state_samples,fault_samples,saturated_window_fraction,"
-                "unstable,chattering,",
+                "rms_error_counts,unstable,chattering,",
                 0),
       0u);
   // A header and one row per scenario (2) and controller.
