@@ -13,7 +13,10 @@
 #include <string>
 
 #include "hydroarc/eval/profiles.hpp"
+#include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/model/sensors.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
 
 using namespace hydroarc;
 namespace fs = std::filesystem;
@@ -123,4 +126,30 @@ TEST(RealSuite, EachNamesAProfileTunedOnAnotherPlantWithItsDeclaredModel) {
                  t.reference.frequency_rad_s == s.reference.frequency_rad_s);
     EXPECT_NE(t.disturbance.offset_Nm, s.disturbance.offset_Nm);
   }
+}
+
+// The comparison's headline on the friction scenario, as a guard: with the
+// committed real_10khz gains nnarc_dc tracks r1 below one encoder count and
+// better than pid, and its networks do the work (adaptation off, nothing else
+// changed: at least 3x worse). Values measured: 9.33e-6 rad (0.19 counts),
+// pid 2.19e-5, adaptation off 2.31e-3 (docs/comparison.md).
+TEST(RealSuite, OnR1NnarcDcBeatsPidBelowOneCountAndItsNetworksDoTheWork) {
+  const auto run = [](ControllerType t, const std::string& extra) {
+    Scenario s = suite("r1_real_servo");
+    s.controller.type = t;
+    applyScenarioFile(
+        s, (kConfigs / "tuned" / s.profile / (std::string(controllerName(t)) + ".toml")).string());
+    if (!extra.empty()) applyOverride(s, extra);
+    validate(s);
+    return simulateSummary(s);
+  };
+  const double count = SensorModel::encoderStep(17);
+  const RunSummary dc = run(ControllerType::kNnarcDc, "");
+  const RunSummary pid = run(ControllerType::kPid, "");
+  const RunSummary off = run(ControllerType::kNnarcDc, "nnarc_dc.adapt=false");
+  EXPECT_FALSE(isUnstable(dc));
+  EXPECT_EQ(dc.saturated_window_fraction, 0.0);
+  EXPECT_LT(dc.rms_error_rad, count);
+  EXPECT_LT(dc.rms_error_rad, pid.rms_error_rad);
+  EXPECT_GE(off.rms_error_rad, 3.0 * dc.rms_error_rad);
 }
