@@ -196,4 +196,39 @@ check "diff of two comparisons: exit 1, the pair only one has" \
 "$bin" diff "$tmp/da" "$tmp/ca" > /dev/null 2> "$tmp/dbad.err"
 check "diff of a run and a comparison: exit 2, saying so" \
   "[ $? -eq 2 ] && grep -q 'give two of one kind' '$tmp/dbad.err'"
+# --- compare and tune act on SIGTERM/SIGINT inside a run (the stop token in the
+# closed loop): a one-hour scenario is stopped in well under its run, with exit
+# 128 + signal, nothing published and the earlier result intact. The bound (20 s)
+# is generous: the loop reads the token every 1024 samples (bench/run_stop_latency.sh
+# measures the latency).
+mkdir -p "$tmp/suite_long"
+printf '[scenario]\nname = "long"\n[simulation]\nduration_s = 3600.0\nwindow_start_s = 1.0\n' \
+  > "$tmp/suite_long/long.toml"
+cp -r "$tmp/ca" "$tmp/ca_before"
+"$bin" compare --suite "$tmp/suite_long" --tuned "" --controller pid --quiet --out "$tmp/ca" \
+  > /dev/null 2> "$tmp/cstop.err" &
+pid=$!
+sleep 1.5
+start=$(date +%s)
+kill -TERM $pid
+wait $pid
+rc=$?
+took=$(($(date +%s) - start))
+check "compare: SIGTERM inside a one-hour run exits 143 within 20 s (took ${took} s)" \
+  "[ $rc -eq 143 ] && [ $took -le 20 ]"
+check "compare: says so, nothing published, the earlier comparison intact, no temporary" \
+  "grep -q 'interrupted by SIGTERM' '$tmp/cstop.err' && diff -r '$tmp/ca_before' '$tmp/ca' > /dev/null && nothing_beside '$tmp/ca'"
+"$bin" tune --config "$tmp/suite_long/long.toml" --controller pid --budget 5 --quiet \
+  --out "$tmp/tuned_stop" > /dev/null 2> "$tmp/tstop.err" &
+pid=$!
+sleep 1.5
+start=$(date +%s)
+kill -INT $pid
+wait $pid
+rc=$?
+took=$(($(date +%s) - start))
+check "tune: SIGINT inside a one-hour run exits 130 within 20 s (took ${took} s)" \
+  "[ $rc -eq 130 ] && [ $took -le 20 ]"
+check "tune: says so and writes no profile" \
+  "grep -q 'interrupted by SIGINT' '$tmp/tstop.err' && [ ! -e '$tmp/tuned_stop/long' ]"
 exit $fail

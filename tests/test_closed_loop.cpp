@@ -3,13 +3,16 @@
 // runs are bit-for-bit reproducible.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 
 #include "hydroarc/control/nnarc.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/closed_loop.hpp"
 #include "hydroarc/sim/metrics.hpp"
+#include "hydroarc/sim/stop_token.hpp"
 
 using namespace hydroarc;
 
@@ -94,4 +97,50 @@ TEST(ClosedLoop, ZeroOrderHoldRowsHoldTheCommand) {
   for (std::size_t k = 0; k < rec.rows.size(); ++k) {
     EXPECT_DOUBLE_EQ(rec.rows[k][kColT], static_cast<double>(k) * 1e-4);
   }
+}
+
+namespace {
+// Sets the stop flag at the closed loop's sample `at` (the loop calls it once
+// a sample, before the step): an owner asking for a stop mid-run.
+struct StopAtSample : TrueRateInput {
+  std::atomic<int>& flag;
+  long at;
+  long calls = 0;
+  StopAtSample(std::atomic<int>& f, long a) : flag(f), at(a) {}
+  void setTrueRate(double /*t_s*/, double /*omega_rad_s*/) noexcept override {
+    if (++calls == at) flag.store(SIGTERM);
+  }
+};
+}  // namespace
+
+TEST(ClosedLoop, AStopTokenEndsTheRunWithinItsCheckIntervalAndOtherwiseChangesNothing) {
+  Scenario sc = paper();
+  sc.simulation.duration_s = 1.0;  // 10000 samples
+  sc.simulation.window_start_s = 0.5;
+  std::atomic<int> flag{0};
+  const StopToken token(&flag);
+  NnarcController a(sc.controller.nominal, sc.controller.nnarc);
+  const RunSummary plain = simulateSummary(sc, a);
+  NnarcController b(sc.controller.nominal, sc.controller.nnarc);
+  const RunSummary with_token = simulateSummary(sc, b, nullptr, token);
+  // The same bits with an unset token.
+  EXPECT_EQ(plain.rms_error_rad, with_token.rms_error_rad);
+  EXPECT_EQ(plain.max_error_rad, with_token.max_error_rad);
+  EXPECT_EQ(plain.u_total_variation_V_per_s, with_token.u_total_variation_V_per_s);
+  EXPECT_EQ(plain.max_abs_u_V, with_token.max_abs_u_V);
+  EXPECT_EQ(plain.samples, with_token.samples);
+  // Asked for at sample 3000: the loop throws at its next check (sample 3072),
+  // having stepped no more than kStopCheckSamples samples past it.
+  StopAtSample stop_at(flag, 3000);
+  NnarcController c(sc.controller.nominal, sc.controller.nnarc);
+  try {
+    (void)simulateSummary(sc, c, &stop_at, token);
+    FAIL() << "no Interrupted";
+  } catch (const Interrupted& e) {
+    EXPECT_EQ(e.signo(), SIGTERM);
+    EXPECT_STREQ(e.what(), "interrupted by SIGTERM");
+  }
+  EXPECT_GE(stop_at.calls, 3000);
+  EXPECT_LE(stop_at.calls, 3000 + kStopCheckSamples);
+  EXPECT_LT(stop_at.calls, sampleCount(sc));
 }

@@ -24,6 +24,7 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
   opt.threads = threads;
   opt.overrides = sets;
   opt.controllers = controllerList(names);
+  opt.stop = signalStopToken();
   warnUnreadSets(sets, opt.controllers);
   // Created once every run has loaded and validated, so bad input prints no
   // progress; one step per finished simulation (controller x scenario).
@@ -93,6 +94,7 @@ Command addCompareCommand(CLI::App& app) {
   compare->add_flag("--quiet,-q", a->quiet, "no progress on stderr");
   compare->footer("Example: hydroarc compare --suite configs/suite --out results/compare");
   return {compare, [a] {
+            installStopHandlers();  // SIGINT/SIGTERM: stop, publish nothing (exit 128 + signal)
             return compareCommand(a->names, a->suite, a->tuned_dir, a->out_dir, a->threads, a->sets,
                                   a->quiet);
           }};

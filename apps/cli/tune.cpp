@@ -103,6 +103,7 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
   }
   TuningOptions opt;
   opt.budget = budget;
+  opt.stop = signalStopToken();
 
   // One step per simulation of the budget, of every controller and profile.
   // The callback only counts; it never feeds back into the search.
@@ -117,12 +118,16 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<TuningResult> results(jobs);
   parallelFor(jobs, threads, [&](std::size_t i) {
+    if (opt.stop.requested()) return;  // no new search once a stop is asked for
     const Profile& p = profiles[i / types.size()];
     results[i] = tuneController(p.tuning, types[i % types.size()], opt);
     // A search that stops short of its budget still completes its share.
     if (progress && results[i].simulations < budget)
       progress->advance(budget - results[i].simulations);
   });
+  // Stopped: no profile of a part of the budget is written (the folders are as
+  // they were).
+  opt.stop.throwIfRequested();
   const auto t1 = std::chrono::steady_clock::now();
   if (progress) progress->finish();
 
@@ -190,6 +195,7 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   TuningOptions opt;
   opt.budget = budget;
   opt.objective = campaignObjective(plan);
+  opt.stop = signalStopToken();
   std::unique_ptr<Progress> progress;
   if (!quiet) {
     progress = std::make_unique<Progress>(
@@ -199,10 +205,12 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<TuningResult> results(types.size());
   parallelFor(types.size(), threads, [&](std::size_t i) {
+    if (opt.stop.requested()) return;
     results[i] = tuneOnCampaign(plan, index[i], opt);
     if (progress && results[i].simulations < budget)
       progress->advance(budget - results[i].simulations);
   });
+  opt.stop.throwIfRequested();
   const auto t1 = std::chrono::steady_clock::now();
   if (progress) progress->finish();
   const std::string profile = plan.spec.name;
@@ -263,6 +271,7 @@ Command addTuneCommand(CLI::App& app) {
       "Example: hydroarc tune --controller pid --config configs/tuning/1khz.toml --out "
       "configs/tuned");
   return {tune, [a] {
+            installStopHandlers();  // SIGINT/SIGTERM: stop, write nothing (exit 128 + signal)
             if (!a->campaign.empty()) {
               return tuneCampaignCommand(a->names, a->campaign, a->out_root, a->budget, a->threads,
                                          a->sets, a->quiet);

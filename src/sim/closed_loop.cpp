@@ -1,6 +1,8 @@
 #include "hydroarc/sim/closed_loop.hpp"
 
 #include <cmath>
+#include <csignal>
+#include <string>
 
 #include "hydroarc/sim/metrics.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
@@ -32,13 +34,17 @@ namespace {
 // `out.sample` the sample's values once the command is applied; both are
 // inlined, so a summary-only run computes nothing it does not keep.
 template <class Out>
-void closedLoop(const Scenario& sc, Controller& controller, TrueRateInput* true_rate, Out& out) {
+void closedLoop(const Scenario& sc, Controller& controller, TrueRateInput* true_rate, Out& out,
+                const StopToken& stop) {
   // Sensors, disturbance noise and command delay live in the plant simulator,
   // between plant and controller; with their defaults they pass the paper's
   // values through.
   PlantSimulator plant(sc);
   const long n = sampleCount(sc);
   for (long k = 0; k < n; ++k) {
+    // Outside the controller's step (which never throws): a stop asked for
+    // from outside ends the run here, within kStopCheckSamples samples.
+    if (k % kStopCheckSamples == 0) stop.throwIfRequested();
     // Time from the sample index, not accumulated: no drift, same bits every run.
     const double t = plant.time();
     const PlantState xs = plant.state();
@@ -124,13 +130,21 @@ class SummaryOut {
 void simulate(const Scenario& sc, Controller& controller, const RowSink& sink,
               TrueRateInput* true_rate) {
   RowOut out(sink);
-  closedLoop(sc, controller, true_rate, out);
+  closedLoop(sc, controller, true_rate, out, StopToken{});
 }
 
-RunSummary simulateSummary(const Scenario& sc, Controller& controller, TrueRateInput* true_rate) {
+RunSummary simulateSummary(const Scenario& sc, Controller& controller, TrueRateInput* true_rate,
+                           const StopToken& stop) {
   SummaryOut out(sc.simulation.window_start_s);
-  closedLoop(sc, controller, true_rate, out);
+  closedLoop(sc, controller, true_rate, out, stop);
   return out.finish();
 }
+
+Interrupted::Interrupted(int signo)
+    : std::runtime_error(std::string("interrupted by ") +
+                         (signo == SIGINT    ? "SIGINT"
+                          : signo == SIGTERM ? "SIGTERM"
+                                             : "signal " + std::to_string(signo))),
+      signo_(signo) {}
 
 }  // namespace hydroarc

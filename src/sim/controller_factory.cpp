@@ -72,9 +72,9 @@ Recording simulateScenario(const Scenario& sc) {
   return simulate(sc, *b.controller, b.true_rate);
 }
 
-RunSummary simulateSummary(const Scenario& sc) {
+RunSummary simulateSummary(const Scenario& sc, const StopToken& stop) {
   BuiltController b = makeController(sc);
-  return simulateSummary(sc, *b.controller, b.true_rate);
+  return simulateSummary(sc, *b.controller, b.true_rate, stop);
 }
 
 }  // namespace hydroarc

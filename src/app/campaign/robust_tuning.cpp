@@ -12,7 +12,8 @@ namespace hydroarc {
 
 std::pair<double, RunSummary> campaignCost(const CampaignPlan& plan, std::size_t controller,
                                            const std::vector<std::string>& keys,
-                                           const std::vector<double>& values) {
+                                           const std::vector<double>& values,
+                                           const StopToken& stop) {
   std::vector<std::pair<double, RunSummary>> runs;
   const long first = plan.spec.samples;
   for (long i = first; i < first + plan.spec.tune_samples; ++i) {
@@ -27,7 +28,7 @@ std::pair<double, RunSummary> campaignCost(const CampaignPlan& plan, std::size_t
         applyOverride(sc, keys[k] + "=" + formatDouble(values[k]));
       }
       validate(sc);
-      const RunSummary r = simulateSummary(sc);
+      const RunSummary r = simulateSummary(sc, stop);
       runs.emplace_back(tuningCost(r), r);
     }
   }
@@ -57,11 +58,11 @@ TuningResult tuneOnCampaign(const CampaignPlan& plan, std::size_t controller, Tu
   if (opt.objective.empty()) opt.objective = campaignObjective(plan);
   // tuneController hands every candidate the priors of the declared nominal
   // model first (fixed, not searched; the tuned file records them).
-  return tuneController(
-      plan.base(0, controller), t, opt,
-      [&plan, controller](const std::vector<std::string>& keys, const std::vector<double>& v) {
-        return campaignCost(plan, controller, keys, v);
-      });
+  return tuneController(plan.base(0, controller), t, opt,
+                        [&plan, controller, &opt](const std::vector<std::string>& keys,
+                                                  const std::vector<double>& v) {
+                          return campaignCost(plan, controller, keys, v, opt.stop);
+                        });
 }
 
 }  // namespace hydroarc

@@ -128,7 +128,8 @@ Comparison runComparison(const CompareOptions& opt) {
 
   if (opt.on_start) opt.on_start(runs.size());
   parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
-    out.entries[i].summary = simulateSummary(runs[i]);
+    if (opt.stop.requested()) return;  // no new run once a stop is asked for
+    out.entries[i].summary = simulateSummary(runs[i], opt.stop);
     out.entries[i].unstable = isUnstable(out.entries[i].summary);
     out.entries[i].status =
         classifyRun(out.entries[i].summary, runs[i].simulation.saturation_limit);
@@ -138,6 +139,7 @@ Comparison runComparison(const CompareOptions& opt) {
                  : std::numeric_limits<double>::quiet_NaN();
     if (opt.on_run_done) opt.on_run_done();
   });
+  opt.stop.throwIfRequested();  // runs skipped: no table of a part of the suite
 
   // Ratios to the best deployable controller of each scenario whose run was
   // ok or chattering (as a campaign's best: a saturated run or one in its

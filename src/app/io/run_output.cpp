@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cerrno>
 #include <charconv>
 #include <condition_variable>
@@ -24,10 +25,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-volatile std::sig_atomic_t g_stop_signal = 0;
+// Lock-free (StopToken asserts it), so the handler may store to it.
+std::atomic<int> g_stop_signal{0};
 
 extern "C" void onStopSignal(int signo) {
-  g_stop_signal = signo;
+  g_stop_signal.store(signo, std::memory_order_relaxed);
 }
 
 std::string osError(int err) {
@@ -457,13 +459,6 @@ class AsyncWriter final : public TimeseriesWriter {
 
 // --------------------------------------------------------------------------- signals
 
-Interrupted::Interrupted(int signo)
-    : std::runtime_error(std::string("interrupted by ") +
-                         (signo == SIGINT    ? "SIGINT"
-                          : signo == SIGTERM ? "SIGTERM"
-                                             : "signal " + std::to_string(signo))),
-      signo_(signo) {}
-
 void installStopHandlers() {
   struct sigaction sa {};
   sa.sa_handler = onStopSignal;
@@ -475,11 +470,15 @@ void installStopHandlers() {
 }
 
 int stopSignal() {
-  return static_cast<int>(g_stop_signal);
+  return g_stop_signal.load(std::memory_order_relaxed);
+}
+
+StopToken signalStopToken() {
+  return StopToken(&g_stop_signal);
 }
 
 void throwIfStopped() {
-  if (g_stop_signal != 0) throw Interrupted(static_cast<int>(g_stop_signal));
+  signalStopToken().throwIfRequested();
 }
 
 // --------------------------------------------------------------------------- free space

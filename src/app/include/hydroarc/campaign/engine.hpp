@@ -42,8 +42,9 @@ struct RunRow {
 };
 
 /// Runs item `index` of the plan (simulateSummary). Never throws for a bad
-/// sample: an invalid drawn scenario or a run that throws is a failed row.
-RunRow runItem(const CampaignPlan& plan, std::size_t index);
+/// sample: an invalid drawn scenario or a run that throws is a failed row. A
+/// requested `stop` throws Interrupted (the item is then unfinished, no row).
+RunRow runItem(const CampaignPlan& plan, std::size_t index, const StopToken& stop = {});
 
 /// runs.csv: the header line, and a row as one line (no newline); numbers in
 /// shortest round-trip form, so parseRow gives back the same bits.
@@ -102,8 +103,9 @@ class Journal {
 /// Runs the pending items on resolveThreads(threads, work) threads (0 = all
 /// cores; `work` is the number of items `next` will hand out): each thread
 /// takes the next item from `next` (nullopt: no more) and hands its row line
-/// to `done` (called from the worker threads). Stops taking items once a
-/// stop signal arrived (stopSignal()); items in flight finish.
+/// to `done` (called from the worker threads). Once a stop signal arrived
+/// (stopSignal()) it takes no more items, and the runs in flight stop within
+/// kStopCheckSamples samples, unfinished (not handed to `done`).
 void runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
               const std::function<std::optional<std::size_t>()>& next,
               const std::function<void(std::size_t, const std::string&)>& done);

@@ -20,7 +20,8 @@ namespace hydroarc {
 /// that rank (nearest rank) for the tuned file's header.
 std::pair<double, RunSummary> campaignCost(const CampaignPlan& plan, std::size_t controller,
                                            const std::vector<std::string>& keys,
-                                           const std::vector<double>& values);
+                                           const std::vector<double>& values,
+                                           const StopToken& stop = {});
 
 /// The objective as the tuned file's header states it.
 std::string campaignObjective(const CampaignPlan& plan);

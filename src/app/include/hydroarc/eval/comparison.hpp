@@ -38,6 +38,9 @@ struct CompareOptions {
   /// be thread-safe).
   std::function<void(std::size_t)> on_start;
   std::function<void()> on_run_done;
+  /// A requested stop ends the comparison within kStopCheckSamples samples of
+  /// each run in flight: runComparison throws Interrupted and returns nothing.
+  StopToken stop;
 };
 
 struct CompareEntry {

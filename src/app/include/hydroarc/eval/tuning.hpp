@@ -71,6 +71,10 @@ struct TuningOptions {
   /// What the cost is, for the tuned file's header; "" = tuningCost of one run
   /// of the tuning scenario. A robust tune states its statistic here.
   std::string objective;
+  /// A requested stop ends the search: the candidate in flight throws
+  /// Interrupted within kStopCheckSamples samples and tuneController rethrows
+  /// it (never a failed candidate, never a partial result).
+  StopToken stop;
 };
 
 struct TuningResult {
@@ -89,9 +93,14 @@ struct TuningResult {
   int restarts = 0;
 };
 
+/// v rounded to `digits` significant digits (as printf's %.*e reads back):
+/// the tuner's candidates and the tuned file's start.
+double roundSignificant(double v, int digits);
+
 /// Evaluates one set of gains on the scenario (controller.type set to t).
 RunSummary evaluateGains(const Scenario& base, ControllerType t,
-                         const std::vector<std::string>& keys, const std::vector<double>& values);
+                         const std::vector<std::string>& keys, const std::vector<double>& values,
+                         const StopToken& stop = {});
 
 /// The cost of one candidate: J, and the run summary the tuned file reports
 /// for it. `keys`/`values` are the priors (plantPriors) followed by the tuned

@@ -21,18 +21,9 @@
 #include <vector>
 
 #include "hydroarc/sim/closed_loop.hpp"
+#include "hydroarc/sim/stop_token.hpp"
 
 namespace hydroarc {
-
-/// The run was stopped by a signal (SIGINT, SIGTERM); the exit code is 128 + signo.
-class Interrupted : public std::runtime_error {
- public:
-  explicit Interrupted(int signo);
-  int signo() const { return signo_; }
-
- private:
-  int signo_;
-};
 
 /// The time series would not fit in the target file system (a bad-input
 /// error: nothing was written; the message has the estimate, the free space
@@ -48,6 +39,9 @@ class InsufficientSpace : public std::invalid_argument {
 void installStopHandlers();
 /// The signal received since installStopHandlers (0: none).
 int stopSignal();
+/// A token over the signal handlers' flag, for the closed loops a command runs
+/// (compare, tune): they stop within kStopCheckSamples samples of a signal.
+StopToken signalStopToken();
 /// Throws Interrupted if a signal was received.
 void throwIfStopped();
 

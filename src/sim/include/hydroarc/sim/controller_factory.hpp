@@ -39,6 +39,7 @@ Recording simulateScenario(const Scenario& sc);
 /// the set-up allocates) and nothing is written. The bits of
 /// summarize(simulateScenario(sc), sc.simulation.window_start_s). For the
 /// tuner, the comparison and campaigns, which need only the figures of merit.
-RunSummary simulateSummary(const Scenario& sc);
+/// A requested `stop` ends the run early (Interrupted).
+RunSummary simulateSummary(const Scenario& sc, const StopToken& stop = {});
 
 }  // namespace hydroarc

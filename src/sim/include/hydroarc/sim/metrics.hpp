@@ -7,6 +7,7 @@
 
 #include "hydroarc/sim/closed_loop.hpp"
 #include "hydroarc/sim/run_summary.hpp"  // RunSummary, its fields, RunStatus
+#include "hydroarc/sim/stop_token.hpp"
 
 namespace hydroarc {
 
@@ -63,8 +64,9 @@ RunSummary summarize(const Recording& rec, double window_start_s);
 /// The closed loop of simulate() streamed into a SummaryAccumulator: no row is
 /// built or stored and nothing is allocated per sample (the plant simulator
 /// is set up once). Gives the bits of summarize(simulate(sc, controller,
-/// true_rate), sc.simulation.window_start_s).
+/// true_rate), sc.simulation.window_start_s). A requested `stop` ends the run
+/// within kStopCheckSamples samples by throwing Interrupted.
 RunSummary simulateSummary(const Scenario& sc, Controller& controller,
-                           TrueRateInput* true_rate = nullptr);
+                           TrueRateInput* true_rate = nullptr, const StopToken& stop = {});
 
 }  // namespace hydroarc
