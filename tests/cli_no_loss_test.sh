@@ -161,10 +161,18 @@ check "bash completion: commands and --set keys" "[ $? -eq 0 ]"
 "$bin" run --out "$tmp/unread" "${short[@]}" --set pid.kp=3 --quiet > /dev/null 2> "$tmp/unread.err"
 check "run nnarc --set pid.kp: exit 0 with a warning naming the key and its reader" \
   "[ $? -eq 0 ] && grep -q 'warning: --set pid.kp=3 has no effect: controller nnarc never reads it (read by pid only)' '$tmp/unread.err'"
-"$bin" run --controller nnarc_dc --out "$tmp/unread2" "${short[@]}" --set controller.adapt=false \
+"$bin" run --controller pid --out "$tmp/unread2" "${short[@]}" --set controller.adapt=false \
   --quiet > /dev/null 2> "$tmp/unread2.err"
-check "nnarc_dc --set controller.adapt: warned (the nnarc networks' switch)" \
-  "grep -q 'controller nnarc_dc never reads it' '$tmp/unread2.err'"
+check "pid --set controller.adapt: warned (the switch of the adaptive controllers)" \
+  "grep -q 'controller pid never reads it (read by nnarc, nnarc_state, arc, nnarc_dc only)' '$tmp/unread2.err'"
+"$bin" run --controller nnarc_dc --out "$tmp/unread4" "${short[@]}" --set controller.adapt=false \
+  --quiet > /dev/null 2> "$tmp/unread4.err"
+check "nnarc_dc --set controller.adapt: read, no warning (was: nnarc's switch only)" \
+  "[ \$? -eq 0 ] && [ ! -s '$tmp/unread4.err' ]"
+"$bin" run --controller nnarc_dc --out "$tmp/renamed" "${short[@]}" --set nnarc_dc.adapt=false \
+  --quiet > /dev/null 2> "$tmp/renamed.err"
+check "the old nnarc_dc.adapt: exit 2 naming its new name" \
+  "[ \$? -eq 2 ] && grep -q \"config key 'nnarc_dc.adapt'.*renamed to controller.adapt\" '$tmp/renamed.err' && [ ! -e '$tmp/renamed' ]"
 "$bin" run --controller pid --out "$tmp/unread3" "${short[@]}" --set pid.kp=3 \
   --set plant.inertia_kgm2=0.9 --quiet > /dev/null 2> "$tmp/unread3.err"
 check "a key the controller reads, or a plant key: no warning" "[ ! -s '$tmp/unread3.err' ]"

@@ -44,7 +44,7 @@ TEST(Config, PaperFileLoadsWithPaperValues) {
   EXPECT_DOUBLE_EQ(sc.plant.supply_pressure_Pa, 10e6);
   EXPECT_DOUBLE_EQ(sc.disturbance.offset_Nm, 30.0);
   EXPECT_DOUBLE_EQ(sc.controller.nominal.observer.epsilon_s, 1e-3);
-  EXPECT_TRUE(sc.controller.nnarc.adapt);
+  EXPECT_TRUE(sc.controller.adapt);
 }
 
 TEST(Config, UnknownKeyIsRejected) {
@@ -96,7 +96,7 @@ TEST(Config, UnparsableTomlNamesTheFile) {
 TEST(Config, OverridesUseTheSameValidation) {
   Scenario sc;
   applyOverride(sc, "controller.adapt=false");
-  EXPECT_FALSE(sc.controller.nnarc.adapt);
+  EXPECT_FALSE(sc.controller.adapt);
   applyOverride(sc, "plant.inertia_kgm2 = 0.03");
   EXPECT_DOUBLE_EQ(sc.plant.inertia_kgm2, 0.03);
   applyOverride(sc, "controller.robust_gain=nonlinear");

@@ -146,7 +146,7 @@ TEST(RealSuite, OnR1NnarcDcBeatsPidBelowOneCountAndItsNetworksDoTheWork) {
   const double count = SensorModel::encoderStep(17);
   const RunSummary dc = run(ControllerType::kNnarcDc, "");
   const RunSummary pid = run(ControllerType::kPid, "");
-  const RunSummary off = run(ControllerType::kNnarcDc, "nnarc_dc.adapt=false");
+  const RunSummary off = run(ControllerType::kNnarcDc, "controller.adapt=false");
   EXPECT_FALSE(isUnstable(dc));
   EXPECT_EQ(dc.saturated_window_fraction, 0.0);
   EXPECT_LT(dc.rms_error_rad, count);

@@ -24,6 +24,7 @@ namespace hydroarc {
 namespace {
 
 using config_detail::currentValue;
+using config_detail::noSuchKey;
 using config_detail::registry;
 using config_detail::Spec;
 using config_detail::table;
@@ -51,7 +52,7 @@ std::string describe(const toml::node& n) {
 void applyNode(Scenario& sc, const std::string& key, const toml::node& n) {
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {
-    throw ConfigError(key, describe(n), "no such key (run 'hydroarc keys' for the list)");
+    throw ConfigError(key, describe(n), noSuchKey(key));
   }
   const std::string shown = describe(n);
   switch (spec->type) {
@@ -188,7 +189,7 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
   const auto [key, text] = splitAssignment(assignment);
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {
-    throw ConfigError(key, "\"" + text + "\"", "no such key (run 'hydroarc keys' for the list)");
+    throw ConfigError(key, "\"" + text + "\"", noSuchKey(key));
   }
   // The value is read as it would be in the file, so the same rules apply.
   // Strings and choices may be written without quotes on the command line;

@@ -11,6 +11,7 @@
 namespace hydroarc {
 
 using config_detail::currentValue;
+using config_detail::noSuchKey;
 using config_detail::registry;
 using config_detail::Spec;
 
@@ -28,8 +29,7 @@ std::vector<KeyInfo> schema() {
 KeyDomain keyDomain(std::string_view key) {
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {
-    throw ConfigError(std::string(key), "(a drawn key)",
-                      "no such key (run 'hydroarc keys' for the list)");
+    throw ConfigError(std::string(key), "(a drawn key)", noSuchKey(key));
   }
   return KeyDomain{spec->type, spec->info.range, spec->allowed};
 }
@@ -37,8 +37,7 @@ KeyDomain keyDomain(std::string_view key) {
 std::vector<ControllerType> controllersReadingKey(std::string_view key) {
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {
-    throw ConfigError(std::string(key), "(a key)",
-                      "no such key (run 'hydroarc keys' for the list)");
+    throw ConfigError(std::string(key), "(a key)", noSuchKey(key));
   }
   // Where the key's value lives says which controller reads it.
   static Scenario probe;
@@ -53,7 +52,7 @@ std::vector<ControllerType> controllersReadingKey(std::string_view key) {
 std::string keyValue(const Scenario& sc, std::string_view key) {
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {
-    throw ConfigError(std::string(key), "(read)", "no such key (run 'hydroarc keys' for the list)");
+    throw ConfigError(std::string(key), "(read)", noSuchKey(key));
   }
   return currentValue(*spec, sc);
 }
@@ -61,7 +60,7 @@ std::string keyValue(const Scenario& sc, std::string_view key) {
 KeyValue typedKeyValue(const Scenario& sc_in, std::string_view key) {
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {
-    throw ConfigError(std::string(key), "(read)", "no such key (run 'hydroarc keys' for the list)");
+    throw ConfigError(std::string(key), "(read)", noSuchKey(key));
   }
   Scenario& sc = const_cast<Scenario&>(sc_in);  // the accessors are shared by get and set
   if (spec->real) return spec->real(sc);

@@ -117,6 +117,22 @@ const Registry& registry() {
   return r;
 }
 
+std::string noSuchKey(std::string_view key) {
+  // Keys of earlier versions, refused with their new home (never applied
+  // silently: a renamed switch must not be ignored).
+  static const std::pair<std::string_view, std::string_view> kRenamed[] = {
+      {"nnarc_dc.adapt", "controller.adapt"},
+      {"arc.adapt", "controller.adapt"},
+  };
+  for (const auto& [old_key, new_key] : kRenamed) {
+    if (key == old_key) {
+      return "no such key: renamed to " + std::string(new_key) +
+             " (the one adaptation switch of nnarc, nnarc_state, arc and nnarc_dc)";
+    }
+  }
+  return "no such key (run 'hydroarc keys' for the list)";
+}
+
 std::string currentValue(const Spec& s, const Scenario& sc_in) {
   Scenario& sc = const_cast<Scenario&>(sc_in);  // accessors are shared by get and set
   switch (s.type) {

@@ -48,6 +48,11 @@ class Registry {
 /// The one registry, built on first use.
 const Registry& registry();
 
+/// What to say of a key that is not in the registry: "no such key ...", or,
+/// for a key that was renamed or removed, its new name (nnarc_dc.adapt and
+/// arc.adapt -> controller.adapt).
+std::string noSuchKey(std::string_view key);
+
 /// The table of a key: "plant" for "plant.inertia_kgm2".
 std::string table(const std::string& key);
 

@@ -14,9 +14,12 @@ BuiltController makeController(const Scenario& sc) {
   const ControllerConfig& c = sc.controller;
   BuiltController b;
   switch (c.type) {
-    case ControllerType::kNnarc:
-      b.controller = std::make_unique<NnarcController>(c.nominal, c.nnarc);
+    case ControllerType::kNnarc: {
+      NnarcGains g = c.nnarc;
+      g.adapt = c.adapt;
+      b.controller = std::make_unique<NnarcController>(c.nominal, g);
       break;
+    }
     case ControllerType::kDrc: {  // nnarc with its adaptation off
       NnarcGains g = c.nnarc;
       g.adapt = false;
@@ -24,7 +27,9 @@ BuiltController makeController(const Scenario& sc) {
       break;
     }
     case ControllerType::kNnarcState: {
-      auto u = std::make_unique<NnarcStateController>(c.nominal, c.nnarc);
+      NnarcGains g = c.nnarc;
+      g.adapt = c.adapt;
+      auto u = std::make_unique<NnarcStateController>(c.nominal, g);
       b.true_rate = u.get();
       b.controller = std::move(u);
       break;
@@ -32,12 +37,18 @@ BuiltController makeController(const Scenario& sc) {
     case ControllerType::kPid:
       b.controller = std::make_unique<PidController>(c.nominal, c.pid);
       break;
-    case ControllerType::kArc:
-      b.controller = std::make_unique<ArcController>(c.nominal, c.arc);
+    case ControllerType::kArc: {
+      ArcGains g = c.arc;
+      g.adapt = c.adapt;
+      b.controller = std::make_unique<ArcController>(c.nominal, g);
       break;
-    case ControllerType::kNnarcDc:
-      b.controller = std::make_unique<NnarcDcController>(c.nominal, c.nnarc_dc);
+    }
+    case ControllerType::kNnarcDc: {
+      NnarcDcGains g = c.nnarc_dc;
+      g.adapt = c.adapt;
+      b.controller = std::make_unique<NnarcDcController>(c.nominal, g);
       break;
+    }
   }
   return b;
 }
@@ -57,10 +68,9 @@ bool inside(const Block& block, const void* p) {
 
 bool controllerReadsField(const ControllerConfig& c, ControllerType t, const void* field) {
   using T = ControllerType;
-  if (inside(c.nnarc, field)) {
-    if (t == T::kDrc && field == &c.nnarc.adapt) return false;
-    return t == T::kNnarc || t == T::kDrc || t == T::kNnarcState;
-  }
+  if (field == &c.adapt)
+    return t == T::kNnarc || t == T::kNnarcState || t == T::kArc || t == T::kNnarcDc;
+  if (inside(c.nnarc, field)) return t == T::kNnarc || t == T::kDrc || t == T::kNnarcState;
   if (inside(c.pid, field)) return t == T::kPid;
   if (inside(c.arc, field)) return t == T::kArc;
   if (inside(c.nnarc_dc, field)) return t == T::kNnarcDc;

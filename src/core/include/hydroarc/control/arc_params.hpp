@@ -64,17 +64,18 @@ void visitArcParameter(V& v, const std::string& name, Get get, const std::string
 }
 
 // X: type, name, default, range, unit, source, description.
-#define HYDROARC_ARC_GAINS(X)                                          \
-  X(bool, adapt, true, anyValue(), "", "ours",                         \
-    "false freezes arc's parameter estimates at their initial values") \
-  X(double, lambda, 200.0, above(0.0), "1/s", "ours",                  \
-    "arc sliding-surface slope: s = dz1 + lambda z1")                  \
-  X(double, k2, 300.0, atLeast(0.0), "1/s", "ours",                    \
-    "arc step-1 feedback: alpha2s = -(k2/b2_min) s_hat")               \
+#define HYDROARC_ARC_GAINS(X)                            \
+  X(double, lambda, 200.0, above(0.0), "1/s", "ours",    \
+    "arc sliding-surface slope: s = dz1 + lambda z1")    \
+  X(double, k2, 300.0, atLeast(0.0), "1/s", "ours",      \
+    "arc step-1 feedback: alpha2s = -(k2/b2_min) s_hat") \
   X(double, k3, 3000.0, atLeast(0.0), "1/s", "ours", "arc step-2 feedback: q_s = -(k3/b3_min) z3")
 
 struct ArcGains {
   HYDROARC_PARAMS(ArcGains, HYDROARC_ARC_GAINS)
+  /// Adapt the parameter estimates (false: they keep their initial values).
+  /// Set from controller.adapt (makeController), not a key of its own.
+  bool adapt = true;
   // Starts: b2, b3 rounded down from nominal as for NNARC; b/I likewise
   // (20/0.022 = 909 -> 800); disturbance and leakage unknown (0).
   /// theta1 = b2 = K_T A S_c / I [rad/s^2], lower bound controller.b2_min

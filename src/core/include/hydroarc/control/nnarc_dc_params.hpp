@@ -78,9 +78,6 @@ inline RbfNetworkParams<1> defaultDcB3Network() {
 // s = z2_hat + lambda z1 + lambda_i int z1;  alpha2s = -(k2/b2_nominal) s;
 // q_s = -(k3/b3_nominal) z3 (README, "nnarc_dc").
 #define HYDROARC_NNARC_DC_GAINS(X)                                                            \
-  X(bool, adapt, true, anyValue(), "", "ours",                                                \
-    "false switches every network's adaptation off and changes nothing else (the integral "   \
-    "still runs)")                                                                            \
   X(double, lambda, 200.0, above(0.0), "1/s", "ours",                                         \
     "sliding-surface slope on the tracking error: s = z2_hat + lambda z1 + lambda_i int z1")  \
   X(double, lambda_i, 2000.0, atLeast(0.0), "1/s^2", "ours",                                  \
@@ -98,6 +95,9 @@ inline RbfNetworkParams<1> defaultDcB3Network() {
 
 struct NnarcDcGains {
   HYDROARC_PARAMS(NnarcDcGains, HYDROARC_NNARC_DC_GAINS)
+  /// Adapt the networks (false: they keep their start; the integral still
+  /// runs). Set from controller.adapt (makeController), not a key of its own.
+  bool adapt = true;
   NamedRbfNetworkParams<2, DcF2Inputs> f2{defaultDcF2Network()};
   NamedRbfNetworkParams<1, DcB2Inputs> b2{defaultDcB2Network()};
   NamedRbfNetworkParams<2, DcF3Inputs> f3{defaultDcF3Network()};

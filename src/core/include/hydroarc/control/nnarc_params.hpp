@@ -104,8 +104,6 @@ inline RbfNetworkParams<1> defaultB3Network() {
 // Keys controller.* (X: type, name, default, range, unit, source, description).
 // Backstepping gains [1/s]: alpha2s = -(k2/b2_min) s_hat, alpha3s = -(k3/b3_min) z3.
 #define HYDROARC_NNARC_GAINS(X)                                                           \
-  X(bool, adapt, true, anyValue(), "", "ours",                                            \
-    "false switches every network's adaptation off and changes nothing else")             \
   X(bool, kinematic_feedforward, false, anyValue(), "", "ours",                           \
     "NNARC extension (not the paper): add A K_theta x2_hat to the flow command, "         \
     "A K_theta from controller.displacement_m3_per_rad")                                  \
@@ -122,6 +120,9 @@ inline RbfNetworkParams<1> defaultB3Network() {
 
 struct NnarcGains {
   HYDROARC_PARAMS(NnarcGains, HYDROARC_NNARC_GAINS)
+  /// Adapt the networks (false: every Gamma acts as 0). Not a key of its own:
+  /// the scenario's one switch controller.adapt sets it (makeController).
+  bool adapt = true;
   RobustBounds bounds{};
   NamedRbfNetworkParams<2, F2Inputs> f2{defaultF2Network()};  ///< f2_hat(x1, x2_hat) [rad/s^2]
   NamedRbfNetworkParams<1, B2Inputs> b2{defaultB2Network()};  ///< b2_hat(x1)

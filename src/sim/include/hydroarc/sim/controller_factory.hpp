@@ -26,8 +26,9 @@ BuiltController makeController(const Scenario& sc);
 
 /// Whether controller t reads the value at `field`, an address inside c (or
 /// outside it: then true). Mirrors makeController: every controller reads the
-/// nominal model; nnarc, drc and nnarc_state read c.nnarc (drc not its adapt,
-/// which it forces off), pid c.pid, arc c.arc, nnarc_dc c.nnarc_dc. For the
+/// nominal model; nnarc, drc and nnarc_state read c.nnarc, pid c.pid, arc
+/// c.arc, nnarc_dc c.nnarc_dc; c.adapt every adaptive one (not drc, which is
+/// nnarc with it off, nor pid). For the
 /// warning of a --set that the chosen controller would never read.
 bool controllerReadsField(const ControllerConfig& c, ControllerType t, const void* field);
 

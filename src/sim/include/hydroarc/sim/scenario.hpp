@@ -73,6 +73,10 @@ struct OutputParams {
 /// controller is told about the plant, and each controller's own gains.
 struct ControllerConfig {
   ControllerType type = ControllerType::kNnarc;  ///< controller.type
+  /// controller.adapt: the one adaptation switch of every adaptive controller
+  /// (nnarc, nnarc_state, arc, nnarc_dc); makeController hands it to the
+  /// chosen one's gains (drc: always off).
+  bool adapt = true;
   NominalModel nominal{};   ///< controller.*, observer.*, guard, simulation.control_period_s
   NnarcGains nnarc{};       ///< controller.* (nnarc, drc, nnarc_state)
   PidGains pid{};           ///< pid.*

@@ -215,6 +215,12 @@ void Scenario::visitParams(V& v) {
         "nnarc fed the true rate, a sensor the paper lacks); pid; arc (parametric ARC); "
         "nnarc_dc (desired-compensation NNARC with integral action)"},
       [](auto& s) -> auto& { return s.controller.type; });
+  v.field(
+      P{"controller.adapt", anyValue(), "", "ours",
+        "the adaptation switch of every adaptive controller (nnarc, nnarc_state, arc, "
+        "nnarc_dc): false freezes every network and parameter estimate at its start and "
+        "changes nothing else (nnarc_dc's integral still runs); drc is nnarc with it off"},
+      [](auto& s) -> auto& { return s.controller.adapt; });
   v.block(
       "controller.", [](auto& s) -> auto& { return s.controller.nominal; });
   v.block(
