@@ -3,13 +3,18 @@
 // the load-pressure plant's (exactly at theta = 0, with Merritt's C_tp = C_i + C_e/2 for the
 // leakage; off centre b3 rises by 1/(1 - eps^2) in closed form), the identities dx3/dt = f3 + b3 q
 // and dw/dt = f2 + b2 x3 + d2 hold against the model's derivative at random states and against
-// a central difference of an RK4 trajectory; the inlined RK4 step has the bits of rk4Step; the
-// liquid term's series and the Stribeck term's inline exp are exp within an ulp.
+// a central difference of an RK4 trajectory; the inlined RK4 step (specialised or generic) has
+// the bits of rk4Step, and its shortcuts those of their formulas; the liquid term's series and
+// the Stribeck term's inline exp are exp within an ulp.
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include "hydroarc/model/servo/servo_plant.hpp"
 #include "hydroarc/sim/plant_simulator.hpp"
@@ -250,13 +255,20 @@ TEST(ServoTruth, PlantSimulatorLogsTheTwoChamberTerms) {
 
 TEST(ServoRk4, InlinedStepHasTheBitsOfRk4Step) {
   // ServoPlant::rk4Step (derivative() inlined into the stages, used by PlantSimulator) against
-  // sim/rk4.hpp's rk4Step of derivative(), bit for bit, every feature on, random states.
-  SwingCylinderParams c;
-  ServoPlantParams s;
-  everyFeature(c, s);
-  for (const bool spool : {true, false}) {
+  // sim/rk4.hpp's rk4Step of derivative(), bit for bit, every feature on, random states: the
+  // steps specialised (the 2nd-order spool with isothermal air and hoses, or with neither)
+  // and the generic one (n = 1.2, no spool state), with and without the arm's effects.
+  SwingCylinderParams with_arm, without_arm;
+  ServoPlantParams every;
+  everyFeature(with_arm, every);
+  for (int variant = 0; variant < 12; ++variant) {
+    const bool spool = variant % 2 == 0, arm = variant % 4 < 2, isothermal = variant >= 4;
+    ServoPlantParams s = every;
     s.valve.natural_frequency_rad_s = spool ? 900.0 : 0.0;
-    const ServoPlant plant(c, s);
+    s.oil.air_polytropic_index = isothermal ? 1.0 : 1.2;
+    if (variant >= 8) s.oil.air_fraction = s.oil.hose_volume_m3 = 0.0;  // neither
+    const ServoPlant plant(arm ? with_arm : without_arm, s);
+    ASSERT_EQ(plant.hasSpecialisedStep(), spool && isothermal) << variant;
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> cmd(-1.7, 1.7);
     for (int i = 0; i < 500; ++i) {
@@ -272,8 +284,37 @@ TEST(ServoRk4, InlinedStepHasTheBitsOfRk4Step) {
       st.mid = tau(t + 0.5 * h);
       st.end = tau(t + h);
       const ServoVector got = plant.rk4Step(x, u, h, st);
-      for (int j = 0; j < 7; ++j) ASSERT_EQ(got(j), want(j)) << i << " " << j;
+      for (int j = 0; j < 7; ++j) ASSERT_EQ(got(j), want(j)) << variant << " " << i << " " << j;
     }
+  }
+}
+
+TEST(ServoRk4, ShortcutsHaveTheBitsOfTheirFormulas) {
+  // The orifice's signed root by the side of dp (copysign(sqrt|dp|, dp) as written before, the
+  // same bits), the Stribeck exp of -r r with one range check, isothermal air without n p.
+  const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const double inf = std::numeric_limits<double>::infinity(), nan = std::nan("");
+  for (const double pcr : {1e5, 100.0, 1e-300}) {
+    std::vector<double> dps = {0.0, -0.0, pcr, -pcr, inf, -inf, nan, 5e-324, -5e-324};
+    for (int i = 0; i < 100000; ++i) dps.push_back(unit(rng) * std::pow(10.0, 12.0 * unit(rng)));
+    for (const double dp : dps) {
+      const double want = std::fabs(dp) >= pcr ? std::copysign(std::sqrt(std::fabs(dp)), dp)
+                                               : servo::orificeRoot(dp, pcr);
+      EXPECT_EQ(bits(servo::orificeRoot(dp, pcr)), bits(want)) << dp << " " << pcr;
+    }
+  }
+  for (const double r : {0.0, -0.0, 1e-200, 1.0, -3.0, 26.6, 27.0, -1e200, inf, nan}) {
+    EXPECT_EQ(bits(servo::stribeckExpOfNegativeSquare(-r * r)), bits(servo::stribeckExp(-r * r)));
+  }
+  servo::OilParams o;
+  o.air_fraction = 0.004;
+  const double beta = 7e8, a = o.air_fraction / (1.0 - o.air_fraction), p0 = 1e5;
+  for (const double p : {-1.0, 0.5, 1.0, 2e3, 1e5, 3.3e5, 2.1e7, 1e9, inf, nan}) {
+    const double q = std::max(p, 1.0), r = p0 / q, e = servo::liquidExp(-(q - p0) / beta);
+    const double want = (e + a * r) / (e / beta + a * r / (1.0 * q));
+    EXPECT_EQ(bits(servo::airBulkModulus(o, beta, p)), bits(want)) << p;
   }
 }
 

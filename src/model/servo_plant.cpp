@@ -6,6 +6,35 @@ namespace hydroarc {
 
 using namespace servo_index;
 
+namespace {
+
+constexpr signed char kAsk = ServoTermSet::kAsk;
+
+// The term sets with a specialised RK4 step; any other plant takes the generic one, which asks
+// the plant for every flag. Both: the 2nd-order spool, the pressure floor, seals and stops, the
+// arm's effects either way; with isothermal air (n = 1) and hoses (configs/plant/two_chamber.toml,
+// the cost bench's "every feature", suite r3) or with neither (suite r1 and r2).
+constexpr ServoTermSet kEveryTerm{2, 1, 1, 1, 1, 1, 1, kAsk};
+constexpr ServoTermSet kNoAirNorHose{2, 0, kAsk, 0, 1, 1, 1, kAsk};
+
+// F's term, or the plant's own when F asks (a constant once F is: the test and the load go).
+constexpr bool on(signed char fixed, bool plant) {
+  return fixed == kAsk ? plant : fixed != 0;
+}
+
+// Whether the plant's terms t are those of F wherever F fixes one.
+constexpr bool fits(const ServoTermSet& f, const ServoTermSet& t) {
+  const auto same = [](signed char fixed, signed char actual) {
+    return fixed == kAsk || fixed == actual;
+  };
+  return same(f.spool_order, t.spool_order) && same(f.air, t.air) &&
+         same(f.isothermal, t.isothermal) && same(f.hose, t.hose) && same(f.floor, t.floor) &&
+         same(f.friction, t.friction) && same(f.stops, t.stops) &&
+         same(f.arm_effects, t.arm_effects);
+}
+
+}  // namespace
+
 ServoPlant::ServoPlant(const SwingCylinderParams& cylinder, const ServoPlantParams& servo)
     : mech_(cylinder),
       s_(servo),
@@ -32,6 +61,27 @@ ServoPlant::ServoPlant(const SwingCylinderParams& cylinder, const ServoPlantPara
   const double wv = v.natural_frequency_rad_s;
   spool_wv2_ = wv * wv;
   spool_2zwv_ = 2.0 * v.damping * wv;
+  const ServoTermSet t = termSet();
+  step_ = fits(kEveryTerm, t)      ? &stepWith<kEveryTerm>
+          : fits(kNoAirNorHose, t) ? &stepWith<kNoAirNorHose>
+                                   : &stepWith<ServoTermSet{}>;
+}
+
+ServoTermSet ServoPlant::termSet() const {
+  const servo::OilModel::Terms o = oil_.terms();
+  const auto flag = [](bool b) { return static_cast<signed char>(b ? 1 : 0); };
+  return ServoTermSet{static_cast<signed char>(spool_order_),
+                      flag(o.air),
+                      flag(o.isothermal),
+                      flag(o.hose),
+                      flag(o.floor),
+                      flag(s_.friction.on()),
+                      flag(s_.stops.on()),
+                      flag(mech_.hasArmEffects())};
+}
+
+bool ServoPlant::hasSpecialisedStep() const {
+  return step_ != &stepWith<ServoTermSet{}>;
 }
 
 ServoVector ServoPlant::initialState(double theta_rad, double omega_rad_s, double p_load_Pa,
@@ -46,33 +96,42 @@ ServoVector ServoPlant::initialState(double theta_rad, double omega_rad_s, doubl
   return x;
 }
 
-// The right-hand side, inlined into rk4Step (the hot path: 4 stages x 10 per control sample).
-[[gnu::always_inline]] inline ServoVector ServoPlant::rate(const ServoVector& x, double u_V,
+// The right-hand side, inlined into rk4Step (the hot path: 4 stages x 10 per control sample),
+// for the command u saturated by the caller. Without kValve (the true terms, which read
+// neither) the spool and the valve's flows are not formed: dx then holds no flow.
+template <ServoTermSet F, bool kValve>
+[[gnu::always_inline]] inline ServoVector ServoPlant::rate(const ServoVector& x, double u,
                                                            double tau_d_Nm,
                                                            ServoTerms* terms) const {
   const SwingCylinderParams& c = mech_.params();
-  const double u = saturate(u_V, c.u_max_V);
+  const int spool_order = F.spool_order == kAsk ? spool_order_ : F.spool_order;
+  const servo::OilModel::Terms plant_oil = oil_.terms();
+  const servo::OilModel::Terms oil{on(F.air, plant_oil.air), on(F.isothermal, plant_oil.isothermal),
+                                   on(F.hose, plant_oil.hose), on(F.floor, plant_oil.floor)};
   const double theta = x(kTheta), w = x(kOmega), pa = x(kPa), pb = x(kPb);
   const double pr = s_.return_pressure_Pa;
   ServoVector dx = ServoVector::Zero();
 
-  // Spool (servo_valve.hpp).
-  double spool = u;
-  if (spool_order_ == 1) {
-    spool = x(kSpool);
-    dx(kSpool) = (u - spool) / c.valve_time_constant_s;
-  } else if (spool_order_ == 2) {
-    spool = x(kSpool);
-    dx(kSpool) = x(kSpoolRate);
-    dx(kSpoolRate) = spool_wv2_ * (u - spool) - spool_2zwv_ * x(kSpoolRate);
+  // Spool and valve (servo_valve.hpp).
+  servo::ValveFlows q{};
+  if constexpr (kValve) {
+    double spool = u;
+    if (spool_order == 1) {
+      spool = x(kSpool);
+      dx(kSpool) = (u - spool) / c.valve_time_constant_s;
+    } else if (spool_order == 2) {
+      spool = x(kSpool);
+      dx(kSpool) = x(kSpoolRate);
+      dx(kSpoolRate) = spool_wv2_ * (u - spool) - spool_2zwv_ * x(kSpoolRate);
+    }
+    q = edges_.flows(spool, ps_, pr, pa, pb);
   }
-  const servo::ValveFlows q = edges_.flows(spool, ps_, pr, pa, pb);
 
   // Chambers (chamber.hpp, oil.hpp).
   const double va = va0_ + akt_ * theta;
   const double vb = vb0_ - akt_ * theta;
-  const double beta_a = oil_.modulus(pa, va);
-  const double beta_b = oil_.modulus(pb, vb);
+  const double beta_a = oil_.modulus(pa, va, oil);
+  const double beta_b = oil_.modulus(pb, vb, oil);
   const double qi = s_.chambers.internal_leakage_m3_per_sPa * (pa - pb);
   const double qea = s_.chambers.external_leakage_m3_per_sPa * (pa - pr);
   const double qeb = s_.chambers.external_leakage_m3_per_sPa * (pb - pr);
@@ -82,19 +141,19 @@ ServoVector ServoPlant::initialState(double theta_rad, double omega_rad_s, doubl
 
   // Seal friction (lugre_friction.hpp) at the piston speed K_theta w.
   double friction = 0.0;
-  if (s_.friction.on()) {
+  if (on(F.friction, s_.friction.on())) {
     const servo::LugreOutput f =
         servo::lugre(s_.friction, x(kBristle), c.displacement_per_rad_m * w, pa + pb);
     dx(kBristle) = f.dz;
     friction = f.force;
   }
-  const double stop = s_.stops.on() ? servo::endStopTorque(s_.stops, theta, w) : 0.0;
+  const double stop = on(F.stops, s_.stops.on()) ? servo::endStopTorque(s_.stops, theta, w) : 0.0;
 
   // Mechanics (swing_cylinder.hpp's eq. 3 with the arm's effects).
   dx(kTheta) = w;
   double torque =
       kta_ * (pa - pb) - c.viscous_Nms_per_rad * w + tau_d_Nm - c.torque_arm_m * friction + stop;
-  if (!mech_.hasArmEffects()) {
+  if (!on(F.arm_effects, mech_.hasArmEffects())) {
     dx(kOmega) = torque / c.inertia_kgm2;  // I(theta) = I: no cos to take
   } else {
     torque +=
@@ -119,17 +178,20 @@ ServoVector ServoPlant::initialState(double theta_rad, double omega_rad_s, doubl
 
 ServoVector ServoPlant::derivative(const ServoVector& x, double u_V, double tau_d_Nm,
                                    ServoTerms* terms) const {
-  return rate(x, u_V, tau_d_Nm, terms);
+  return rate<ServoTermSet{}>(x, saturate(u_V, mech_.params().u_max_V), tau_d_Nm, terms);
 }
 
-ServoVector ServoPlant::rk4Step(const ServoVector& x, double u_V, double h_s,
-                                const StageTorques& tau_d_Nm) const {
+template <ServoTermSet F>
+ServoVector ServoPlant::stepWith(const ServoPlant& p, const ServoVector& x, double u_V, double h_s,
+                                 const StageTorques& tau_d_Nm) {
   // sim/rk4.hpp's rk4Step with rate() inlined into its four stages: the same operations in
-  // the same order, element by element (the same bits, tested), without a call per stage.
-  const ServoVector k1 = rate(x, u_V, tau_d_Nm.start, nullptr);
-  const ServoVector k2 = rate(ServoVector(x + (0.5 * h_s) * k1), u_V, tau_d_Nm.mid, nullptr);
-  const ServoVector k3 = rate(ServoVector(x + (0.5 * h_s) * k2), u_V, tau_d_Nm.mid, nullptr);
-  const ServoVector k4 = rate(ServoVector(x + h_s * k3), u_V, tau_d_Nm.end, nullptr);
+  // the same order, element by element (the same bits, tested), without a call per stage; the
+  // command saturated once (the same value at every stage).
+  const double u = saturate(u_V, p.mech_.params().u_max_V);
+  const ServoVector k1 = p.rate<F>(x, u, tau_d_Nm.start, nullptr);
+  const ServoVector k2 = p.rate<F>(ServoVector(x + (0.5 * h_s) * k1), u, tau_d_Nm.mid, nullptr);
+  const ServoVector k3 = p.rate<F>(ServoVector(x + (0.5 * h_s) * k2), u, tau_d_Nm.mid, nullptr);
+  const ServoVector k4 = p.rate<F>(ServoVector(x + h_s * k3), u, tau_d_Nm.end, nullptr);
   return x + (h_s / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
 }
 
@@ -139,13 +201,13 @@ ServoVector ServoPlant::rk4Step(const ServoVector& x, double u_V, double h_s,
 // asymmetric cylinder):
 //   dp_L/dt = a Q_A - b Q_B - (a + b)(A K_theta w + C_i p_L) - C_e (a (p_A - P_r) - b (p_B - P_r))
 //           = (a + b) q + S_c f3,   q = (a Q_A - b Q_B)/(a + b).
-// f3 and b3 do not depend on the spool or the command; rate() is asked at the spool the state
-// holds (0 V without a spool state) and only its state-only parts are read.
+// f3 and b3 do not depend on the spool or the command: rate() is asked without the valve, and
+// only its state-only parts are read.
 SemiStrictTerms ServoPlant::semiStrictTerms(const ServoVector& x, double tau_d_Nm,
                                             double pressure_scale_Pa) const {
   const SwingCylinderParams& c = mech_.params();
   ServoTerms t;
-  rate(x, spool_order_ > 0 ? x(kSpool) : 0.0, tau_d_Nm, &t);
+  rate<ServoTermSet{}, false>(x, 0.0, tau_d_Nm, &t);
   const double a = t.beta_a_Pa / t.volume_a_m3, b = t.beta_b_Pa / t.volume_b_m3;
   const double theta = x(kTheta), w = x(kOmega);
   SemiStrictTerms s;
@@ -168,7 +230,7 @@ SemiStrictTerms ServoPlant::semiStrictTerms(const ServoVector& x, double tau_d_N
 
 double ServoPlant::loadFlow(const ServoVector& x, double u_V) const {
   ServoTerms t;
-  rate(x, u_V, 0.0, &t);
+  rate<ServoTermSet{}>(x, saturate(u_V, mech_.params().u_max_V), 0.0, &t);
   const double a = t.beta_a_Pa / t.volume_a_m3, b = t.beta_b_Pa / t.volume_b_m3;
   return (a * t.valve.into_a - b * t.valve.into_b) / (a + b);
 }

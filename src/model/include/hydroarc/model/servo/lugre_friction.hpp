@@ -42,13 +42,8 @@ struct LugreParams {
   bool on() const { return bristle_stiffness_N_per_m > 0.0; }
 };
 
-/// exp(x) for the Stribeck term's x = -(v/v_s)^2 in (-708, 0], inline: the method of fdlibm's
-/// e_exp.c (Sun Microsystems 1993; Cody & Waite's reduction x = k ln2 + r, |r| <= ln2/2,
-/// exp(r) by its Remez rational form, error below 1 ulp), scaled by 2^k through the exponent
-/// bits; std::exp elsewhere (positive, subnormal results, NaN). Within 1 ulp of std::exp
-/// (tested). Why: a libm call spills every live register of the plant's derivative.
-inline double stribeckExp(double x) {
-  if (!(x > -708.0 && x <= 0.0)) return std::exp(x);
+/// fdlibm's exp method of stribeckExp alone, for x in (-708, 0].
+inline double stribeckExpKernel(double x) {
   constexpr double ln2_hi = 6.93147180369123816490e-01, ln2_lo = 1.90821492927058770002e-10,
                    inv_ln2 = 1.44269504088896338700e+00, p1 = 1.66666666666666019037e-01,
                    p2 = -2.77777777770155933842e-03, p3 = 6.61375632143793436117e-05,
@@ -62,6 +57,21 @@ inline double stribeckExp(double x) {
   return y * std::bit_cast<double>(static_cast<std::uint64_t>(k + 1023) << 52);  // y 2^k
 }
 
+/// exp(x) for the Stribeck term's x = -(v/v_s)^2 in (-708, 0], inline: the method of fdlibm's
+/// e_exp.c (Sun Microsystems 1993; Cody & Waite's reduction x = k ln2 + r, |r| <= ln2/2,
+/// exp(r) by its Remez rational form, error below 1 ulp), scaled by 2^k through the exponent
+/// bits; std::exp elsewhere (positive, subnormal results, NaN). Within 1 ulp of std::exp
+/// (tested). Why: a libm call spills every live register of the plant's derivative.
+inline double stribeckExp(double x) {
+  if (!(x > -708.0 && x <= 0.0)) return std::exp(x);
+  return stribeckExpKernel(x);
+}
+/// stribeckExp(x) for x = -r r, never above 0 (-0 at most, or NaN): one range check less.
+inline double stribeckExpOfNegativeSquare(double x) {
+  if (!(x > -708.0)) return std::exp(x);  // NaN too
+  return stribeckExpKernel(x);
+}
+
 /// g(v, p) [N] for the piston speed v [m/s] and p_A + p_B [Pa abs] (a sum below
 /// zero, impossible with the pressure floor on, counts as zero).
 inline double lugreLevel(const LugreParams& f, double v_m_s, double p_sum_Pa) {
@@ -69,7 +79,7 @@ inline double lugreLevel(const LugreParams& f, double v_m_s, double p_sum_Pa) {
   const double p_sum = p_sum_Pa > 0.0 ? p_sum_Pa : 0.0;
   const double fc = f.coulomb_N + f.pressure_coefficient_N_per_Pa * p_sum;
   const double r = v_m_s / f.stribeck_velocity_m_s;
-  return fc + f.stiction_excess_N * stribeckExp(-r * r);
+  return fc + f.stiction_excess_N * stribeckExpOfNegativeSquare(-r * r);
 }
 
 /// The bristle rate dz/dt [m/s] and the friction force F [N].

@@ -79,21 +79,32 @@ class OilModel {
         p_v_(o.vapour_pressure_Pa),
         width_(o.floor_width_Pa) {}
 
+  /// Which of the oil's terms are on: the flags air(), floor() and modulus() read, which
+  /// ServoPlant may also pass as constants (a step specialised per feature set).
+  struct Terms {
+    bool air = false, isothermal = true, hose = false, floor = false;
+  };
+  Terms terms() const { return Terms{air_, isothermal_, hose_, floor_}; }
+
   /// beta_air(p) [Pa] for the absolute pressure p [Pa] (p <= 0 treated as the floor: the
   /// air term is taken at a tiny positive pressure).
-  double air(double p_Pa) const {
-    if (!air_) return beta_oil_;
+  double air(double p_Pa) const { return air(p_Pa, terms()); }
+  [[gnu::always_inline]] double air(double p_Pa, Terms t) const {
+    if (!t.air) return beta_oil_;
     const double p = std::max(p_Pa, 1.0);
     const double ratio = p0_ / p;
-    // (p_0/p)^(1/n): isothermal air (n = 1, the default) without the pow.
-    const double r = isothermal_ ? ratio : std::pow(ratio, inv_n_);
+    // (p_0/p)^(1/n) and n p: isothermal air (n = 1 exactly, the default) without the pow and
+    // the product (1 p is p, NaN included: the same bits).
+    const double r = t.isothermal ? ratio : std::pow(ratio, inv_n_);
+    const double np = t.isothermal ? p : n_ * p;
     const double e = liquidExp(-(p - p0_) / beta_oil_);
-    return (e + a_ * r) / (e / beta_oil_ + a_ * r / (n_ * p));
+    return (e + a_ * r) / (e / beta_oil_ + a_ * r / np);
   }
 
   /// s((p - p_v)/w): 0 at and below the floor, 1 from p_v + w up (1 when w = 0).
-  double floor(double p_Pa) const {
-    if (!floor_) return 1.0;
+  double floor(double p_Pa) const { return floor(p_Pa, terms()); }
+  [[gnu::always_inline]] double floor(double p_Pa, Terms t) const {
+    if (!t.floor) return 1.0;
     const double u = (p_Pa - p_v_) / width_;
     if (u >= 1.0) return 1.0;
     if (u <= 0.0) return 0.0;
@@ -102,10 +113,11 @@ class OilModel {
 
   /// The chamber's effective bulk modulus [Pa] at pressure p [Pa abs] and total volume V
   /// [m^3]: air, hose in series, floor.
-  double modulus(double p_Pa, double volume_m3) const {
-    double beta = air(p_Pa);
-    if (hose_) beta = 1.0 / (1.0 / beta + (hose_volume_ / volume_m3) / hose_beta_);
-    return floor(p_Pa) * beta;
+  double modulus(double p_Pa, double volume_m3) const { return modulus(p_Pa, volume_m3, terms()); }
+  [[gnu::always_inline]] double modulus(double p_Pa, double volume_m3, Terms t) const {
+    double beta = air(p_Pa, t);
+    if (t.hose) beta = 1.0 / (1.0 / beta + (hose_volume_ / volume_m3) / hose_beta_);
+    return floor(p_Pa, t) * beta;
   }
 
  private:

@@ -15,12 +15,29 @@
 
 #include <algorithm>
 #include <cmath>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace hydroarc::servo {
 
-/// h(dp) [sqrt(Pa)], the signed root with its laminar core below p_cr > 0 [Pa].
+/// sqrt(x) [x's unit^(1/2)] for x >= 0 (or NaN): the one instruction (SSE2's sqrtsd, IEEE's
+/// correctly rounded root, as std::sqrt) without the branch to the libm call that std::sqrt
+/// keeps for x < 0 to set errno (GCC without -fno-math-errno): the same bits.
+inline double rootOfNonNegative(double x) {
+#if defined(__SSE2__)
+  return _mm_cvtsd_f64(_mm_sqrt_sd(_mm_setzero_pd(), _mm_set_sd(x)));
+#else
+  return std::sqrt(x);
+#endif
+}
+
+/// h(dp) [sqrt(Pa)], the signed root with its laminar core below p_cr > 0 [Pa]. sgn(dp)
+/// sqrt(|dp|) by the side of dp: for p_cr > 0 the bits of copysign(sqrt(|dp|), dp), +-0 and
+/// NaN (to the cubic) included (tested), without the sign's bit operations.
 inline double orificeRoot(double dp_Pa, double p_cr_Pa) {
-  if (std::fabs(dp_Pa) >= p_cr_Pa) return std::copysign(std::sqrt(std::fabs(dp_Pa)), dp_Pa);
+  if (dp_Pa >= p_cr_Pa) return rootOfNonNegative(dp_Pa);
+  if (dp_Pa <= -p_cr_Pa) return -rootOfNonNegative(-dp_Pa);
   const double r = dp_Pa / p_cr_Pa;
   return std::sqrt(p_cr_Pa) * r * (1.25 - 0.25 * r * r);
 }

@@ -92,6 +92,16 @@ struct ServoTerms {
   double stop_torque_Nm = 0.0;
 };
 
+/// Which of the optional terms a derivative of the two-chamber plant forms: constants of a
+/// specialised RK4 step (servo_plant.cpp's table), or kAsk, the plant's own flag at run time.
+/// A constant term costs no test, and an absent one no code; the operations are the same.
+struct ServoTermSet {
+  static constexpr signed char kAsk = -1;
+  signed char spool_order = kAsk;                                        ///< 0, 1 or 2
+  signed char air = kAsk, isothermal = kAsk, hose = kAsk, floor = kAsk;  ///< 0 off, 1 on
+  signed char friction = kAsk, stops = kAsk, arm_effects = kAsk;         ///< 0 off, 1 on
+};
+
 class ServoPlant {
  public:
   ServoPlant(const SwingCylinderParams& cylinder, const ServoPlantParams& servo);
@@ -132,11 +142,26 @@ class ServoPlant {
   };
   /// One RK4 step of h_s [s] with the command u_V held: sim/rk4.hpp's rk4Step of
   /// derivative(), bit for bit, with the derivative inlined into the stages.
+  /// The step is the one specialised for the plant's terms (chosen at construction).
   ServoVector rk4Step(const ServoVector& x, double u_V, double h_s,
-                      const StageTorques& tau_d_Nm) const;
+                      const StageTorques& tau_d_Nm) const {
+    return step_(*this, x, u_V, h_s, tau_d_Nm);
+  }
+  /// The plant's terms (each 0 or 1, the spool's order), and whether rk4Step has a step
+  /// specialised for them (otherwise it asks the plant for every flag).
+  ServoTermSet termSet() const;
+  bool hasSpecialisedStep() const;
 
  private:
-  ServoVector rate(const ServoVector& x, double u_V, double tau_d_Nm, ServoTerms* terms) const;
+  // The right-hand side with the command already saturated and the terms of F fixed; without
+  // kValve, no spool and no valve flows (the true terms read neither).
+  template <ServoTermSet F, bool kValve = true>
+  ServoVector rate(const ServoVector& x, double u_sat_V, double tau_d_Nm, ServoTerms* terms) const;
+  template <ServoTermSet F>
+  static ServoVector stepWith(const ServoPlant& p, const ServoVector& x, double u_V, double h_s,
+                              const StageTorques& tau_d_Nm);
+  using StepFn = ServoVector (*)(const ServoPlant&, const ServoVector&, double, double,
+                                 const StageTorques&);
 
   SwingCylinder mech_;  // inertia, arm effects
   ServoPlantParams s_;
@@ -148,6 +173,7 @@ class ServoPlant {
   double va0_ = 0.0, vb0_ = 0.0;  // V_A0 + V_hose, V_B0 + V_hose [m^3]
   int spool_order_ = 0;
   double spool_wv2_ = 0.0, spool_2zwv_ = 0.0;  // w_v^2 [1/s^2], 2 zeta w_v [1/s]
+  StepFn step_ = nullptr;
 };
 
 /// One linearised mode of the plant with the keys that set it, for the
