@@ -212,29 +212,30 @@ check "diff of a run and a comparison: exit 2, saying so" \
 mkdir -p "$tmp/suite_long"
 printf '[scenario]\nname = "long"\n[simulation]\nduration_s = 3600.0\nwindow_start_s = 1.0\n' \
   > "$tmp/suite_long/long.toml"
+# stop_probe SIG ERR CMD...: runs CMD in the background, signals it after 1.5 s;
+# sets rc (its exit code) and took (seconds from the signal to its exit).
+stop_probe() {
+  local sig=$1 err=$2
+  shift 2
+  "$@" > /dev/null 2> "$err" &
+  local p=$!
+  sleep 1.5
+  local start
+  start=$(date +%s)
+  kill -"$sig" $p
+  wait $p
+  rc=$?
+  took=$(($(date +%s) - start))
+}
 cp -r "$tmp/ca" "$tmp/ca_before"
-"$bin" compare --suite "$tmp/suite_long" --tuned "" --controller pid --quiet --out "$tmp/ca" \
-  > /dev/null 2> "$tmp/cstop.err" &
-pid=$!
-sleep 1.5
-start=$(date +%s)
-kill -TERM $pid
-wait $pid
-rc=$?
-took=$(($(date +%s) - start))
+stop_probe TERM "$tmp/cstop.err" "$bin" compare --suite "$tmp/suite_long" --tuned "" \
+  --controller pid --quiet --out "$tmp/ca"
 check "compare: SIGTERM inside a one-hour run exits 143 within 20 s (took ${took} s)" \
   "[ $rc -eq 143 ] && [ $took -le 20 ]"
 check "compare: says so, nothing published, the earlier comparison intact, no temporary" \
   "grep -q 'interrupted by SIGTERM' '$tmp/cstop.err' && diff -r '$tmp/ca_before' '$tmp/ca' > /dev/null && nothing_beside '$tmp/ca'"
-"$bin" tune --config "$tmp/suite_long/long.toml" --controller pid --budget 5 --quiet \
-  --out "$tmp/tuned_stop" > /dev/null 2> "$tmp/tstop.err" &
-pid=$!
-sleep 1.5
-start=$(date +%s)
-kill -INT $pid
-wait $pid
-rc=$?
-took=$(($(date +%s) - start))
+stop_probe INT "$tmp/tstop.err" "$bin" tune --config "$tmp/suite_long/long.toml" --controller pid \
+  --budget 5 --quiet --out "$tmp/tuned_stop"
 check "tune: SIGINT inside a one-hour run exits 130 within 20 s (took ${took} s)" \
   "[ $rc -eq 130 ] && [ $took -le 20 ]"
 check "tune: says so and writes no profile" \

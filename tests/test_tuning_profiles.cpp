@@ -323,27 +323,26 @@ TEST(Profiles, ANamedProfileOfAnotherLoopOrAbsentIsRefused) {
   TempDir d;
   writeProfile(d.dir, "fast", at(1e-4));
   writeProfile(d.dir, "slow", at(1e-3));
-  Scenario sc = at(1e-3);
-  sc.profile = "fast";  // exists, but tuned at 10 kHz
-  try {
-    tunedProfileFor(sc, d.dir.string(), "x.toml");
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_EQ(e.key(), "x.toml: scenario.profile") << m;
-    EXPECT_NE(m.find("simulation.control_period_s = 1e-04, the scenario's 0.001"),
-              std::string::npos)
-        << m;
-  }
-  sc.profile = "medium";
-  try {
-    tunedProfileFor(sc, d.dir.string(), "x.toml");
-    FAIL() << "no error";
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_EQ(e.key(), "x.toml: scenario.profile") << m;
-    EXPECT_NE(m.find("fast, slow"), std::string::npos) << m;
-  }
+  // The message of the refusal of scenario.profile = name.
+  const auto refusal = [&d](const std::string& name) {
+    Scenario sc = at(1e-3);
+    sc.profile = name;
+    try {
+      tunedProfileFor(sc, d.dir.string(), "x.toml");
+    } catch (const ConfigError& e) {
+      EXPECT_EQ(e.key(), "x.toml: scenario.profile") << e.what();
+      return std::string(e.what());
+    }
+    ADD_FAILURE() << "no error for " << name;
+    return std::string();
+  };
+  // Exists, but tuned at 10 kHz.
+  const std::string other = refusal("fast");
+  EXPECT_NE(other.find("simulation.control_period_s = 1e-04, the scenario's 0.001"),
+            std::string::npos)
+      << other;
+  const std::string absent = refusal("medium");
+  EXPECT_NE(absent.find("fast, slow"), std::string::npos) << absent;
 }
 
 TEST(Profiles, CompareRecordsEachRowsProfile) {
