@@ -111,8 +111,12 @@ TEST(RealSuite, EachNamesAProfileTunedOnAnotherPlantWithItsDeclaredModel) {
     const Scenario s = suite(stem);
     ASSERT_FALSE(s.profile.empty());
     EXPECT_EQ(tunedProfileFor(s, tuned), s.profile);
-    EXPECT_FALSE(fs::exists(kConfigs / "suite" / (s.profile + ".toml")));
     const Scenario t = tuning(s.profile);
+    // Not in the suite: no suite file is the tuning scenario, by name or by value.
+    for (const auto& e : fs::directory_iterator(kConfigs / "suite")) {
+      EXPECT_NE(e.path().stem().string(), s.profile);
+      EXPECT_NE(toToml(loadScenarioFile(e.path().string())), toToml(t)) << e.path();
+    }
     // The same loop and declared model (profile keys), value for value.
     EXPECT_EQ(profileKeys(t.controller.nominal), profileKeys(s.controller.nominal));
     EXPECT_EQ(t.servo.chambers.dead_volume_a_m3, s.servo.chambers.dead_volume_a_m3);

@@ -83,7 +83,8 @@ Command addCompareCommand(CLI::App& app) {
   compare->add_option("--suite", a->suite, "directory of scenario files (default configs/suite)");
   compare->add_option("--tuned", a->tuned_dir,
                       "root of the tuned profiles <profile>/<controller>.toml; each scenario "
-                      "uses the profile of its control period and declared nominal model "
+                      "uses the profile it names (scenario.profile), else the one of its "
+                      "control period and declared nominal model "
                       "(default: the folder 'tuned' beside the suite's folder, e.g. "
                       "configs/tuned; \"\" = defaults)");
   compare->add_option("--controller", a->names,

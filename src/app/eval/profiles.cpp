@@ -133,7 +133,11 @@ const TunedProfile& pickProfile(const Scenario& sc, const std::vector<TunedProfi
       names += (names.empty() ? "" : ", ") + p.name;
     }
     throw ConfigError(where + ": scenario.profile", "\"" + sc.profile + "\"",
-                      "a tuned profile of the tuned root: " + names);
+                      "a tuned profile of the tuned root: " + names +
+                          " (a root of `tune --campaign` names its profile after the campaign: "
+                          "--set scenario.profile=NAME, or in a campaign campaign.set = "
+                          "[\"scenario.profile=NAME\"]; an empty scenario.profile matches by "
+                          "control period and declared model)");
   }
   const std::string key = where + ": simulation.control_period_s";
   if (matches.empty()) {

@@ -47,9 +47,10 @@ void Scenario::visitParams(V& v) {
       [](auto& s) -> auto& { return s.name; });
   v.field(
       P{"scenario.profile", anyValue(), "", "ours",
-        "tuned profile (a folder of the tuned root, e.g. configs/tuned/1khz) whose gains compare "
-        "and campaign give this scenario; its control period and declared model must still be "
-        "the scenario's. Empty = the one profile whose control period and declared model match"},
+        "name of the tuned profile (a folder of the tuned root, e.g. \"real_10khz\" for "
+        "configs/tuned/real_10khz) whose gains compare and campaign give this scenario; its "
+        "control period and declared model must still be the scenario's. Empty = the one "
+        "profile whose control period and declared model match. Not read by run (--with)"},
       [](auto& s) -> auto& { return s.profile; });
   // simulation (the control period is the controller's: NominalModel)
   v.field(
