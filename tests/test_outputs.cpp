@@ -16,7 +16,7 @@
 #include "hydroarc/interface/types.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/output.hpp"
-#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/io/timeseries_writer.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
 

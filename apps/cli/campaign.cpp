@@ -15,7 +15,7 @@
 #endif
 #include "hydroarc/campaign/spec.hpp"
 #include "hydroarc/io/config.hpp"
-#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/io/run_directory.hpp"
 #include "hydroarc/version.hpp"
 
 namespace hydroarc::cli {

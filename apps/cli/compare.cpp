@@ -10,7 +10,7 @@
 #include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/io/progress.hpp"
-#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/io/run_directory.hpp"
 
 namespace hydroarc::cli {
 namespace {

@@ -28,7 +28,7 @@
 
 #include "command.hpp"
 #include "hydroarc/io/config.hpp"
-#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/io/run_directory.hpp"
 #include "hydroarc/version.hpp"
 
 int main(int argc, char** argv) {

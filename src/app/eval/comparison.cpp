@@ -11,7 +11,7 @@
 #include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
-#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/io/run_directory.hpp"
 #include "hydroarc/model/sensors.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 

@@ -22,7 +22,8 @@
 
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/io/progress.hpp"
-#include "hydroarc/io/run_output.hpp"
+#include "hydroarc/io/run_directory.hpp"
+#include "hydroarc/io/timeseries_writer.hpp"
 #include "hydroarc/sim/metrics.hpp"
 
 namespace hydroarc {

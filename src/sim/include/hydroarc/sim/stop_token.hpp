@@ -1,6 +1,6 @@
 #pragma once
 // Stopping a closed loop from outside it: a StopToken reads a flag that a
-// signal handler (the CLI's, io/run_output.hpp) or any other owner sets, and
+// signal handler (the CLI's, io/run_directory.hpp) or any other owner sets, and
 // the loop (closed_loop.hpp) reads the token every kStopCheckSamples samples
 // and throws Interrupted. A default token never stops. The flag is a
 // lock-free std::atomic<int>, so that a signal handler may set it
