@@ -64,6 +64,44 @@ timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 -
 check "mpirun --resume: exit 0" "[ $? -eq 0 ]"
 check "mpirun --resume: runs.csv == uninterrupted" "cmp -s '$tmp/cut/runs.csv' '$tmp/whole/runs.csv'"
 
+# SIGTERM to one worker rank only (a job manager's signal to one node): the whole
+# campaign stops (no more items are handed out), rank 0 publishes nothing, says why
+# and exits 143; --resume gives the uninterrupted runs.csv. (Before: rank 0 tried to
+# publish with the worker's items missing and aborted the job.)
+rank_pid() {  # the pid of rank $1 of the campaign writing --out $2
+  for p in $(pgrep -f "campaign $spec.*--out $2"); do
+    if tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$1"; then
+      echo "$p"
+    fi
+  done
+}
+"${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --out "$tmp/worker" \
+  > "$tmp/worker.out" 2>&1 &
+pid=$!
+journal="$tmp/.worker.journal.csv"
+wait_for_lines "$journal" 12
+victim=$(rank_pid 1 "$tmp/worker")
+check "worker SIGTERM: rank 1 found" "[ -n '$victim' ]"
+[ -n "$victim" ] && kill -TERM "$victim"
+wait $pid
+rc=$?
+check "worker SIGTERM: exit 143" "[ $rc -eq 143 ]"
+check "worker SIGTERM: nothing published" "[ ! -e '$tmp/worker' ]"
+check "worker SIGTERM: rank 0 says another rank stopped it" \
+  "grep -q 'signal 15 on another rank' '$tmp/worker.out'"
+check "worker SIGTERM: the journal holds rows" "[ \$(wc -l < '$journal') -ge 12 ]"
+timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --resume \
+  --out "$tmp/worker" > "$tmp/worker_resume.out" 2>&1
+check "worker SIGTERM, --resume: exit 0" "[ $? -eq 0 ]"
+check "worker SIGTERM, --resume: runs.csv == uninterrupted" \
+  "cmp -s '$tmp/worker/runs.csv' '$tmp/whole/runs.csv'"
+
+# --set of a key no controller of the campaign reads: warned once, by rank 0.
+timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${small[@]}" --set pid.kp=1 \
+  --set campaign.controllers='["nnarc"]' --out "$tmp/warn" > "$tmp/warn.out" 2>&1
+check "mpirun --set warning: exit 0" "[ $? -eq 0 ]"
+check "mpirun --set warning: said once" "[ \$(grep -c 'has no effect' '$tmp/warn.out') -eq 1 ]"
+
 # A rank killed outright (SIGKILL, as a lost node): mpirun ends the job, the rows in the
 # journal stay (a torn last line is dropped), --resume gives the uninterrupted runs.csv.
 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --out "$tmp/killed" \
@@ -71,12 +109,7 @@ check "mpirun --resume: runs.csv == uninterrupted" "cmp -s '$tmp/cut/runs.csv' '
 pid=$!
 journal="$tmp/.killed.journal.csv"
 wait_for_lines "$journal" 12
-victim=""
-for p in $(pgrep -f "campaign $spec.*--out $tmp/killed"); do
-  if tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then
-    victim=$p
-  fi
-done
+victim=$(rank_pid 1 "$tmp/killed")
 check "killed rank: rank 1 found" "[ -n '$victim' ]"
 [ -n "$victim" ] && kill -KILL "$victim"
 wait $pid

@@ -204,6 +204,13 @@ TEST(Parallel, ThreadsAreCappedAtTheMachineAndTheWorkAndSaySo) {
   std::atomic<int> ran{0};
   EXPECT_EQ(runOnThreads(3, [&ran] { ++ran; }), 3u);
   EXPECT_EQ(ran.load(), 3);
+  EXPECT_EQ(parallelFor(1, 2, [](std::size_t) {}), 1u);  // capped at the work, and said
+  // Threads the system refused are said, with how many ran (the report line).
+  EXPECT_EQ(describeThreads(2, 10, 2), describeThreads(2, 10));
+  if (resolveThreads(2, 10) == 2) {  // a machine of 2 cores or more
+    EXPECT_EQ(describeThreads(2, 10, 1),
+              "1 thread (the system refused 1 of the 2 threads asked for)");
+  }
 }
 
 TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {

@@ -84,7 +84,9 @@ int campaignCommand(const CampaignArgs& a) {
   // Under mpirun only: MPI_Init is never called otherwise (nor by run, tune...).
   if (launchedUnderMpi() && !a.print_scenario && a.sample < 0 && !a.out_dir.empty()) {
     installStopHandlers();
-    return runCampaignMpi(make_plan, opt);
+    return runCampaignMpi(make_plan, opt, [&a](const CampaignPlan& plan) {
+      warnUnreadSets(a.sets, plan.controllers);
+    });
   }
 #endif
   const CampaignPlan plan = make_plan();

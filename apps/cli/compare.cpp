@@ -49,7 +49,7 @@ int compareCommand(const std::vector<std::string>& names, const std::string& sui
       "hydroarc compare: %zu scenarios x %zu controllers, %s, %.1f s; results in "
       "%s\n",
       c.scenarios.size(), c.controllers.size(),
-      describeThreads(threads, c.scenarios.size() * c.controllers.size()).c_str(),
+      describeThreads(threads, c.scenarios.size() * c.controllers.size(), c.threads_ran).c_str(),
       std::chrono::duration<double>(t1 - t0).count(), out_dir.c_str());
   for (std::size_t s = 0; s < c.scenarios.size(); ++s) {
     std::printf("  %s:", c.scenarios[s].c_str());

@@ -117,7 +117,7 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
 
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<TuningResult> results(jobs);
-  parallelFor(jobs, threads, [&](std::size_t i) {
+  const unsigned ran = parallelFor(jobs, threads, [&](std::size_t i) {
     if (opt.stop.requested()) return;  // no new search once a stop is asked for
     const Profile& p = profiles[i / types.size()];
     results[i] = tuneController(p.tuning, types[i % types.size()], opt);
@@ -146,7 +146,7 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
   std::printf(
       "hydroarc tune: %zu profile(s), budget %d simulations per controller, %s, "
       "%.1f s; files in %s/<profile>\n",
-      profiles.size(), budget, describeThreads(threads, jobs).c_str(),
+      profiles.size(), budget, describeThreads(threads, jobs, ran).c_str(),
       std::chrono::duration<double>(t1 - t0).count(), out_root.c_str());
   for (std::size_t k = 0; k < profiles.size(); ++k) {
     const auto& sc = results[k * types.size()].scales;
@@ -204,7 +204,7 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<TuningResult> results(types.size());
-  parallelFor(types.size(), threads, [&](std::size_t i) {
+  const unsigned ran = parallelFor(types.size(), threads, [&](std::size_t i) {
     if (opt.stop.requested()) return;
     results[i] = tuneOnCampaign(plan, index[i], opt);
     if (progress && results[i].simulations < budget)
@@ -225,7 +225,7 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
       "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
       "%ld plants x %zu scenario(s) (p95 of J), %s, %.1f s; files in %s/%s\n",
       plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
-      describeThreads(threads, types.size()).c_str(),
+      describeThreads(threads, types.size(), ran).c_str(),
       std::chrono::duration<double>(t1 - t0).count(), out_root.c_str(), profile.c_str());
   printTuningTable("  ", results);
   return 0;

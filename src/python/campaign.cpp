@@ -1,15 +1,23 @@
 // hydroarc.campaign's engine (hydroarc._core._campaign): the CLI's loader,
-// checks and engine; Ctrl-C acted on between items.
+// checks and engine; Ctrl-C acted on within a run (the engine's stop token).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
+#include <exception>
+#include <functional>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "bindings.hpp"
+#include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/campaign/engine.hpp"
 #include "hydroarc/campaign/spec.hpp"
@@ -19,12 +27,16 @@ namespace hydroarc::python {
 
 namespace {
 
-// Ctrl-C while the GIL is released: Python only records the signal. Each item
-// taken checks it (with the GIL, on the main thread; microseconds against a
-// run's tenth of a second); once raised, no more items are taken, the items in
-// flight finish, and the KeyboardInterrupt is raised again after the run.
+// Ctrl-C while the GIL is released: Python only records the signal, and runs
+// its handler only on the main thread. So the work runs on a thread of its
+// own while the main thread checks for signals every kPollMs (taking the GIL
+// for microseconds): a signal sets the stop flag of the campaign's StopToken,
+// no more items are taken, the runs in flight stop within kStopCheckSamples
+// samples (unfinished, left out), and the KeyboardInterrupt is raised again
+// after the campaign's ending.
 class SignalCheck {
  public:
+  static constexpr int kPollMs = 50;
   SignalCheck() = default;
   SignalCheck(const SignalCheck&) = delete;
   SignalCheck& operator=(const SignalCheck&) = delete;
@@ -35,27 +47,54 @@ class SignalCheck {
     Py_XDECREF(value_);
     Py_XDECREF(trace_);
   }
-  bool stop() {
-    if (stopped_.load()) return true;
-    py::gil_scoped_acquire gil;
-    if (stopped_.load()) return true;
-    if (PyErr_CheckSignals() != 0) {
-      PyErr_Fetch(&type_, &value_, &trace_);
-      stopped_ = true;
+  StopToken token() const { return StopToken(&flag_); }
+  bool stopped() const { return flag_.load() != 0; }
+  /// Runs `work` on a thread while this (main) thread, without the GIL, checks
+  /// for signals; rethrows what `work` threw.
+  void runChecking(const std::function<void()>& work) {
+    std::exception_ptr error;
+    std::mutex mu;
+    std::condition_variable cv;
+    bool done = false;
+    std::thread t([&] {
+      try {
+        work();
+      } catch (...) {
+        error = std::current_exception();
+      }
+      std::lock_guard<std::mutex> lock(mu);
+      done = true;
+      cv.notify_all();
+    });
+    {
+      std::unique_lock<std::mutex> lock(mu);
+      while (!cv.wait_for(lock, std::chrono::milliseconds(kPollMs), [&] { return done; })) {
+        lock.unlock();
+        check();
+        lock.lock();
+      }
     }
-    return stopped_.load();
+    t.join();
+    if (error) std::rethrow_exception(error);
   }
-  bool stopped() const { return stopped_.load(); }
   /// With the GIL held: raises the recorded exception (if any).
   void rethrow() {
-    if (!stopped_.load()) return;
+    if (!stopped() || type_ == nullptr) return;
     PyErr_Restore(type_, value_, trace_);
     type_ = value_ = trace_ = nullptr;
     throw py::error_already_set();
   }
 
  private:
-  std::atomic<bool> stopped_{false};
+  void check() {
+    if (stopped()) return;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      PyErr_Fetch(&type_, &value_, &trace_);
+      flag_.store(SIGINT);
+    }
+  }
+  std::atomic<int> flag_{0};
   PyObject* type_ = nullptr;
   PyObject* value_ = nullptr;
   PyObject* trace_ = nullptr;
@@ -87,34 +126,34 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
     opt.resume = resume;
     opt.quiet = quiet;
     opt.program = programLine();
+    opt.stop = signal.token();
     std::optional<CampaignRun> run;
     {
       py::gil_scoped_release release;
       run.emplace(plan, opt);
       if (!run->alreadyPublished()) {
-        runItems(
-            plan, threads, run->pending().size(),
-            [&]() -> std::optional<std::size_t> {
-              if (signal.stop()) return std::nullopt;
-              return run->next();
-            },
-            [&](std::size_t i, const std::string& row) { run->record(i, row); });
-        if (signal.stopped() && !run->complete()) {
+        signal.runChecking([&] {
+          runItems(
+              plan, threads, run->pendingCount(), [&] { return run->next(); },
+              [&](std::size_t i, const std::string& row) { run->record(i, row); }, opt.stop);
+        });
+        if (!run->complete()) {
           run->cancelProgress();
         } else {
           run->publish();
         }
       }
     }
-    if (signal.stopped() && !run->alreadyPublished() && !run->complete()) {
+    if (!run->alreadyPublished() && !run->complete()) {
       py::print("hydroarc.campaign: interrupted:", run->journal().finished(), "of",
                 plan.itemCount(), "rows are in the journal", run->journal().path().string(),
                 "; the same call with resume=True finishes it",
                 py::arg("file") = py::module_::import("sys").attr("stderr"));
       signal.rethrow();
+      throw std::logic_error("campaign: ended with items left and no stop");
     }
     if (!quiet && !run->alreadyPublished()) {
-      py::print(campaignReport(plan, run->results()), py::arg("end") = "");
+      py::print(campaignReport(plan, run->aggregate()), py::arg("end") = "");
     }
     if (signal.stopped()) {  // Ctrl-C after the last run: published, then raised
       py::print("hydroarc.campaign: interrupted after the last run; the campaign is published in",
@@ -126,19 +165,21 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
     return result;
   }
   checkCampaignFits(plan, {});
-  std::vector<std::string> rows(plan.itemCount());
+  std::vector<std::string> rows(plan.itemCount());  // the DataFrame's rows, as runs.csv's lines
   {
     py::gil_scoped_release release;
     std::atomic<std::size_t> next{0};
-    runItems(
-        plan, threads, rows.size(),
-        [&]() -> std::optional<std::size_t> {
-          if (signal.stop()) return std::nullopt;
-          const std::size_t i = next.fetch_add(1);
-          if (i >= rows.size()) return std::nullopt;
-          return i;
-        },
-        [&](std::size_t i, const std::string& row) { rows[i] = row; });  // one writer per i
+    signal.runChecking([&] {
+      runItems(
+          plan, threads, rows.size(),
+          [&]() -> std::optional<std::size_t> {
+            const std::size_t i = next.fetch_add(1);
+            if (i >= rows.size()) return std::nullopt;
+            return i;
+          },
+          [&](std::size_t i, const std::string& row) { rows[i] = row; },  // one writer per i
+          signal.token());
+    });
   }
   signal.rethrow();  // interrupted: nothing kept
   py::list lines;

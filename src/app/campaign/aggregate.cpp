@@ -25,9 +25,9 @@ std::uint64_t nameHash(const std::string& s) {
 }
 
 /// The error of a row for the statistics: +inf for a diverged run.
-double errorOf(const RunRow& r, bool rms) {
+double errorOf(const RunOutcome& r, bool rms) {
   if (r.status == RunStatus::kDiverged) return kInf;
-  const double v = rms ? r.summary.rms_error_rad : r.summary.max_error_rad;
+  const double v = rms ? r.rms_error_rad : r.max_error_rad;
   return std::isfinite(v) ? v : kInf;
 }
 
@@ -88,8 +88,22 @@ std::pair<double, double> bootstrapInterval(const std::vector<double>& values, d
   return {quantileType7(stats, 0.025), quantileType7(stats, 0.975)};
 }
 
+RunOutcome outcomeOf(const RunRow& r) {
+  return RunOutcome{r.summary.rms_error_rad, r.summary.max_error_rad,
+                    static_cast<std::uint32_t>(r.scenario),
+                    static_cast<std::uint32_t>(r.controller), r.status};
+}
+
 std::vector<AggregateEntry> aggregateCampaign(const CampaignPlan& plan,
                                               const std::vector<RunRow>& rows) {
+  std::vector<RunOutcome> outcomes;
+  outcomes.reserve(rows.size());
+  for (const RunRow& r : rows) outcomes.push_back(outcomeOf(r));
+  return aggregateCampaign(plan, outcomes);
+}
+
+std::vector<AggregateEntry> aggregateCampaign(const CampaignPlan& plan,
+                                              const std::vector<RunOutcome>& rows) {
   const std::size_t ns = plan.scenarios.size();
   const std::size_t nc = plan.controllers.size();
   std::vector<AggregateEntry> out(ns * nc);
@@ -99,8 +113,10 @@ std::vector<AggregateEntry> aggregateCampaign(const CampaignPlan& plan,
   for (std::size_t k = 0; k < out.size(); ++k) {
     out[k].scenario = k / nc;
     out[k].controller = k % nc;
+    rms[k].reserve(static_cast<std::size_t>(plan.spec.samples));  // one an item, no regrowth
+    mx[k].reserve(static_cast<std::size_t>(plan.spec.samples));
   }
-  for (const RunRow& r : rows) {
+  for (const RunOutcome& r : rows) {
     AggregateEntry& e = out[r.scenario * nc + r.controller];
     ++e.n;
     switch (r.status) {
@@ -137,11 +153,11 @@ std::vector<AggregateEntry> aggregateCampaign(const CampaignPlan& plan,
       for (std::size_t c = 0; c < nc; ++c) {
         const std::size_t idx = plan.index(smp, s, c);
         if (idx >= rows.size()) continue;
-        const RunRow& r = rows[idx];
+        const RunOutcome& r = rows[idx];
         if (isUpperBound(plan.controllers[c])) continue;
         if (r.status != RunStatus::kOk && r.status != RunStatus::kChattering) continue;
-        if (r.summary.rms_error_rad < lowest) {
-          lowest = r.summary.rms_error_rad;
+        if (r.rms_error_rad < lowest) {
+          lowest = r.rms_error_rad;
           who = c;
         }
       }

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "../io/os_io.hpp"
 #include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
@@ -25,17 +26,9 @@
 
 namespace hydroarc {
 namespace fs = std::filesystem;
+using io_detail::throwOs;
 
 namespace {
-
-[[noreturn]] void throwOs(const std::string& what, const fs::path& p, int err) {
-  throw std::runtime_error(what + " '" + p.string() + "': " + std::strerror(err));
-}
-
-std::string journalHeader(const CampaignPlan& plan, const std::string& program) {
-  return "# hydroarc campaign journal v1 hash=" + plan.hash +
-         " items=" + std::to_string(plan.itemCount()) + " program=" + program;
-}
 
 std::string jsonString(const std::string& s) {
   std::string o = "\"";
@@ -56,150 +49,17 @@ std::string jsonString(const std::string& s) {
 
 }  // namespace
 
-// --------------------------------------------------------------------------- journal
-
-Journal::Journal(const fs::path& final_dir, const CampaignPlan& plan, bool resume,
-                 const std::string& program)
-    : mu_(std::make_unique<std::mutex>()) {
-  path_ = final_dir.parent_path() / ("." + final_dir.filename().string() + ".journal.csv");
-  rows_.assign(plan.itemCount(), std::string());
-  const std::string header = journalHeader(plan, program);
-  std::error_code ec;
-  const bool exists = fs::exists(path_, ec);
-  std::size_t keep = 0;  // bytes of the file that stay
-  bool write_header = true;
-  if (exists) {
-    std::ifstream in(path_, std::ios::binary);
-    if (!in) throwOs("cannot read the journal", path_, errno);
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    const std::string text = ss.str();
-    // Whole lines only: a torn last line (a kill while writing) is cut off.
-    const std::size_t end = text.rfind('\n');
-    const std::size_t whole = end == std::string::npos ? 0 : end + 1;
-    std::vector<std::string_view> lines;
-    for (std::size_t p = 0; p < whole;) {
-      const std::size_t nl = text.find('\n', p);
-      lines.emplace_back(text.data() + p, nl - p);
-      p = nl + 1;
-    }
-    std::size_t rows_found = 0;
-    if (lines.size() >= 2) rows_found = lines.size() - 2;
-    if (!resume && !lines.empty()) {
-      throw ConfigError("--out", "\"" + final_dir.string() + "\"",
-                        "a directory without an unfinished campaign: its journal '" +
-                            path_.string() + "' holds " + std::to_string(rows_found) +
-                            " rows; add --resume to finish that campaign, or delete the journal "
-                            "to start over");
-    }
-    if (lines.size() >= 2) {
-      if (lines[0] != header) {
-        const std::string old(lines[0]);
-        const auto h = old.find("hash=");
-        const std::string old_hash = h == std::string::npos ? "?" : old.substr(h + 5, 16);
-        if (old_hash != plan.hash) {
-          throw ConfigError("--resume", "\"" + final_dir.string() + "\"",
-                            "the same spec as the journal '" + path_.string() +
-                                "' was written for (its hash " + old_hash + ", this spec's " +
-                                plan.hash +
-                                "): resume with the same spec file and --set, or choose another "
-                                "--out");
-        }
-        throw ConfigError("--resume", "\"" + final_dir.string() + "\"",
-                          "the program that wrote the journal '" + path_.string() + "' (" + old +
-                              "); this is " + program +
-                              ": its rows would mix two builds; finish it with that build, or "
-                              "start over in another --out");
-      }
-      // Rows of another results schema (a journal written before a field was
-      // added) would all fail to parse and run again unsaid: refuse them.
-      const std::string columns = runsCsvHeader(plan) + ",checksum";
-      if (lines[1] != columns) {
-        throw ConfigError("--resume", "\"" + final_dir.string() + "\"",
-                          "a journal of this build's columns: '" + path_.string() +
-                              "' has the columns '" + std::string(lines[1]) + "', this build '" +
-                              columns +
-                              "' (another results schema, docs/results.md); finish it with the "
-                              "build that wrote it, or delete the journal to start over");
-      }
-      for (std::size_t i = 2; i < lines.size(); ++i) {
-        const std::string_view l = lines[i];
-        const std::size_t comma = l.rfind(',');
-        bool good = comma != std::string_view::npos && l.size() - comma == 17 &&
-                    fnv1a(l.substr(0, comma)) == l.substr(comma + 1);
-        if (good) {
-          try {
-            const RunRow r = parseRow(plan, l.substr(0, comma));
-            const std::size_t idx = plan.index(r.sample, r.scenario, r.controller);
-            if (rows_[idx].empty()) {
-              rows_[idx] = std::string(l.substr(0, comma));
-              ++finished_;
-            }
-          } catch (const std::exception&) {
-            good = false;
-          }
-        }
-        if (!good) ++dropped_;
-      }
-      write_header = false;
-      keep = whole;
-    }
-  }
-  fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC, 0666);
-  if (fd_ < 0) throwOs("cannot create the journal", path_, errno);
-  if (::ftruncate(fd_, static_cast<off_t>(keep)) != 0)
-    throwOs("cannot cut the journal", path_, errno);
-  if (::lseek(fd_, 0, SEEK_END) < 0) throwOs("cannot seek in the journal", path_, errno);
-  if (write_header) {
-    const std::string h = header + "\n" + runsCsvHeader(plan) + ",checksum\n";
-    if (::write(fd_, h.data(), h.size()) != static_cast<ssize_t>(h.size())) {
-      throwOs("cannot write the journal", path_, errno);
-    }
-  }
-}
-
-Journal::~Journal() {
-  if (fd_ >= 0) ::close(fd_);
-}
-
-void Journal::append(std::size_t index, const std::string& row) {
-  std::lock_guard<std::mutex> lock(*mu_);
-  if (!rows_[index].empty()) return;
-  const std::string line = row + "," + fnv1a(row) + "\n";
-  // One write per row: a kill leaves at most a torn last line.
-  const char* p = line.data();
-  std::size_t n = line.size();
-  while (n > 0) {
-    const ssize_t w = ::write(fd_, p, n);
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      throwOs("cannot write the journal", path_, errno);
-    }
-    p += w;
-    n -= static_cast<std::size_t>(w);
-  }
-  rows_[index] = row;
-  ++finished_;
-}
-
-void Journal::remove() {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-  std::error_code ec;
-  fs::remove(path_, ec);
-}
-
 // --------------------------------------------------------------------------- threads
 
-void runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
-              const std::function<std::optional<std::size_t>()>& next,
-              const std::function<void(std::size_t, const std::string&)>& done) {
+unsigned runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
+                  const std::function<std::optional<std::size_t>()>& next,
+                  const std::function<void(std::size_t, const std::string&)>& done,
+                  const StopToken& stop) {
   std::atomic<bool> failed{false};
   std::exception_ptr error;
   std::mutex error_mu;
-  // The signal handlers' token: a long run in flight stops within
-  // kStopCheckSamples samples; its item stays unfinished, out of the journal.
-  const StopToken stop = signalStopToken();
+  // A long run in flight stops within kStopCheckSamples samples of `stop`;
+  // its item stays unfinished, out of the journal.
   const auto worker = [&]() {
     try {
       while (!failed.load() && !stop.requested()) {
@@ -208,15 +68,16 @@ void runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
         done(*i, renderRow(plan, runItem(plan, *i, stop)));
       }
     } catch (const Interrupted&) {
-      // Stopped inside a run: the caller sees stopSignal() and keeps the journal.
+      // Stopped inside a run: the caller sees the stop and keeps the journal.
     } catch (...) {
       std::lock_guard<std::mutex> lock(error_mu);
       if (!error) error = std::current_exception();
       failed = true;
     }
   };
-  runOnThreads(resolveThreads(threads, work), worker);
+  const unsigned ran = runOnThreads(resolveThreads(threads, work), worker);
   if (error) std::rethrow_exception(error);
+  return ran;
 }
 
 // --------------------------------------------------------------------------- coordinator
@@ -250,20 +111,16 @@ CampaignRun::CampaignRun(const CampaignPlan& plan, const CampaignOptions& opt)
                           "that directory first");
   }
   if (opt.resume) {
-    const fs::path j =
-        final_dir.parent_path() / ("." + final_dir.filename().string() + ".journal.csv");
     std::error_code ec;
-    if (!fs::exists(j, ec) && !held.empty()) {
+    if (!fs::exists(Journal::pathFor(final_dir), ec) && !held.empty()) {
       already_published_ = true;
       return;
     }
   }
   journal_ = std::make_unique<Journal>(dir_->finalDir(), plan, opt.resume, opt.program);
-  for (std::size_t i = 0; i < plan.itemCount(); ++i) {
-    if (journal_->rows()[i].empty()) pending_.push_back(i);
-  }
-  if (!opt.quiet && !pending_.empty()) {
-    progress_ = std::make_unique<Progress>("hydroarc campaign", static_cast<long>(pending_.size()));
+  pending_count_ = plan.itemCount() - journal_->finished();
+  if (!opt.quiet && pending_count_ > 0) {
+    progress_ = std::make_unique<Progress>("hydroarc campaign", static_cast<long>(pending_count_));
   }
 }
 
@@ -276,17 +133,31 @@ void CampaignRun::record(std::size_t index, const std::string& row) {
 
 std::optional<std::size_t> CampaignRun::next() {
   std::lock_guard<std::mutex> lock(mu_);
-  if (stopSignal() != 0 || cursor_ >= pending_.size()) return std::nullopt;
-  return pending_[cursor_++];
+  if (stopSignal() != 0) return std::nullopt;
+  // Items in order, those already in the journal (a resumed campaign) skipped.
+  while (cursor_ < plan_.itemCount() && journal_->has(cursor_)) ++cursor_;
+  if (cursor_ >= plan_.itemCount()) return std::nullopt;
+  return cursor_++;
 }
 
 std::vector<std::size_t> CampaignRun::nextChunk(std::size_t n) {
-  std::lock_guard<std::mutex> lock(mu_);
   std::vector<std::size_t> out;
-  while (out.size() < n && stopSignal() == 0 && cursor_ < pending_.size()) {
-    out.push_back(pending_[cursor_++]);
+  while (out.size() < n) {
+    const std::optional<std::size_t> i = next();
+    if (!i) break;
+    out.push_back(*i);
   }
   return out;
+}
+
+void CampaignRun::noteStop(int signo) {
+  int none = 0;
+  remote_stop_.compare_exchange_strong(none, signo);
+}
+
+int CampaignRun::stopSignal() const {
+  const int here = opt_.stop.signal();
+  return here != 0 ? here : remote_stop_.load();
 }
 
 bool CampaignRun::complete() const {
@@ -297,21 +168,43 @@ void CampaignRun::cancelProgress() {
   if (progress_) progress_->cancel();
 }
 
-void CampaignRun::publish() {
+void CampaignRun::publish(const std::function<void(const RunRow&)>& each_row) {
   if (progress_) progress_->finish();
-  const std::vector<std::string>& lines = journal_->rows();
-  results_.clear();
-  results_.reserve(lines.size());
-  std::string runs = runsCsvHeader(plan_) + "\n";
-  for (std::size_t i = 0; i < lines.size(); ++i) {
-    if (lines[i].empty()) throw std::logic_error("campaign: publishing with items missing");
-    results_.push_back(parseRow(plan_, lines[i]));
-    runs += lines[i];
-    runs += '\n';
+  const std::size_t n = plan_.itemCount();
+  if (journal_->finished() != n) throw std::logic_error("campaign: publishing with items missing");
+  // One row at a time from the journal: runs.csv streamed to its file, the
+  // outcome each row gives the aggregates kept (32 bytes an item).
+  const bool hdf5 = plan_.spec.format == OutputFormat::kHdf5;
+  std::vector<RunOutcome> outcomes;
+  outcomes.reserve(n);
+  std::vector<RunRow> table_rows;  // runs.h5 only: its columns are built in memory
+  if (hdf5) table_rows.reserve(n);
+  const fs::path runs_path = dir_->tempDir() / "runs.csv";
+  std::ofstream runs;
+  if (!hdf5) {
+    runs.open(runs_path, std::ios::binary);
+    if (!runs) throwOs("cannot create", runs_path, errno);
+    runs << runsCsvHeader(plan_) << '\n';
   }
-  const std::vector<AggregateEntry> agg = aggregateCampaign(plan_, results_);
   long counts[kRunStatusNames.size()] = {};
-  for (const RunRow& r : results_) ++counts[static_cast<int>(r.status)];
+  row_count_ = n;
+  failed_count_ = 0;
+  first_failure_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::string line = journal_->row(i);
+    RunRow r = parseRow(plan_, line);
+    outcomes.push_back(outcomeOf(r));
+    ++counts[static_cast<int>(r.status)];
+    if (r.status == RunStatus::kFailed && failed_count_++ == 0) first_failure_ = r.message;
+    if (!hdf5) runs << line << '\n';
+    if (each_row) each_row(r);
+    if (hdf5) table_rows.push_back(std::move(r));
+  }
+  if (!hdf5) {
+    runs.close();
+    if (!runs) throwOs("cannot write", runs_path, errno != 0 ? errno : EIO);
+  }
+  aggregate_ = aggregateCampaign(plan_, outcomes);
   std::string json = "{\n  \"campaign\": " + jsonString(plan_.spec.name) +
                      ",\n  \"spec_hash\": " + jsonString(plan_.hash) +
                      ",\n  \"program\": " + jsonString(opt_.program) +
@@ -330,24 +223,21 @@ void CampaignRun::publish() {
             "\": " + std::to_string(counts[k]);
   }
   json += "}\n}\n";
-  if (plan_.spec.format == OutputFormat::kHdf5) {
-    dir_->writeFile("runs.h5",
-                    renderHdf5Table(runsTable(plan_, results_), {{"columns", runsCsvHeader(plan_)},
-                                                                 {"spec_toml", plan_.spec_toml},
-                                                                 {"summary_json", json}}));
-  } else {
-    dir_->writeFile("runs.csv", runs);
+  if (hdf5) {
+    dir_->writeFile(
+        "runs.h5", renderHdf5Table(runsTable(plan_, table_rows), {{"columns", runsCsvHeader(plan_)},
+                                                                  {"spec_toml", plan_.spec_toml},
+                                                                  {"summary_json", json}}));
   }
-  dir_->writeFile("aggregate.csv", renderAggregateCsv(plan_, agg));
-  dir_->writeFile("aggregate.md", renderAggregateMarkdown(plan_, agg));
+  dir_->writeFile("aggregate.csv", renderAggregateCsv(plan_, aggregate_));
+  dir_->writeFile("aggregate.md", renderAggregateMarkdown(plan_, aggregate_));
   dir_->writeFile("spec.toml", plan_.spec_toml);
   dir_->writeFile("summary.json", json);
   dir_->publish();
   journal_->remove();
 }
 
-std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& rows) {
-  const std::vector<AggregateEntry> agg = aggregateCampaign(plan, rows);
+std::string campaignReport(const CampaignPlan& plan, const std::vector<AggregateEntry>& agg) {
   char buf[256];
   std::string o;
   std::snprintf(buf, sizeof buf, "  %-20s %-26s %6s %6s %8s %11s %11s %11s %6s\n", "scenario",
@@ -399,36 +289,30 @@ int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt) {
                  "hydroarc campaign: %zu damaged journal lines dropped (their items run again)\n",
                  run.journal().dropped());
   }
-  const std::size_t work = run.pending().size();
-  runItems(
+  const std::size_t work = run.pendingCount();
+  const unsigned ran = runItems(
       plan, opt.threads, work, [&run] { return run.next(); },
-      [&run](std::size_t i, const std::string& row) { run.record(i, row); });
-  return finishCampaign(run, plan, opt, t0, describeThreads(opt.threads, work));
-}
-
-// Prints why and returns true when no run of the campaign simulated at all.
-static bool reportIfEveryRunFailed(const std::vector<RunRow>& rows) {
-  if (rows.empty()) return false;
-  for (const RunRow& r : rows) {
-    if (r.status != RunStatus::kFailed) return false;
-  }
-  std::fprintf(stderr,
-               "hydroarc campaign: every one of the %zu runs failed (no run simulated); the "
-               "first's message: %s\n",
-               rows.size(), rows.front().message.c_str());
-  return true;
+      [&run](std::size_t i, const std::string& row) { run.record(i, row); }, opt.stop);
+  return finishCampaign(run, plan, opt, t0, describeThreads(opt.threads, work, ran));
 }
 
 int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
                    std::chrono::steady_clock::time_point t0, const std::string& workers) {
-  if (stopSignal() != 0 && !run.complete()) {
+  if (!run.complete()) {
+    // Stopped by a signal here or on another rank: the finished rows stay in
+    // the journal, nothing is published.
+    const int signo = run.stopSignal();
     run.cancelProgress();
+    const std::string why = signo == 0 ? "ended with items left"
+                            : opt.stop.signal() != 0
+                                ? "stopped by signal " + std::to_string(signo)
+                                : "stopped by signal " + std::to_string(signo) + " on another rank";
     std::fprintf(stderr,
-                 "hydroarc campaign: stopped by signal %d: %zu of %zu rows are in the journal %s; "
-                 "run the same command with --resume to finish\n",
-                 stopSignal(), run.journal().finished(), plan.itemCount(),
+                 "hydroarc campaign: %s: %zu of %zu rows are in the journal %s; run the same "
+                 "command with --resume to finish\n",
+                 why.c_str(), run.journal().finished(), plan.itemCount(),
                  run.journal().path().c_str());
-    return 128 + stopSignal();
+    return signo != 0 ? 128 + signo : 1;
   }
   run.publish();
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -436,10 +320,17 @@ int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOpt
       "hydroarc campaign '%s': %ld samples x %zu scenarios x %zu controllers = %zu runs (%zu "
       "now, %zu from the journal), %s, %.1f s; results in %s\n",
       plan.spec.name.c_str(), plan.spec.samples, plan.scenarios.size(), plan.controllers.size(),
-      plan.itemCount(), run.pending().size(), run.reused(), workers.c_str(), secs,
+      plan.itemCount(), run.pendingCount(), run.reused(), workers.c_str(), secs,
       opt.out_dir.c_str());
-  std::fputs(campaignReport(plan, run.results()).c_str(), stdout);
-  return reportIfEveryRunFailed(run.results()) ? 1 : 0;
+  std::fputs(campaignReport(plan, run.aggregate()).c_str(), stdout);
+  if (run.rowCount() > 0 && run.failedCount() == run.rowCount()) {
+    std::fprintf(stderr,
+                 "hydroarc campaign: every one of the %zu runs failed (no run simulated); the "
+                 "first's message: %s\n",
+                 run.rowCount(), run.firstFailure().c_str());
+    return 1;
+  }
+  return 0;
 }
 
 }  // namespace hydroarc

@@ -10,6 +10,7 @@
 #include <string>
 #include <type_traits>
 
+#include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/campaign/engine.hpp"
 
 namespace hydroarc {
@@ -34,12 +35,18 @@ CampaignFootprint campaignFootprint(const CampaignPlan& plan) {
   CampaignFootprint f;
   f.row_bytes = static_cast<double>(renderRow(plan, r).size() + 1);
   const double n = static_cast<double>(plan.itemCount());
-  // Per item: the journal's line (a std::string and its text), the pending
-  // index, the parsed RunRow (its strings), and the line again in runs.csv.
-  const double parsed = static_cast<double>(sizeof(RunRow)) +
-                        static_cast<double>(r.drawn.size()) * (sizeof(std::string) + 32.0) + 64.0;
-  f.memory_bytes =
-      n * (static_cast<double>(sizeof(std::string)) + 2.0 * f.row_bytes + 8.0 + parsed);
+  // Per item while it runs: where its row lies in the journal (offset and
+  // length). While it publishes: the outcome the aggregates keep and their two
+  // copies of its RMS and max error; for runs.h5 also the parsed row and its
+  // columns (its strings as long as the line). The plan is not materialised;
+  // runs.csv is streamed from the journal, one row at a time.
+  double per_item = 12.0 + static_cast<double>(sizeof(RunOutcome)) + 16.0;
+  if (plan.spec.format == OutputFormat::kHdf5) {
+    per_item += static_cast<double>(sizeof(RunRow)) +
+                static_cast<double>(r.drawn.size()) * (sizeof(std::string) + 32.0) + 64.0 +
+                f.row_bytes + 8.0 * static_cast<double>(kSummaryFields.size());
+  }
+  f.memory_bytes = n * per_item;
   f.disk_bytes = n * (2.0 * f.row_bytes + 17.0);  // the journal (with checksums) and runs.csv
   return f;
 }

@@ -23,7 +23,7 @@ namespace {
 
 constexpr int kTagRequest = 1;  // worker -> 0: rows finished (text), wants more work
 constexpr int kTagWork = 2;     // 0 -> worker: item indices (uint64), none = no more
-constexpr int kTagFinal = 3;    // worker -> 0: the last rows; the worker is done
+constexpr int kTagFinal = 3;    // worker -> 0: its stop signal (0: none), then the last rows
 
 /// Rows as text: "index<TAB>row\n" each (a row holds no tab or newline).
 std::string packRows(const std::vector<std::pair<std::size_t, std::string>>& rows) {
@@ -68,8 +68,8 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
   std::thread local([&] {
     try {
       runItems(
-          plan, opt.threads, run.pending().size(), [&run] { return run.next(); },
-          [&run](std::size_t i, const std::string& row) { run.record(i, row); });
+          plan, opt.threads, run.pendingCount(), [&run] { return run.next(); },
+          [&run](std::size_t i, const std::string& row) { run.record(i, row); }, opt.stop);
     } catch (...) {
       local_error = std::current_exception();
     }
@@ -84,14 +84,14 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
       continue;
     }
     const std::string text = recvText(st);
-    // A request: "<wanted>\n" then the rows.
-    std::size_t wanted = 0;
-    std::string rows = text;
-    if (st.MPI_TAG == kTagRequest) {
-      const std::size_t nl = text.find('\n');
-      wanted = std::stoul(text.substr(0, nl));
-      rows = text.substr(nl + 1);
-    }
+    // A request: "<wanted>\n" then the rows; the final message: "<signal>\n"
+    // then the rows. A worker stopped by a signal stops the campaign: no more
+    // items are handed out, and rank 0 keeps the journal for --resume.
+    const std::size_t nl = text.find('\n');
+    const std::size_t head = std::stoul(text.substr(0, nl));
+    const std::string rows = text.substr(nl + 1);
+    const std::size_t wanted = st.MPI_TAG == kTagRequest ? head : 0;
+    if (st.MPI_TAG == kTagFinal && head != 0) run.noteStop(static_cast<int>(head));
     for (const auto& [i, line] : unpackRows(rows)) run.record(i, line);
     if (st.MPI_TAG == kTagRequest) {
       std::vector<std::uint64_t> chunk;
@@ -121,8 +121,8 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   const auto next = [&]() -> std::optional<std::size_t> {
     std::unique_lock<std::mutex> lock(mu);
     cv.notify_all();  // the main thread may want to refill
-    cv.wait(lock, [&] { return !queue.empty() || no_more || stopSignal() != 0; });
-    if (queue.empty() || stopSignal() != 0) return std::nullopt;
+    cv.wait(lock, [&] { return !queue.empty() || no_more || opt.stop.requested(); });
+    if (queue.empty() || opt.stop.requested()) return std::nullopt;
     const std::size_t i = queue.front();
     queue.pop_front();
     return i;
@@ -135,7 +135,7 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   std::exception_ptr error;
   std::thread pool([&] {
     try {
-      runItems(plan, threads, plan.itemCount(), next, finished);
+      runItems(plan, threads, plan.itemCount(), next, finished, opt.stop);
     } catch (...) {
       error = std::current_exception();
     }
@@ -149,14 +149,14 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
     // Refill when fewer items are queued than threads; otherwise wait (rows
     // travel with the next request, or with the final message).
     cv.wait_for(lock, std::chrono::milliseconds(50), [&] {
-      return running == 0 || (!no_more && queue.size() < threads) || stopSignal() != 0;
+      return running == 0 || (!no_more && queue.size() < threads) || opt.stop.requested();
     });
-    if (stopSignal() != 0 && !no_more) {
+    if (opt.stop.requested() && !no_more) {
       no_more = true;  // stop asking; the queued items are left for --resume
       cv.notify_all();
     }
     if (running == 0) {
-      const std::string rows = packRows(done);
+      const std::string rows = std::to_string(opt.stop.signal()) + "\n" + packRows(done);
       done.clear();
       lock.unlock();
       sendText(rows, 0, kTagFinal);
@@ -181,7 +181,7 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   }
   pool.join();
   if (error) std::rethrow_exception(error);
-  return stopSignal() != 0 ? 128 + stopSignal() : 0;
+  return opt.stop.requested() ? 128 + opt.stop.signal() : 0;
 }
 
 }  // namespace
@@ -193,7 +193,8 @@ bool launchedUnderMpi() {
   return false;
 }
 
-int runCampaignMpi(const std::function<CampaignPlan()>& make_plan, const CampaignOptions& opt) {
+int runCampaignMpi(const std::function<CampaignPlan()>& make_plan, const CampaignOptions& opt,
+                   const std::function<void(const CampaignPlan&)>& on_plan) {
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
   int rank = 0;
@@ -210,6 +211,7 @@ int runCampaignMpi(const std::function<CampaignPlan()>& make_plan, const Campaig
   CampaignPlan plan;
   try {
     plan = make_plan();
+    if (rank == 0 && on_plan) on_plan(plan);
   } catch (const std::invalid_argument& e) {  // ConfigError and bad input
     code = 2;
     message = std::string("hydroarc: error: ") + e.what();

@@ -127,7 +127,7 @@ Comparison runComparison(const CompareOptions& opt) {
   }
 
   if (opt.on_start) opt.on_start(runs.size());
-  parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
+  out.threads_ran = parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
     if (opt.stop.requested()) return;  // no new run once a stop is asked for
     out.entries[i].summary = simulateSummary(runs[i], opt.stop);
     out.entries[i].unstable = isUnstable(out.entries[i].summary);

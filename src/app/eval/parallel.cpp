@@ -24,8 +24,13 @@ unsigned resolveThreads(unsigned requested, std::size_t work) {
   return n;
 }
 
-std::string describeThreads(unsigned requested, std::size_t work) {
+std::string describeThreads(unsigned requested, std::size_t work, unsigned ran) {
   const unsigned n = resolveThreads(requested, work);
+  if (ran != 0 && ran < n) {
+    // Said, not hidden: the work was shared by the threads that started.
+    return std::to_string(ran) + (ran == 1 ? " thread" : " threads") + " (the system refused " +
+           std::to_string(n - ran) + " of the " + std::to_string(n) + " threads asked for)";
+  }
   std::string s = std::to_string(n) + (n == 1 ? " thread" : " threads");
   if (requested > n && work > 0) {
     // The work's cap when it is the tighter one; the machine's otherwise.
@@ -54,8 +59,8 @@ unsigned runOnThreads(unsigned count, const std::function<void()>& worker) {
   return static_cast<unsigned>(pool.size()) + 1;
 }
 
-void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn) {
-  if (n == 0) return;
+unsigned parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn) {
+  if (n == 0) return 0;
   std::vector<std::exception_ptr> errors(n);
   std::atomic<std::size_t> next{0};
   const auto worker = [&]() {
@@ -67,10 +72,11 @@ void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::
       }
     }
   };
-  runOnThreads(resolveThreads(threads, n), worker);
+  const unsigned ran = runOnThreads(resolveThreads(threads, n), worker);
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
+  return ran;
 }
 
 }  // namespace hydroarc

@@ -49,8 +49,21 @@ struct AggregateEntry {
   double best = 0.0;
 };
 
-/// rows: every item's row, in item order. The bootstrap seeds come from
-/// campaign.seed and the scenario's and controller's names.
+/// What the statistics need of a row: 32 bytes an item, so that a campaign's
+/// rows need not be held while its aggregates are computed.
+struct RunOutcome {
+  double rms_error_rad = 0.0;
+  double max_error_rad = 0.0;
+  std::uint32_t scenario = 0;
+  std::uint32_t controller = 0;
+  RunStatus status = RunStatus::kFailed;
+};
+RunOutcome outcomeOf(const RunRow& row);
+
+/// rows: every item's row (or its outcome), in item order. The bootstrap seeds
+/// come from campaign.seed and the scenario's and controller's names.
+std::vector<AggregateEntry> aggregateCampaign(const CampaignPlan& plan,
+                                              const std::vector<RunOutcome>& rows);
 std::vector<AggregateEntry> aggregateCampaign(const CampaignPlan& plan,
                                               const std::vector<RunRow>& rows);
 

@@ -8,6 +8,7 @@
 // aggregates, the resolved spec and summary.json are published as one
 // directory (RunDirectory: the lock, a temporary sibling, one rename).
 
+#include <atomic>
 #include <chrono>
 #include <cstddef>
 #include <filesystem>
@@ -82,8 +83,14 @@ class Journal {
   Journal& operator=(const Journal&) = delete;
 
   const std::filesystem::path& path() const { return path_; }
-  /// Row line of each item ("" = not finished), indexed like the plan's items.
-  const std::vector<std::string>& rows() const { return rows_; }
+  /// The journal of the campaign directory `final_dir`: .NAME.journal.csv beside it.
+  static std::filesystem::path pathFor(const std::filesystem::path& final_dir);
+  /// Whether item `index` has its row in the journal.
+  bool has(std::size_t index) const { return lengths_[index] != 0; }
+  /// The row line of item `index` (without its checksum), read back from the
+  /// file: the journal keeps where each row is (12 bytes an item), not the row.
+  /// "" for an item not finished.
+  std::string row(std::size_t index) const;
   std::size_t finished() const { return finished_; }
   std::size_t dropped() const { return dropped_; }
   /// Appends the row of `index` (one write, thread-safe); a row already in the
@@ -93,9 +100,12 @@ class Journal {
   void remove();
 
  private:
+  void writeAt(const std::string& text);  ///< at the end of the file (under mu_)
   std::filesystem::path path_;
   int fd_ = -1;
-  std::vector<std::string> rows_;
+  std::uint64_t end_ = 0;               ///< the file's length
+  std::vector<std::uint64_t> offsets_;  ///< where item i's row starts
+  std::vector<std::uint32_t> lengths_;  ///< its length (0: not finished)
   std::size_t finished_ = 0;
   std::size_t dropped_ = 0;
   std::unique_ptr<std::mutex> mu_;
@@ -104,17 +114,20 @@ class Journal {
 /// Runs the pending items on resolveThreads(threads, work) threads (0 = all
 /// cores; `work` is the number of items `next` will hand out): each thread
 /// takes the next item from `next` (nullopt: no more) and hands its row line
-/// to `done` (called from the worker threads). Once a stop signal arrived
-/// (stopSignal()) it takes no more items, and the runs in flight stop within
-/// kStopCheckSamples samples, unfinished (not handed to `done`).
-void runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
-              const std::function<std::optional<std::size_t>()>& next,
-              const std::function<void(std::size_t, const std::string&)>& done);
+/// to `done` (called from the worker threads). Once `stop` is requested it
+/// takes no more items, and the runs in flight stop within kStopCheckSamples
+/// samples, unfinished (not handed to `done`). Returns the threads that ran
+/// (fewer than asked when the system refused some).
+unsigned runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
+                  const std::function<std::optional<std::size_t>()>& next,
+                  const std::function<void(std::size_t, const std::string&)>& done,
+                  const StopToken& stop = signalStopToken());
 
-/// What a campaign of `plan` needs: memory for its rows while it runs and
-/// publishes (the journal's lines, the parsed rows, runs.csv's text), and
-/// disk for the journal and runs.csv, from the length of a row of this plan
-/// with every metric at full precision.
+/// What a campaign of `plan` needs: memory while it runs and publishes (per
+/// item: where its row lies in the journal and the outcome the aggregates
+/// need; for runs.h5 also every row's columns, assembled in memory), and disk
+/// for the journal and runs.csv, from the length of a row of this plan with
+/// every metric at full precision. The plan itself is never materialised.
 struct CampaignFootprint {
   double row_bytes = 0.0;     ///< one runs.csv line
   double memory_bytes = 0.0;  ///< all items
@@ -135,10 +148,17 @@ struct CampaignOptions {
   bool resume = false;
   bool quiet = false;
   std::string program;  ///< "hydroarc 0.1.0 (commit ...)", checked on resume
+  /// What stops the campaign: the CLI's signal handlers, or the flag the
+  /// Python bindings' signal check sets. No item is taken once it is
+  /// requested, and the runs in flight stop within kStopCheckSamples samples.
+  StopToken stop = signalStopToken();
 };
 
-/// The coordinator: locks and opens the directory and its journal, lists the
-/// items left, records finished rows, and at the end publishes the results.
+struct AggregateEntry;  // aggregate.hpp
+
+/// The coordinator: locks and opens the directory and its journal, hands out
+/// the items left (in item order, computed on the fly: the plan is never
+/// materialised), records finished rows, and at the end publishes the results.
 class CampaignRun {
  public:
   CampaignRun(const CampaignPlan& plan, const CampaignOptions& opt);
@@ -149,41 +169,57 @@ class CampaignRun {
   /// --resume of a campaign already published (no journal, DIR/summary.json
   /// with this plan's hash): nothing to run, nothing to write.
   bool alreadyPublished() const { return already_published_; }
-  /// Items not in the journal, in order.
-  const std::vector<std::size_t>& pending() const { return pending_; }
-  std::size_t reused() const { return plan_.itemCount() - pending_.size(); }
+  /// Items that were not in the journal at the start.
+  std::size_t pendingCount() const { return pending_count_; }
+  std::size_t reused() const { return plan_.itemCount() - pending_count_; }
   /// Records one finished row (thread-safe): journal and progress.
   void record(std::size_t index, const std::string& row);
   /// The next pending item (thread-safe); nullopt when none is left or a stop
-  /// signal arrived.
+  /// was requested (here or on another rank: noteStop).
   std::optional<std::size_t> next();
   /// Up to n next pending items (for a remote rank).
   std::vector<std::size_t> nextChunk(std::size_t n);
+  /// Another rank was stopped by signal `signo`: no more items are handed out.
+  void noteStop(int signo);
+  /// The signal that stopped this campaign, here or on another rank (0: none).
+  int stopSignal() const;
   /// Whether every item has its row.
   bool complete() const;
   /// Ends the progress display without its final line (the run was stopped).
   void cancelProgress();
-  /// Writes runs.csv (or runs.h5), aggregate.csv, aggregate.md, spec.toml and summary.json
-  /// into the temporary directory, publishes it and removes the journal.
-  void publish();
+  /// Writes runs.csv (or runs.h5), aggregate.csv, aggregate.md, spec.toml and
+  /// summary.json into the temporary directory, publishes it and removes the
+  /// journal. The rows are read back from the journal one at a time, in item
+  /// order (runs.csv is streamed; runs.h5's columns are assembled in memory);
+  /// `each_row`, if given, sees every row in item order.
+  void publish(const std::function<void(const RunRow&)>& each_row = {});
   /// The journal (none when alreadyPublished(): std::logic_error).
   const Journal& journal() const {
     if (!journal_) throw std::logic_error("campaign: no journal (already published)");
     return *journal_;
   }
-  /// Rows of the finished campaign (after publish), in item order.
-  const std::vector<RunRow>& results() const { return results_; }
+  /// The aggregates of the published campaign (after publish).
+  const std::vector<AggregateEntry>& aggregate() const { return aggregate_; }
+  /// Rows of the published campaign, and how many of them failed; the first
+  /// failed row's message ("" if none failed).
+  std::size_t rowCount() const { return row_count_; }
+  std::size_t failedCount() const { return failed_count_; }
+  const std::string& firstFailure() const { return first_failure_; }
 
  private:
   const CampaignPlan& plan_;
   CampaignOptions opt_;
   std::unique_ptr<RunDirectory> dir_;
   std::unique_ptr<Journal> journal_;
-  std::vector<std::size_t> pending_;
-  std::size_t cursor_ = 0;
+  std::size_t pending_count_ = 0;
+  std::size_t cursor_ = 0;  ///< the next item index to consider
   std::mutex mu_;
+  std::atomic<int> remote_stop_{0};
   std::unique_ptr<Progress> progress_;
-  std::vector<RunRow> results_;
+  std::vector<AggregateEntry> aggregate_;
+  std::size_t row_count_ = 0;
+  std::size_t failed_count_ = 0;
+  std::string first_failure_;
   bool already_published_ = false;
 };
 
@@ -193,12 +229,13 @@ class CampaignRun {
 int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt);
 
 /// The end of a campaign begun at t0 on `workers` ("2 threads", "2 ranks x 1
-/// threads"): stopped by a signal, says how to resume and returns 128 +
-/// signal; else publishes the results, prints the end-of-run lines and returns 0.
+/// threads"): stopped (a signal here or on another rank) or incomplete, says
+/// how to resume and returns 128 + signal; else publishes the results, prints
+/// the end-of-run lines and returns 0 (1 when every run failed).
 int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
                    std::chrono::steady_clock::time_point t0, const std::string& workers);
 
 /// The end-of-run lines printed on stdout (the aggregate table in short).
-std::string campaignReport(const CampaignPlan& plan, const std::vector<RunRow>& rows);
+std::string campaignReport(const CampaignPlan& plan, const std::vector<AggregateEntry>& agg);
 
 }  // namespace hydroarc

@@ -29,7 +29,10 @@ bool launchedUnderMpi();
 
 /// Runs the campaign over the ranks (MPI_Init here, MPI_Finalize at the end).
 /// `plan` is called on every rank; errors are printed by rank 0 as the CLI
-/// prints them. Returns the process's exit code (0, 1, 2 or 128 + signal).
-int runCampaignMpi(const std::function<CampaignPlan()>& plan, const CampaignOptions& opt);
+/// prints them; `on_plan` (if given) sees the plan on rank 0 only (the CLI's
+/// warnings, said once, not once a rank). Returns the process's exit code (0,
+/// 1, 2 or 128 + signal).
+int runCampaignMpi(const std::function<CampaignPlan()>& plan, const CampaignOptions& opt,
+                   const std::function<void(const CampaignPlan&)>& on_plan = {});
 
 }  // namespace hydroarc

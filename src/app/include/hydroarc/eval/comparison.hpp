@@ -66,6 +66,7 @@ struct Comparison {
   std::vector<ControllerType> controllers;
   std::vector<CompareEntry> entries;  ///< scenario-major, controllers in order
   std::vector<std::string> overrides;
+  unsigned threads_ran = 0;  ///< the threads that ran (fewer than asked if the system refused some)
   const CompareEntry& at(std::size_t scenario, std::size_t controller) const {
     return entries[scenario * controllers.size() + controller];
   }

@@ -16,7 +16,9 @@ namespace hydroarc {
 unsigned resolveThreads(unsigned requested, std::size_t work);
 
 /// "N threads", and when the request was capped, why: for the commands' lines.
-std::string describeThreads(unsigned requested, std::size_t work);
+/// `ran` (if not 0): the threads that really ran (runOnThreads), said when the
+/// system refused some.
+std::string describeThreads(unsigned requested, std::size_t work, unsigned ran = 0);
 
 /// Runs worker() on `count` threads, the calling thread one of them, and joins
 /// them all. A thread the system refuses to start is not an error: the others
@@ -26,7 +28,7 @@ unsigned runOnThreads(unsigned count, const std::function<void()>& worker);
 
 /// Runs fn(i) for i in [0, n) on resolveThreads(threads, n) threads. If some
 /// fn(i) throw, the exception of the lowest such i is rethrown after every
-/// thread has joined.
-void parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn);
+/// thread has joined. Returns the threads that ran (runOnThreads).
+unsigned parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn);
 
 }  // namespace hydroarc
