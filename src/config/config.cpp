@@ -219,6 +219,28 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
   applyNode(sc, key, *n);
 }
 
+void setKeyValue(Scenario& sc, std::string_view key_view, const KeyValue& value) {
+  const std::string key(key_view);
+  const Spec* spec = registry().find(key);
+  std::visit(
+      [&](const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, double>) {
+          const bool whole = v == std::floor(v) && std::fabs(v) < 9.2e18;
+          if (spec != nullptr && spec->type == ParamType::kInteger && whole) {
+            applyNode(sc, key, toml::value<std::int64_t>(static_cast<std::int64_t>(v)));
+          } else {
+            applyNode(sc, key, toml::value<double>(v));
+          }
+        } else if constexpr (std::is_same_v<T, int>) {
+          applyNode(sc, key, toml::value<std::int64_t>(v));
+        } else {
+          applyNode(sc, key, toml::value<T>(v));
+        }
+      },
+      value);
+}
+
 std::string toToml(const Scenario& sc) {
   std::ostringstream os;
   os << "# hydroarc resolved scenario: every key, as used for this run.\n";

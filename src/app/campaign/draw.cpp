@@ -28,7 +28,14 @@ double unitInterval(SplitMix64& g) {
 }
 
 double baseNumber(const Scenario& sc, const std::string& key) {
-  return std::strtod(keyValue(sc, key).c_str(), nullptr);
+  const KeyValue v = typedKeyValue(sc, key);  // a real or an integer key (checked by the spec)
+  return std::holds_alternative<int>(v) ? std::get<int>(v) : std::get<double>(v);
+}
+
+/// A choice value that is not a number, as the key gets it.
+KeyValue choiceKeyValue(const ChoiceValue& c) {
+  if (c.kind == ChoiceValue::Kind::kBool) return c.flag;
+  return c.text;
 }
 
 /// Key j's value for the drawn number x in base b.
@@ -86,13 +93,6 @@ std::pair<double, double> allowedInterval(const CampaignPlan& plan, std::size_t 
   return {lo, hi};
 }
 
-std::string valueText(const Draw& d, std::size_t j, double v) {
-  if (keyDomain(d.keys[j]).type == ParamType::kInteger) {
-    return std::to_string(static_cast<long long>(v));
-  }
-  return formatTomlFloat(v);
-}
-
 void checkDraw(const CampaignPlan& plan, std::size_t di) {
   const Draw& d = plan.spec.draws[di];
   const std::string p = "draw." + std::to_string(di) + ".";
@@ -120,7 +120,7 @@ void checkDraw(const CampaignPlan& plan, std::size_t di) {
         Scenario probe = b;
         for (const auto& k : d.keys) {
           try {
-            applyOverride(probe, k + "=" + c.toml());
+            setKeyValue(probe, k, choiceKeyValue(c));
           } catch (const ConfigError& e) {
             throw ConfigError(p + "values", c.toml(), keyDomain(k).allowed + " (for " + k + ")");
           }
@@ -330,11 +330,14 @@ Scenario sampleScenario(const CampaignPlan& plan, long sample, std::size_t scena
       const std::string& key = draw.keys[j];
       if (v.choice >= 0 &&
           draw.values[static_cast<std::size_t>(v.choice)].kind != ChoiceValue::Kind::kNumber) {
-        applyOverride(sc, key + "=" + draw.values[static_cast<std::size_t>(v.choice)].toml());
+        setKeyValue(sc, key, choiceKeyValue(draw.values[static_cast<std::size_t>(v.choice)]));
         continue;
       }
       const double b = draw.relative ? baseNumber(plan.base(scenario, controller), key) : 0.0;
-      applyOverride(sc, key + "=" + valueText(draw, j, mapped(draw, j, b, v.number)));
+      const double x = mapped(draw, j, b, v.number);
+      // A drawn -0 is 0, as runs.csv records it (formatDouble), so that the row
+      // and the scenario it stands for agree.
+      setKeyValue(sc, key, x == 0.0 ? 0.0 : x);
     }
   }
   validate(sc);

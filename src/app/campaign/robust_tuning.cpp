@@ -25,7 +25,7 @@ std::pair<double, RunSummary> campaignCost(const CampaignPlan& plan, std::size_t
         continue;  // an invalid plant, whatever the gains
       }
       for (std::size_t k = 0; k < keys.size(); ++k) {
-        applyOverride(sc, keys[k] + "=" + formatDouble(values[k]));
+        setKeyValue(sc, keys[k], values[k]);
       }
       validate(sc);
       const RunSummary r = simulateSummary(sc, stop);

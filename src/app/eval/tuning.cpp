@@ -76,7 +76,7 @@ Scenario withGains(const Scenario& base, ControllerType t, const std::vector<std
   Scenario sc = base;
   sc.controller.type = t;
   for (std::size_t i = 0; i < keys.size(); ++i) {
-    applyOverride(sc, keys[i] + "=" + formatDouble(values[i]));
+    setKeyValue(sc, keys[i], values[i]);
   }
   validate(sc);
   return sc;
@@ -111,7 +111,7 @@ TuningResult tuneController(const Scenario& tuning, ControllerType t, const Tuni
   const NominalModel& nominal = tuning.controller.nominal;
   res.scales = plantScales(nominal);
   res.priors = plantPriors(nominal, t);
-  for (const auto& [key, value] : res.priors) applyOverride(base, key + "=" + formatDouble(value));
+  for (const auto& [key, value] : res.priors) setKeyValue(base, key, value);
   const auto start = plantStartingGains(nominal, t);
   if (start.size() != n) throw std::logic_error("plantStartingGains does not cover tunedKeys");
   std::vector<double> lo(n), hi(n), x0(n);

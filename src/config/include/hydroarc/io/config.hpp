@@ -76,6 +76,12 @@ std::string toToml(const Scenario& sc);
 using KeyValue = std::variant<double, int, bool, std::string>;
 KeyValue typedKeyValue(const Scenario& sc, std::string_view key);
 
+/// Sets one key to a typed value with the checks a file's value gets (its type
+/// and range: ConfigError naming the key, the value and what is allowed),
+/// never writing it out as text and reading it back. A whole double for an
+/// integer key is taken as that integer (a drawn integer arrives as a double).
+void setKeyValue(Scenario& sc, std::string_view key, const KeyValue& value);
+
 /// The current value of one key as it would be written in TOML (e.g. "200.0",
 /// "true", "\"pid\""); throws ConfigError for an unknown key.
 std::string keyValue(const Scenario& sc, std::string_view key);
