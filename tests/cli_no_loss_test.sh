@@ -173,13 +173,26 @@ check "nnarc_dc --set controller.adapt: read, no warning (was: nnarc's switch on
   --quiet > /dev/null 2> "$tmp/renamed.err"
 check "the old nnarc_dc.adapt: exit 2 naming its new name" \
   "[ \$? -eq 2 ] && grep -q \"config key 'nnarc_dc.adapt'.*renamed to controller.adapt\" '$tmp/renamed.err' && [ ! -e '$tmp/renamed' ]"
+# NNARC's gains moved from controller.* to nnarc.* (issue 18): the old names refused, saying so.
+"$bin" run --out "$tmp/renamed2" "${short[@]}" --set controller.lambda=100 --quiet \
+  > /dev/null 2> "$tmp/renamed2.err"
+check "--set controller.lambda: exit 2 naming nnarc.lambda" \
+  "[ \$? -eq 2 ] && grep -q \"config key 'controller.lambda'.*no such key: renamed to nnarc.lambda (\" '$tmp/renamed2.err' && [ ! -e '$tmp/renamed2' ]"
+printf '[controller]\ntype = "drc"\n\n[controller.f2]\ngamma = 3.0\n' > "$tmp/old_gains.toml"
+"$bin" run "$tmp/old_gains.toml" --out "$tmp/renamed3" "${short[@]}" --quiet \
+  > /dev/null 2> "$tmp/renamed3.err"
+check "a file with [controller.f2]: exit 2 naming nnarc.f2.gamma" \
+  "[ \$? -eq 2 ] && grep -q 'renamed to nnarc.f2.gamma' '$tmp/renamed3.err' && [ ! -e '$tmp/renamed3' ]"
+"$bin" keys controller.f2 > /dev/null 2> "$tmp/renamed4.err"
+check "keys controller.f2: exit 2 naming nnarc.f2" \
+  "[ \$? -eq 2 ] && grep -q \"no key begins with 'controller.f2': renamed to nnarc.f2 (\" '$tmp/renamed4.err'"
 "$bin" run --controller pid --out "$tmp/unread3" "${short[@]}" --set pid.kp=3 \
   --set plant.inertia_kgm2=0.9 --quiet > /dev/null 2> "$tmp/unread3.err"
 check "a key the controller reads, or a plant key: no warning" "[ ! -s '$tmp/unread3.err' ]"
-"$bin" run --controller pid --out "$tmp/unread5" "${short[@]}" --set controller.robust_gain=nonlinear \
+"$bin" run --controller pid --out "$tmp/unread5" "${short[@]}" --set nnarc.robust_gain=nonlinear \
   --quiet > /dev/null 2> "$tmp/unread5.err"
-check "pid --set controller.robust_gain (a choice of the nnarc gains): warned" \
-  "grep -q 'controller.robust_gain=nonlinear has no effect: controller pid never reads it' '$tmp/unread5.err'"
+check "pid --set nnarc.robust_gain (a choice of the nnarc gains): warned" \
+  "grep -q 'nnarc.robust_gain=nonlinear has no effect: controller pid never reads it' '$tmp/unread5.err'"
 "$bin" campaign "$tmp/a.toml" --set arc.k2=2 --set campaign.samples=1 --quiet --out "$tmp/unread4" \
   > /dev/null 2> "$tmp/unread4.err"
 check "campaign of pid --set arc.k2: warned, campaign.samples not" \

@@ -115,7 +115,7 @@ bad "TOML syntax error: file:line:column" "syntax.toml:1:" "$tmp/syntax.toml"
 
 "$bin" run > /dev/null 2>&1
 check "missing --out exits 2" "[ $? -eq 2 ]"
-"$bin" keys | grep -q "controller.f2.gamma"
+"$bin" keys | grep -q "nnarc.f2.gamma"
 check "keys lists the schema" "[ $? -eq 0 ]"
 
 # The parameter reference in docs/ is generated from the schema: it must be current.

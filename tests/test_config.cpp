@@ -55,9 +55,9 @@ TEST(Config, UnknownKeyIsRejected) {
 TEST(Config, WrongTypeIsRejected) {
   expectError("[plant]\ninertia_kgm2 = \"heavy\"\n", "plant.inertia_kgm2", "heavy");
   expectError("[controller]\nadapt = 1\n", "controller.adapt", "1");
-  expectError("[controller.f2]\nx1_centres = 4.5\n", "controller.f2.x1_centres", "4.5");
+  expectError("[nnarc.f2]\nx1_centres = 4.5\n", "nnarc.f2.x1_centres", "4.5");
   expectError("[plant]\ninertia_kgm2 = [1, 2]\n", "plant.inertia_kgm2", "array");
-  expectError("[controller]\nrobust_gain = \"adaptive\"\n", "controller.robust_gain", "adaptive");
+  expectError("[nnarc]\nrobust_gain = \"adaptive\"\n", "nnarc.robust_gain", "adaptive");
 }
 
 TEST(Config, NonFiniteIsRejected) {
@@ -68,14 +68,14 @@ TEST(Config, NonFiniteIsRejected) {
 TEST(Config, OutOfRangeIsRejected) {
   expectError("[plant]\ninertia_kgm2 = -0.022\n", "plant.inertia_kgm2", "-0.022");
   expectError("[observer]\nepsilon_s = 0\n", "observer.epsilon_s", "0");
-  expectError("[controller.f3]\nx3_centres = 40\n", "controller.f3.x3_centres", "40");
+  expectError("[nnarc.f3]\nx3_centres = 40\n", "nnarc.f3.x3_centres", "40");
   expectError("[simulation]\ncontrol_period_s = 1.0\n", "simulation.control_period_s", "1");
 }
 
 TEST(Config, RelationsBetweenKeysAreChecked) {
   expectError("[simulation]\nplant_step_s = 3e-5\n", "simulation.plant_step_s", "3e-05");
   expectError("[simulation]\nwindow_start_s = 20\n", "simulation.window_start_s", "20");
-  expectError("[controller.b2]\nx1_min = 1.0\nx1_max = -1.0\n", "controller.b2.x1_max", "-1");
+  expectError("[nnarc.b2]\nx1_min = 1.0\nx1_max = -1.0\n", "nnarc.b2.x1_max", "-1");
   expectError("[plant]\ninitial_pressure_Pa = 2e7\n", "plant.initial_pressure_Pa", "2e+07");
 }
 
@@ -99,7 +99,7 @@ TEST(Config, OverridesUseTheSameValidation) {
   EXPECT_FALSE(sc.controller.adapt);
   applyOverride(sc, "plant.inertia_kgm2 = 0.03");
   EXPECT_DOUBLE_EQ(sc.plant.inertia_kgm2, 0.03);
-  applyOverride(sc, "controller.robust_gain=nonlinear");
+  applyOverride(sc, "nnarc.robust_gain=nonlinear");
   EXPECT_EQ(sc.controller.nnarc.robust_gain, RobustGainMode::kNonlinear);
   applyOverride(sc, "scenario.name=my run");
   EXPECT_EQ(sc.name, "my run");
@@ -128,7 +128,7 @@ TEST(Config, OverridesUseTheSameValidation) {
 TEST(Config, ResolvedTomlRoundTripsExactly) {
   Scenario sc = loadScenarioFile(HYDROARC_SOURCE_DIR "/configs/paper.toml");
   applyOverride(sc, "plant.inertia_kgm2=0.0123456789012345");
-  applyOverride(sc, "controller.robust_gain=nonlinear");
+  applyOverride(sc, "nnarc.robust_gain=nonlinear");
   const std::string once = toToml(sc);
   const Scenario back = loadScenarioString(once);
   EXPECT_EQ(toToml(back), once);
@@ -365,9 +365,8 @@ TEST(Config, EachRelationIsRefusedJustPastItsBound) {
 // An integer past int's range is refused by the loader by its own range, never
 // wrapped into the range by the conversion to int (2^32 + 5 would become 5).
 TEST(Config, AnIntegerBeyondIntIsRefusedNotWrapped) {
-  expectError("[controller.f3]\nx3_centres = 4294967301\n", "controller.f3.x3_centres",
-              "4294967301");
-  expectOverrideError("controller.f3.x3_centres=4294967301", "controller.f3.x3_centres");
+  expectError("[nnarc.f3]\nx3_centres = 4294967301\n", "nnarc.f3.x3_centres", "4294967301");
+  expectOverrideError("nnarc.f3.x3_centres=4294967301", "nnarc.f3.x3_centres");
 }
 
 // A string or choice key given a number, a boolean or a table is refused by its

@@ -150,7 +150,7 @@ TEST(OneValidationPath, ConstructorsAndTheLoaderGiveTheSameMessage) {
   EXPECT_EQ(ctorError([&] { PidController c(pid); }), loaderError("pid.kd=-1"));
   NnarcParams nn;
   nn.lambda = 0.0;
-  EXPECT_EQ(ctorError([&] { NnarcController c(nn); }), loaderError("controller.lambda=0"));
+  EXPECT_EQ(ctorError([&] { NnarcController c(nn); }), loaderError("nnarc.lambda=0"));
   NominalModel n;
   n.observer.epsilon_s = 2.0;
   EXPECT_EQ(ctorError([&] { ArcController c(n); }), loaderError("observer.epsilon_s=2"));

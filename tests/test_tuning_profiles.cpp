@@ -161,8 +161,8 @@ TEST(StartingGains, FollowTheDeclaredPlantAndRate) {
     ADD_FAILURE() << key;
     return 0.0;
   };
-  EXPECT_LT(value(soft, ControllerType::kNnarc, "controller.lambda"),
-            value(slow, ControllerType::kNnarc, "controller.lambda"));
+  EXPECT_LT(value(soft, ControllerType::kNnarc, "nnarc.lambda"),
+            value(slow, ControllerType::kNnarc, "nnarc.lambda"));
   EXPECT_GT(value(soft, ControllerType::kArc, "observer.epsilon_s"),
             value(slow, ControllerType::kArc, "observer.epsilon_s"));
   EXPECT_LT(value(soft, ControllerType::kPid, "pid.kp"),

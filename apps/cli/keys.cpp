@@ -27,8 +27,12 @@ int keysCommand(bool markdown, const std::string& prefix) {
       const std::string t = k.key.substr(0, k.key.find('.'));
       if (std::find(tables.begin(), tables.end(), t) == tables.end()) tables.push_back(t);
     }
+    // An old name (controller.lambda, controller.f2.) says where it went.
+    const std::string renamed = renamedKey(prefix, true);
     std::fprintf(stderr, "hydroarc keys: no key begins with '%s'%s; the tables: %s\n",
-                 prefix.c_str(), didYouMean(prefix, tables).c_str(), joinWords(tables).c_str());
+                 prefix.c_str(),
+                 renamed.empty() ? didYouMean(prefix, tables).c_str() : (": " + renamed).c_str(),
+                 joinWords(tables).c_str());
     return kExitBadInput;
   }
   if (markdown) {

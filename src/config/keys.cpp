@@ -26,6 +26,10 @@ std::vector<KeyInfo> schema() {
   return out;
 }
 
+std::string renamedKey(std::string_view old, bool prefix) {
+  return config_detail::renamedKey(old, prefix);
+}
+
 KeyDomain keyDomain(std::string_view key) {
   const Spec* spec = registry().find(key);
   if (spec == nullptr) {

@@ -104,8 +104,9 @@ Registry::Registry() {
     return first.at(table(a.key)) < first.at(table(b.key));
   });
   for (std::size_t i = 0; i < specs_.size(); ++i) {
-    // Two blocks share the controller. prefix: a name declared twice would
-    // shadow one entry and write the key twice into config.toml.
+    // Blocks may share a prefix (plant.: the plant and the servo): a name
+    // declared twice would shadow one entry and write the key twice into
+    // config.toml.
     if (!index_.emplace(specs_[i].key, i).second) {
       throw std::logic_error("schema: key '" + specs_[i].key + "' is declared twice");
     }
@@ -117,19 +118,41 @@ const Registry& registry() {
   return r;
 }
 
-std::string noSuchKey(std::string_view key) {
-  // Keys of earlier versions, refused with their new home (never applied
-  // silently: a renamed switch must not be ignored).
-  static const std::pair<std::string_view, std::string_view> kRenamed[] = {
-      {"nnarc_dc.adapt", "controller.adapt"},
-      {"arc.adapt", "controller.adapt"},
-  };
-  for (const auto& [old_key, new_key] : kRenamed) {
-    if (key == old_key) {
-      return "no such key: renamed to " + std::string(new_key) +
-             " (the one adaptation switch of nnarc, nnarc_state, arc and nnarc_dc)";
+namespace {
+
+// Keys of earlier versions with their new home and why.
+constexpr std::string_view kAdaptWhy =
+    "the one adaptation switch of nnarc, nnarc_state, arc and nnarc_dc";
+constexpr std::string_view kNnarcWhy =
+    "NNARC's own gains moved from controller.* to nnarc.*; controller.* keeps the type, "
+    "adapt, the declared nominal model and controller.guard.*";
+
+// The new name of a renamed key, or of a key prefix when `prefix` (some key
+// then begins with the new name); empty when `old` is no old name.
+std::pair<std::string, std::string_view> renamed(std::string_view old, bool prefix) {
+  if (old == "nnarc_dc.adapt" || old == "arc.adapt") return {"controller.adapt", kAdaptWhy};
+  // controller.REST -> nnarc.REST for every NNARC gain (issue 18).
+  constexpr std::string_view kOld = "controller.";
+  if (old.size() > kOld.size() && old.substr(0, kOld.size()) == kOld) {
+    const std::string now = "nnarc." + std::string(old.substr(kOld.size()));
+    for (const Spec& s : registry().specs()) {
+      if (prefix ? s.key.rfind(now, 0) == 0 : s.key == now) return {now, kNnarcWhy};
     }
   }
+  return {};
+}
+
+}  // namespace
+
+std::string renamedKey(std::string_view old, bool prefix) {
+  const auto [now, why] = renamed(old, prefix);
+  return now.empty() ? "" : "renamed to " + now + " (" + std::string(why) + ")";
+}
+
+std::string noSuchKey(std::string_view key) {
+  // A renamed key is refused with its new home, never applied silently.
+  const std::string r = renamedKey(key, false);
+  if (!r.empty()) return "no such key: " + r;
   return "no such key (run 'hydroarc keys' for the list)";
 }
 

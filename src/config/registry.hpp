@@ -49,9 +49,12 @@ class Registry {
 const Registry& registry();
 
 /// What to say of a key that is not in the registry: "no such key ...", or,
-/// for a key that was renamed or removed, its new name (nnarc_dc.adapt and
-/// arc.adapt -> controller.adapt).
+/// for a key that was renamed, "no such key: renamed to NEW (why)" (see
+/// hydroarc::renamedKey).
 std::string noSuchKey(std::string_view key);
+
+/// "renamed to NEW (why)" for an old key (or key prefix), else empty.
+std::string renamedKey(std::string_view old, bool prefix);
 
 /// The table of a key: "plant" for "plant.inertia_kgm2".
 std::string table(const std::string& key);

@@ -60,7 +60,7 @@ try
   want = cli_message(bin, 'controller.nope=1');
   expect_error('hydroarc:config', regexptranslate('escape', want), mx, 'plant_create', {'controller.nope', 1});
   expect_error('hydroarc:config', 'controller.type.*"bogus".*nnarc', mx, 'controller_create', {'controller.type', 'bogus'});
-  expect_error('hydroarc:config', 'controller.lambda.* -3', mx, 'controller_create', {'controller.lambda', int32(-3)});
+  expect_error('hydroarc:config', 'nnarc.lambda.* -3', mx, 'controller_create', {'nnarc.lambda', int32(-3)});
   expect_error('hydroarc:config', 'controller.adapt.*"maybe"', mx, 'controller_create', struct('controller__adapt', 'maybe'));
   expect_error('hydroarc:config', 'plant.inertia_kgm2.*nan', mx, 'plant_create', struct('plant', struct('inertia_kgm2', NaN)));
   expect_error('hydroarc:config', 'pid.ki.* -1', mx, 'run', {'pid.kp', 2.5, 'pid.ki', -1});

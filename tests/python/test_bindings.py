@@ -106,6 +106,18 @@ def test_bad_keys_raise_config_error_naming_the_key(key, value):
         hydroarc.Scenario.from_dict({key: value})
 
 
+def test_old_nnarc_gain_names_are_refused_naming_the_new():
+    # NNARC's gains moved from controller.* to nnarc.* (issue 18).
+    sc = hydroarc.Scenario()
+    for set_it in (lambda: sc.set("controller.lambda", 150.0),
+                   lambda: hydroarc.Scenario.from_dict({"controller": {"f2": {"gamma": 3.0}}})):
+        with pytest.raises(hydroarc.ConfigError) as info:
+            set_it()
+        assert "no such key: renamed to nnarc." in str(info.value)
+    sc.set("nnarc.lambda", 150.0)
+    assert sc.get("nnarc.lambda") == 150.0
+
+
 def test_bad_file_raises():
     with pytest.raises(hydroarc.ConfigError):
         hydroarc.Scenario.from_file("/nonexistent.toml")

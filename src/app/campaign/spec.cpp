@@ -163,8 +163,10 @@ Draw parseDraw(const toml::table& t, std::size_t index) {
     KeyDomain dom;
     try {
       dom = keyDomain(k);
-    } catch (const ConfigError&) {
-      throw ConfigError(where, tomlQuoted(k), "a scenario key (run 'hydroarc keys' for the list)");
+    } catch (const ConfigError& e) {  // a renamed key says its new name
+      throw ConfigError(where, tomlQuoted(k),
+                        renamedKey(k).empty() ? "a scenario key (run 'hydroarc keys' for the list)"
+                                              : e.allowed());
     }
     (void)dom;
     if (k == "controller.type") {
@@ -407,8 +409,8 @@ void applySet(toml::table& doc, std::vector<std::string>& scenario_sets,
   // A scenario key: checked against the schema now, applied to every base.
   try {
     (void)keyDomain(key);
-  } catch (const ConfigError&) {
-    throw ConfigError(key, "\"" + value + "\"", allowed);
+  } catch (const ConfigError& e) {  // a renamed key says its new name
+    throw ConfigError(key, "\"" + value + "\"", renamedKey(key).empty() ? allowed : e.allowed());
   }
   Scenario probe;
   applyOverride(probe, key + "=" + value);  // the key's own type and range

@@ -96,9 +96,9 @@ std::vector<std::pair<std::string, double>> plantStartingGains(const NominalMode
               {"pid.derivative_filter_s", std::max(1.0 / (kPidFilterCorner * s.w_c), n.period_s)}};
     }
     case ControllerType::kDrc:
-      return {{"controller.lambda", b.lambda},
-              {"controller.k2s1", b.k2},
-              {"controller.k3s1", b.k3},
+      return {{"nnarc.lambda", b.lambda},
+              {"nnarc.k2s1", b.k2},
+              {"nnarc.k3s1", b.k3},
               {"observer.epsilon_s", b.eps}};
     case ControllerType::kNnarc:
     case ControllerType::kNnarcState: {
@@ -106,13 +106,13 @@ std::vector<std::pair<std::string, double>> plantStartingGains(const NominalMode
       const double s_b2 = defaultB2Network().output_scale;
       const double s_f3 = defaultF3Network().output_scale;
       const double s_b3 = defaultB3Network().output_scale;
-      return {{"controller.lambda", b.lambda},
-              {"controller.k2s1", b.k2},
-              {"controller.k3s1", b.k3},
-              {"controller.f2.gamma", gamma(b.w_add, s_f2, 1.0)},        // sigma = s
-              {"controller.b2.gamma", gamma(b.w_gain, s_b2, s.x3_typ)},  // s (alpha2a + z3)
-              {"controller.f3.gamma", gamma(b.w_add, s_f3, 1.0)},        // z3
-              {"controller.b3.gamma", gamma(b.w_gain, s_b3, s.q_typ)},   // alpha3a z3
+      return {{"nnarc.lambda", b.lambda},
+              {"nnarc.k2s1", b.k2},
+              {"nnarc.k3s1", b.k3},
+              {"nnarc.f2.gamma", gamma(b.w_add, s_f2, 1.0)},        // sigma = s
+              {"nnarc.b2.gamma", gamma(b.w_gain, s_b2, s.x3_typ)},  // s (alpha2a + z3)
+              {"nnarc.f3.gamma", gamma(b.w_add, s_f3, 1.0)},        // z3
+              {"nnarc.b3.gamma", gamma(b.w_gain, s_b3, s.q_typ)},   // alpha3a z3
               {"observer.epsilon_s", b.eps}};
     }
     case ControllerType::kNnarcDc: {
@@ -158,13 +158,11 @@ std::vector<std::pair<std::string, double>> plantPriors(const NominalModel& n, C
   switch (t) {
     case ControllerType::kNnarc:
     case ControllerType::kDrc:
-      return {{"controller.b2.initial_output", n.b2_nominal},
-              {"controller.b3.initial_output", n.b3_nominal}};
+      return {{"nnarc.b2.initial_output", n.b2_nominal}, {"nnarc.b3.initial_output", n.b3_nominal}};
     case ControllerType::kNnarcState:
       // Fed the true rate, unfiltered: its cross-term velocity feedback
       // b2_hat / (b3_hat A K_theta) is smallest with b2_hat at its declared least.
-      return {{"controller.b2.initial_output", n.b2_min},
-              {"controller.b3.initial_output", n.b3_nominal}};
+      return {{"nnarc.b2.initial_output", n.b2_min}, {"nnarc.b3.initial_output", n.b3_nominal}};
     case ControllerType::kArc:
       // Bounds as nnarc_dc's networks have them: up to 3x the nominal values.
       return {{"arc.b2.max", 3.0 * n.b2_nominal},

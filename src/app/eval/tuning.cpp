@@ -34,11 +34,10 @@ std::vector<std::string> tunedKeys(ControllerType t) {
   switch (t) {
     case ControllerType::kNnarc:
     case ControllerType::kNnarcState:  // its observer gives dx2_hat
-      return {"controller.lambda",   "controller.k2s1",     "controller.k3s1",
-              "controller.f2.gamma", "controller.b2.gamma", "controller.f3.gamma",
-              "controller.b3.gamma", "observer.epsilon_s"};
+      return {"nnarc.lambda",   "nnarc.k2s1",     "nnarc.k3s1",     "nnarc.f2.gamma",
+              "nnarc.b2.gamma", "nnarc.f3.gamma", "nnarc.b3.gamma", "observer.epsilon_s"};
     case ControllerType::kDrc:  // no adaptation
-      return {"controller.lambda", "controller.k2s1", "controller.k3s1", "observer.epsilon_s"};
+      return {"nnarc.lambda", "nnarc.k2s1", "nnarc.k3s1", "observer.epsilon_s"};
     case ControllerType::kNnarcDc:
       return {"nnarc_dc.lambda",   "nnarc_dc.lambda_i", "nnarc_dc.k2",       "nnarc_dc.k3",
               "nnarc_dc.f2.gamma", "nnarc_dc.b2.gamma", "nnarc_dc.f3.gamma", "nnarc_dc.b3.gamma",

@@ -128,7 +128,7 @@ const RbfAxisFactors& RbfFactorCache::factors(int slot, double x) noexcept {
 
 template <int D>
 RbfNetwork<D>::RbfNetwork(const RbfNetworkParams<D>& params) : p_(params) {
-  // The same checks as the scenario's (controller.<net>.*), with the inputs unnamed.
+  // The same checks as the scenario's (nnarc.<net>.*), with the inputs unnamed.
   checkParams(NamedRbfNetworkParams<D, UnnamedInputs<D>>{p_}, KeyPath{});
   neurons_ = 1;
   for (int d = 0; d < D; ++d) {

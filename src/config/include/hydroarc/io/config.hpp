@@ -37,6 +37,14 @@ struct KeyDomain {
 };
 KeyDomain keyDomain(std::string_view key);
 
+/// What became of a key of an earlier version: "renamed to NEW (why)" for
+/// nnarc_dc.adapt and arc.adapt (-> controller.adapt) and for NNARC's gains
+/// as they were named (controller.lambda -> nnarc.lambda, controller.f2.gamma
+/// -> nnarc.f2.gamma, ...), else empty. With `prefix`, `old` may begin such
+/// keys (controller.f2. -> nnarc.f2.). Every refusal of an unknown key says it:
+/// "no such key: renamed to nnarc.lambda (...)".
+std::string renamedKey(std::string_view old, bool prefix = false);
+
 /// Defaults (the paper scenario) overridden by a TOML document.
 Scenario loadScenarioFile(const std::string& path);
 Scenario loadScenarioString(std::string_view toml_text, std::string_view source_name = "<string>");

@@ -26,7 +26,7 @@
 //   dtheta_i = Proj(gamma_i S_i phi_i tau_i), phi tau = s (alpha2a + z3),
 //   -x2_hat s, s, alpha3a z3, -x3 z3 for i = 1..5. S_i are the output scales
 //   of the matching NNARC networks (1e4, 1e3, 1e3, 1e8, 1e4), so a gamma here
-//   means what controller.<net>.gamma means there.
+//   means what nnarc.<net>.gamma means there.
 
 #include <array>
 

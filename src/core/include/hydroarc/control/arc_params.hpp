@@ -59,7 +59,7 @@ void visitArcParameter(V& v, const std::string& name, Get get, const std::string
       [get](auto& s) -> auto& { return get(s).max; });
   v.field(
       ParamInfo{name + ".gamma", atLeast(0.0), "", "ours",
-                "adaptation gain, normalised as controller.<net>.gamma (arc.hpp)"},
+                "adaptation gain, normalised as nnarc.<net>.gamma (arc.hpp)"},
       [get](auto& s) -> auto& { return get(s).gamma; });
 }
 

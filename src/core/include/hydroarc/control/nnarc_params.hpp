@@ -1,7 +1,8 @@
 #pragma once
-// NNARC's own gains (keys controller.*): the backstepping gains, the robust
-// gain's bounds and the four RBF networks. Its declared nominal values are the
-// NominalModel every controller shares.
+// NNARC's own gains (keys nnarc.*, controller.* before issue 18): the
+// backstepping gains, the robust gain's bounds and the four RBF networks. Its
+// declared nominal values are the NominalModel every controller shares
+// (controller.*).
 
 #include <array>
 #include <numbers>
@@ -22,7 +23,7 @@ struct ChoiceNames<RobustGainMode> {
 };
 
 // Bounds behind the paper's nonlinear robust gain (eq. 29) and its step-2
-// analogue; used with robust_gain = "nonlinear" only. Keys controller.bounds.*.
+// analogue; used with robust_gain = "nonlinear" only. Keys nnarc.bounds.*.
 #define HYDROARC_ROBUST_BOUNDS(X)                                                              \
   X(double, f2_bound, 2000.0, above(0.0), "rad/s^2", "paper",                                  \
     "nonlinear gain: bound of |f2 + D2| on the operating box (h1, h3, h5 of eq. 29)")          \
@@ -41,7 +42,7 @@ struct RobustBounds {
   HYDROARC_PARAMS(RobustBounds, HYDROARC_ROBUST_BOUNDS)
 };
 
-// The networks' inputs and outputs, for their keys controller.<net>.*.
+// The networks' inputs and outputs, for their keys nnarc.<net>.*.
 struct F2Inputs {
   static constexpr std::array<std::string_view, 2> kInputs = {"x1", "x2"};
   static constexpr std::string_view kUnit = "rad/s^2", kDoc = "f2_hat(x1, x2_hat)";
@@ -101,14 +102,14 @@ inline RbfNetworkParams<1> defaultB3Network() {
           .initial_output = 7.5e7};  // nominal 4 beta_e / (V_t S_c), rounded down
 }
 
-// Keys controller.* (X: type, name, default, range, unit, source, description).
+// Keys nnarc.* (X: type, name, default, range, unit, source, description).
 // Backstepping gains [1/s]: alpha2s = -(k2/b2_min) s_hat, alpha3s = -(k3/b3_min) z3.
 #define HYDROARC_NNARC_GAINS(X)                                                           \
   X(bool, kinematic_feedforward, false, anyValue(), "", "ours",                           \
     "NNARC extension (not the paper): add A K_theta x2_hat to the flow command, "         \
     "A K_theta from controller.displacement_m3_per_rad")                                  \
   X(RobustGainMode, robust_gain, RobustGainMode::kConstant, anyValue(), "", "paper",      \
-    "k2s2, k3s2: constants, or the nonlinear gain of eq. 29 from controller.bounds")      \
+    "k2s2, k3s2: constants, or the nonlinear gain of eq. 29 from nnarc.bounds")           \
   X(double, lambda, 200.0, above(0.0), "1/s", "ours",                                     \
     "sliding-surface slope: s = dz1 + lambda z1 (eq. 14)")                                \
   X(double, k2s1, 300.0, atLeast(0.0), "1/s", "ours",                                     \
@@ -137,6 +138,6 @@ struct NnarcGains {
   }
 };
 
-inline const KeyPath kNnarcKeys{"controller.", ""};
+inline const KeyPath kNnarcKeys{"nnarc.", ""};
 
 }  // namespace hydroarc

@@ -78,7 +78,7 @@ struct ControllerConfig {
   /// chosen one's gains (drc: always off).
   bool adapt = true;
   NominalModel nominal{};   ///< controller.*, observer.*, guard, simulation.control_period_s
-  NnarcGains nnarc{};       ///< controller.* (nnarc, drc, nnarc_state)
+  NnarcGains nnarc{};       ///< nnarc.* (nnarc, drc, nnarc_state)
   PidGains pid{};           ///< pid.*
   ArcGains arc{};           ///< arc.*
   NnarcDcGains nnarc_dc{};  ///< nnarc_dc.*

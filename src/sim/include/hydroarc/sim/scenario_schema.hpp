@@ -225,7 +225,7 @@ void Scenario::visitParams(V& v) {
   v.block(
       "controller.", [](auto& s) -> auto& { return s.controller.nominal; });
   v.block(
-      "controller.", [](auto& s) -> auto& { return s.controller.nnarc; });
+      "nnarc.", [](auto& s) -> auto& { return s.controller.nnarc; });
   v.block(
       "pid.", [](auto& s) -> auto& { return s.controller.pid; });
   v.block(
