@@ -16,6 +16,8 @@
 # except the wall-clock fields (wall_time_s) and version/commit lines, which
 # are masked, resolved configs (compared as key = value sets) and key listings
 # (compared without their descriptions). Exit 0 when everything is identical.
+# A key a binary spells otherwise (nnarc.kinematic_feedforward, controller.* before
+# issue 18) is given to each binary under its own name.
 set -euo pipefail
 old=$(readlink -f "$1"); new=$(readlink -f "$2")
 work=$(readlink -f "${3:-$(mktemp -d)}")
@@ -31,12 +33,14 @@ produce() {
   local bin=$1 out=$2
   mkdir -p "$out"
   cd "$3"
+  local kff=nnarc.kinematic_feedforward
+  "$bin" keys "$kff" >/dev/null 2>&1 || kff=controller.kinematic_feedforward
   "$bin" run --out "$out/default" >/dev/null
   "$bin" run configs/paper.toml --out "$out/paper" >/dev/null
   "$bin" run configs/suite/s2_sensors.toml --set controller.type=pid --out "$out/s2_pid" >/dev/null
   "$bin" run configs/suite/s3_underwater_arm.toml --set controller.type=arc --out "$out/s3_arc" >/dev/null
   "$bin" run configs/suite/s4_mismatch.toml --with configs/tuned/10khz/nnarc.toml \
-    --set controller.kinematic_feedforward=true --out "$out/s4_nnarc_kff" >/dev/null
+    --set "$kff=true" --out "$out/s4_nnarc_kff" >/dev/null
   "$bin" run configs/suite/s5_disturbances.toml --set controller.type=nnarc_state --out "$out/s5_state" >/dev/null
   "$bin" compare --quiet --out "$out/compare" >/dev/null
   "$bin" tune --quiet --budget 12 --out "$out/tune" >/dev/null
@@ -68,6 +72,8 @@ print(json.dumps(d, sort_keys=True, indent=1))' "$1" ;;  # the keys as a set
     *) sed -E 's/"wall_time_s": *[^,}]*/"wall_time_s": X/; /"(version|commit)":/d' "$1" ;;
   esac
 }
+# Outputs compared as sets (sorted by mask): sorted again after a renaming.
+sets() { case "$1" in *.toml | */keys.txt | */keys.md) sort ;; *) cat ;; esac; }
 # The old output with the declared differences applied.
 allow() {
   local rel=$1 glob expr
@@ -84,7 +90,7 @@ status=0
 while IFS= read -r f; do
   rel=${f#"$work/old/"}
   if [ ! -f "$work/new/$rel" ]; then echo "missing in new: $rel"; status=1; continue; fi
-  if ! cmp -s <(mask "$f" | allow "$rel") <(mask "$work/new/$rel"); then
+  if ! cmp -s <(mask "$f" | allow "$rel" | sets "$f") <(mask "$work/new/$rel"); then
     echo "DIFFERS: $rel"; status=1
   fi
 done < <(find "$work/old" -type f | sort)
