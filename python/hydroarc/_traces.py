@@ -8,7 +8,7 @@ from __future__ import annotations
 import itertools
 import math
 import warnings
-from collections.abc import Mapping
+from collections.abc import Collection, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -74,9 +74,10 @@ def _bucket_size(rows: int, max_points: int) -> int:
 
 
 class _TraceBuilder:
-    def __init__(self, header: list[str], k: int) -> None:
+    def __init__(self, header: list[str], k: int, names: Collection[str] | None = None) -> None:
         self.k = k
-        self.names = [c for c in header if c != "status"] + list(DERIVED)
+        every = [c for c in header if c != "status"] + list(DERIVED)
+        self.names = every if names is None else [c for c in every if c in frozenset(names)]
         self.parts: dict[str, list[tuple[np.ndarray, np.ndarray]]] = {n: [] for n in self.names}
         self.tr = Traces(bucket=k)
 
@@ -86,7 +87,8 @@ class _TraceBuilder:
         if len(t) == 0:
             return
         for name, (a, b, sign) in DERIVED.items():
-            cols[name] = cols[a] + sign * cols[b]
+            if name in self.parts:
+                cols[name] = cols[a] + sign * cols[b]
         tr = self.tr
         if tr.rows == 0:
             tr.t_first = float(t[0])
@@ -117,41 +119,81 @@ def _count_lines(path: Path) -> int:
         return sum(block.count(b"\n") for block in iter(lambda: f.read(1 << 20), b""))
 
 
-def load_traces(path: Path, max_points: int = 5000, chunk_rows: int = 200_000) -> Traces:
-    """Reads timeseries.csv in chunks (bounded memory for runs of any length) and
-    reduces every column, and the derived e and f2_plus_d2, to about max_points
-    samples each (see Traces).
+def _needed_columns(header: list[str], names: Collection[str] | None) -> list[str]:
+    """The columns load_traces reads for the traces ``names`` (None: every column):
+    those, the inputs of the derived ones, t, status and the state columns."""
+    if names is None:
+        return header
+    want = {"t", "status", *STATE_COLUMNS, *names}
+    for name, (a, b, _) in DERIVED.items():
+        if name in want:
+            want |= {a, b}
+    return [c for c in header if c in want]
+
+
+def _check_header(path: Path, header: list[str]) -> None:
+    missing = [c for c in TIMESERIES_COLUMNS if c not in header]
+    if missing:
+        raise ValueError(f"{path}: header lacks column(s) {', '.join(missing)}")
+
+
+def load_traces(path: Path, max_points: int = 5000, chunk_rows: int = 200_000,
+                columns: Collection[str] | None = None) -> Traces:
+    """Reads timeseries.csv (in one go up to chunk_rows rows, else in chunks of that
+    many: bounded memory for runs of any length) and reduces every column, and the
+    derived e and f2_plus_d2, to about max_points samples each (see Traces).
+
+    columns: the traces wanted (names of columns or derived traces); None, every
+    one. Only the columns those need are parsed (with t, status and the state
+    columns, for the counts): parsing is most of the reading time.
 
     Raises ValueError if the header lacks a known column or there are no rows.
     """
     path = Path(path)
     if path.suffix == ".h5":
-        return _load_traces_h5(path, max_points, chunk_rows)
-    k = _bucket_size(max(_count_lines(path) - 1, 1), max_points)
-    chunk_rows = max(k, chunk_rows // k * k)  # whole buckets per chunk
+        return _load_traces_h5(path, max_points, chunk_rows, columns)
     with open(path, encoding="utf-8") as f:
         header = f.readline().strip().split(",")
-        missing = [c for c in TIMESERIES_COLUMNS if c not in header]
-        if missing:
-            raise ValueError(f"{path}: header lacks column(s) {', '.join(missing)}")
-        b = _TraceBuilder(header, k)
-        while True:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")  # the empty read at the end
-                data = np.loadtxt(itertools.islice(f, chunk_rows), delimiter=",", ndmin=2,
-                                  dtype=np.float64)
-            if data.shape[0] == 0:
-                break
-            if data.shape[1] != len(header):
-                raise ValueError(f"{path}: {data.shape[1]} fields per row, header has {len(header)}")
-            b.add({name: data[:, i] for i, name in enumerate(header)})
+        _check_header(path, header)
+        first = f.readline()
+    if first.strip() and len(first.split(",")) != len(header):
+        raise ValueError(f"{path}: {len(first.split(','))} fields per row, header has {len(header)}")
+    read = _needed_columns(header, columns)
+    usecols = [header.index(c) for c in read]
+
+    def parse(lines, max_rows=None) -> np.ndarray:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # an empty read
+            return np.loadtxt(lines, delimiter=",", skiprows=0 if max_rows is None else 1,
+                              usecols=usecols, ndmin=2, dtype=np.float64, max_rows=max_rows,
+                              encoding="utf-8")
+
+    # At most chunk_rows rows: one read of the whole file (the fast path; the row
+    # count, hence the bucket size, from the data). Longer: counted, then read in
+    # chunks of whole buckets, the rows read so far used for as many as they hold.
+    data = parse(path, max_rows=chunk_rows + 1)
+    if data.shape[0] <= chunk_rows:
+        b = _TraceBuilder(header, _bucket_size(max(data.shape[0], 1), max_points), columns)
+        b.add({name: data[:, i] for i, name in enumerate(read)})
+    else:
+        k = _bucket_size(max(_count_lines(path) - 1, 1), max_points)
+        chunk_rows = max(k, chunk_rows // k * k)
+        b = _TraceBuilder(header, k, columns)
+        used = data.shape[0] // chunk_rows * chunk_rows
+        b.add({name: data[:used, i] for i, name in enumerate(read)})
+        del data
+        with open(path, encoding="utf-8") as f:
+            lines = itertools.islice(f, 1 + used, None)  # after the header and those rows
+            while (data := parse(itertools.islice(lines, chunk_rows))).shape[0]:
+                b.add({name: data[:, i] for i, name in enumerate(read)})
     tr = b.finish()
     if tr.rows == 0:
         raise ValueError(f"{path}: no data rows")
     return tr
 
 
-def _load_traces_h5(path: Path, max_points: int, chunk_rows: int) -> Traces:
+def _load_traces_h5(path: Path, max_points: int, chunk_rows: int,
+                    columns: Collection[str] | None = None) -> Traces:
     """load_traces for a timeseries.h5: the datasets read a chunk of rows at a time."""
     import h5py  # noqa: PLC0415
     with h5py.File(path, "r") as f:
@@ -164,8 +206,9 @@ def _load_traces_h5(path: Path, max_points: int, chunk_rows: int) -> Traces:
             raise ValueError(f"{path}: no data rows")
         k = _bucket_size(rows, max_points)
         chunk_rows = max(k, chunk_rows // k * k)
-        b = _TraceBuilder(header, k)
+        b = _TraceBuilder(header, k, columns)
+        read = _needed_columns(header, columns)
         for start in range(0, rows, chunk_rows):
             b.add({name: np.asarray(f[name][start:start + chunk_rows], dtype=np.float64)
-                   for name in header})
+                   for name in read})
     return b.finish()

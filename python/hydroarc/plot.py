@@ -28,11 +28,16 @@ from matplotlib.ticker import ScalarFormatter
 
 from hydroarc import rundir
 from hydroarc.figure_files import _STYLE, DPI, _new_figure, _save_both, save_figure  # noqa: F401
+from hydroarc.figure_files import run_side_by_side
 
 #: Size and resolution of the run figures: 1080 x 960 pixels.
 RUN_FIGSIZE_IN = (9.0, 8.0)
 #: Points kept per plotted trace (min and max of each bucket, so no peak is lost).
 MAX_POINTS = 5000
+
+#: The traces the two run figures draw (load_traces parses only the columns they need).
+FIG2_TRACES = ("theta_ref", "theta", "e", "u", "u_unsat")
+FIG3_TRACES = ("f2_plus_d2", "f2_hat", "b2", "b2_hat", "f3", "f3_hat", "b3", "b3_hat")
 
 FIG2_NAME = "fig2_tracking"
 FIG3_NAME = "fig3_estimates"
@@ -280,17 +285,26 @@ def _limit_estimate_axis(ax, true, est, settle: float, unit: str) -> None:
                                    f"[{full[0]:.3g}, {full[1]:.3g}] {unit}")
 
 
-def plot_run(run_dir) -> list[Path]:
-    """Writes fig2_tracking.{png,svg} and fig3_estimates.{png,svg} into run_dir."""
+def load_run_traces(run_dir) -> rundir.Traces:
+    """The traces of a run directory the two figures draw (the columns they need only)."""
     run_dir = Path(run_dir)
-    tr = rundir.load_traces(rundir.timeseries_path(run_dir) or run_dir / rundir.TIMESERIES, MAX_POINTS)
+    return rundir.load_traces(rundir.timeseries_path(run_dir) or run_dir / rundir.TIMESERIES,
+                              MAX_POINTS, columns=FIG2_TRACES + FIG3_TRACES)
+
+
+def plot_run(run_dir, traces: rundir.Traces | None = None) -> list[Path]:
+    """Writes fig2_tracking.{png,svg} and fig3_estimates.{png,svg} into run_dir.
+
+    traces: load_run_traces(run_dir) if already read."""
+    run_dir = Path(run_dir)
+    tr = traces if traces is not None else load_run_traces(run_dir)
     summary = rundir.read_summary(run_dir / rundir.SUMMARY) if (run_dir / rundir.SUMMARY).is_file() else {}
     config = rundir.read_config(run_dir / rundir.CONFIG) if (run_dir / rundir.CONFIG).is_file() else {}
     scenario = _scenario_name(run_dir, summary, config)
-    out: list[Path] = []
-    out += _save_both(tracking_figure(tr, summary, config, scenario), run_dir, FIG2_NAME)
-    out += _save_both(estimates_figure(tr, scenario), run_dir, FIG3_NAME)
-    return out
+    return run_side_by_side([  # the two figures on two cores
+        lambda: _save_both(tracking_figure(tr, summary, config, scenario), run_dir, FIG2_NAME),
+        lambda: _save_both(estimates_figure(tr, scenario), run_dir, FIG3_NAME),
+    ])
 
 
 # --------------------------------------------------------------------------- command line
