@@ -1,4 +1,6 @@
-"""Tests of hydroarc.plot and hydroarc.report (figures, report.html, command line).
+"""Tests of hydroarc.plot and hydroarc.report for run directories (figures,
+report.html, command line, errors). Comparison directories: test_compare_plot.py;
+the traces the figures draw: test_traces.py; shared helpers: plot_support.py.
 
 Run from anywhere with Debian's interpreter:
 
@@ -12,12 +14,8 @@ default binary has not been built, and fail if $HYDROARC_BIN names a missing one
 from __future__ import annotations
 
 import base64
-import csv
-import html.parser
 import json
-import os
 import shutil
-import struct
 import subprocess
 import sys
 import warnings
@@ -27,8 +25,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
-
 REPO = Path(__file__).resolve().parents[2]
 PYDIR = REPO / "python"
 sys.path.insert(0, str(PYDIR))
@@ -36,157 +32,14 @@ sys.path.insert(0, str(PYDIR))
 import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
-import matplotlib.image  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from hydroarc import compare_plot, plot, report, rundir  # noqa: E402
-
-RUN_PX = (round(plot.RUN_FIGSIZE_IN[0] * plot.DPI), round(plot.RUN_FIGSIZE_IN[1] * plot.DPI))
-CMP_PX = (round(compare_plot.COMPARISON_FIGSIZE_IN[0] * plot.DPI),
-          round(compare_plot.COMPARISON_FIGSIZE_IN[1] * plot.DPI))
-RUN_FILES = ("fig2_tracking.png", "fig2_tracking.svg", "fig3_estimates.png",
-             "fig3_estimates.svg", "report.html")
-PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
-
-
-# --------------------------------------------------------------------------- helpers
-
-
-
-
-def run_cli(*args: str, cwd: Path | None = None) -> subprocess.CompletedProcess:
-    env = dict(os.environ)
-    env["PYTHONPATH"] = os.pathsep.join([str(PYDIR)] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else []))
-    env["MPLBACKEND"] = "Agg"
-    return subprocess.run([sys.executable, "-m", "hydroarc.plot", *args], env=env,
-                          cwd=cwd or REPO, capture_output=True, text=True, timeout=300)
-
-
-def png_size(path_or_bytes) -> tuple[int, int]:
-    data = path_or_bytes if isinstance(path_or_bytes, bytes) else Path(path_or_bytes).read_bytes()[:32]
-    assert data[:8] == PNG_SIGNATURE, "not a PNG"
-    assert data[12:16] == b"IHDR"
-    return struct.unpack(">II", data[16:24])
-
-
-def load_rgb(path: Path) -> np.ndarray:
-    img = matplotlib.image.imread(path)  # float in [0, 1], H x W x (3|4)
-    return img[..., :3]
-
-
-def colored_mask(rgb: np.ndarray) -> np.ndarray:
-    """Pixels of a clearly coloured line (not white, grey grid, black text, or light shading)."""
-    return (rgb.max(axis=2) - rgb.min(axis=2)) > 0.3
-
-
-def assert_not_blank(rgb: np.ndarray) -> None:
-    gray = rgb.mean(axis=2)
-    assert gray.std() > 0.05, f"image looks blank (std {gray.std():.4f})"
-    assert (gray < 0.9).mean() > 0.01, "almost no ink"
-
-
-def assert_axes_have_data(fig: Figure, rgb: np.ndarray, min_span: float = 0.6) -> None:
-    """Each axes' interior (from the in-process figure's layout) holds coloured curve
-    pixels spread over at least min_span of its width."""
-    fig.canvas.draw()
-    height = rgb.shape[0]
-    axes = [ax for ax in fig.axes if ax.get_visible()]
-    assert axes
-    for ax in axes:
-        bb = ax.get_window_extent()
-        x0, x1 = int(bb.x0) + 3, int(bb.x1) - 3
-        r0, r1 = height - int(bb.y1) + 3, height - int(bb.y0) - 3
-        region = rgb[r0:r1, x0:x1]
-        assert region.size, f"empty axes region for {ax.get_title(loc='left')!r}"
-        mask = colored_mask(region)
-        assert mask.sum() > 200, f"no data drawn in axes {ax.get_title(loc='left')!r}"
-        cols = np.flatnonzero(mask.any(axis=0))
-        span = (cols.max() - cols.min()) / region.shape[1]
-        assert span >= min_span, f"data of {ax.get_title(loc='left')!r} spans only {span:.0%}"
-
-
-class HtmlCollector(html.parser.HTMLParser):
-    VOID = {"area", "base", "br", "col", "embed", "hr", "img", "input", "link", "meta",
-            "source", "track", "wbr"}
-
-    def __init__(self) -> None:
-        super().__init__(convert_charrefs=True)
-        self.stack: list[str] = []
-        self.errors: list[str] = []
-        self.imgs: list[dict] = []
-        self.hrefs: list[str] = []
-        self.tags: list[str] = []
-        self.doctype = None
-        self.text: list[str] = []
-
-    def handle_decl(self, decl):
-        self.doctype = decl
-
-    def handle_starttag(self, tag, attrs):
-        a = dict(attrs)
-        self.tags.append(tag)
-        if tag == "img":
-            self.imgs.append(a)
-        if "href" in a:
-            self.hrefs.append(a["href"])
-        if tag in ("script", "link", "iframe", "object", "embed"):
-            self.errors.append(f"unexpected <{tag}>")
-        if "src" in a and tag != "img":
-            self.errors.append(f"<{tag} src=...>")
-        if tag not in self.VOID:
-            self.stack.append(tag)
-
-    def handle_startendtag(self, tag, attrs):
-        self.handle_starttag(tag, attrs)
-        if tag not in self.VOID:
-            self.stack.pop()
-
-    def handle_endtag(self, tag):
-        if tag in self.VOID:
-            self.errors.append(f"end tag for void <{tag}>")
-        elif not self.stack or self.stack[-1] != tag:
-            self.errors.append(f"</{tag}> closes <{self.stack[-1] if self.stack else None}>")
-        else:
-            self.stack.pop()
-
-    def handle_data(self, data):
-        self.text.append(data)
-
-
-def check_report(d: Path) -> HtmlCollector:
-    """report.html: valid-looking HTML5, embedded PNGs decode, local links resolve."""
-    path = d / report.REPORT
-    assert path.is_file()
-    text = path.read_text(encoding="utf-8")
-    assert text.lstrip().lower().startswith("<!doctype html>")
-    p = HtmlCollector()
-    p.feed(text)
-    p.close()
-    assert p.doctype and p.doctype.lower() == "doctype html"
-    assert not p.errors, p.errors
-    assert not p.stack, f"unclosed tags {p.stack}"
-    for tag in ("html", "head", "title", "body", "meta"):
-        assert tag in p.tags
-    assert "http://" not in text and "https://" not in text, "external resource"
-    assert p.imgs, "no figures embedded"
-    for img in p.imgs:
-        src = img.get("src", "")
-        assert src.startswith("data:image/png;base64,"), src[:40]
-        data = base64.b64decode(src.split(",", 1)[1], validate=True)
-        assert data[:8] == PNG_SIGNATURE
-        png_size(data)
-        assert img.get("alt"), "img without alt text"
-    for href in p.hrefs:
-        assert not href.startswith(("http:", "https:", "//")), href
-        if href.startswith(("#", "data:")):
-            continue
-        assert (d / href).is_file(), f"broken link {href}"
-    return p
-
-
-def no_temporaries(d: Path) -> None:
-    left = [p.name for p in d.iterdir() if p.name.endswith(".tmp")]
-    assert not left, f"temporary files left: {left}"
+from hydroarc import plot, report, rundir  # noqa: E402
+from plot_support import (  # noqa: E402
+    RUN_FILES, RUN_PX, HtmlCollector, assert_axes_have_data, assert_not_blank, check_report,
+    load_rgb, no_temporaries, png_size, run_cli,
+)
+from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
 
 
 # --------------------------------------------------------------------------- run directory
@@ -360,119 +213,6 @@ def test_failed_save_leaves_no_partial_file(tmp_path, monkeypatch):
     assert [p.name for p in tmp_path.iterdir()] == ["fig.png"]
 
 
-def test_minmax_decimation_keeps_extrema():
-    rng = np.random.default_rng(1)
-    n = 100_000
-    t = np.arange(n) * 1e-4
-    y = rng.normal(0.0, 1e-5, n)
-    y[12_345], y[67_891] = 5e-3, -7e-3
-    td, yd = plot.minmax_decimate(t, y)
-    assert len(yd) <= plot.MAX_POINTS + 100
-    assert yd.max() == y.max() and yd.min() == y.min()
-    assert np.all(np.diff(td) > 0)
-    assert td[0] == t[0] and td[-1] == t[-1]
-    assert np.isin(td, t).all()
-    short_t, short_y = plot.minmax_decimate(t[:100], y[:100])
-    assert len(short_y) == 100
-
-
-@pytest.mark.parametrize("chunk_rows", [200_000, 3_001])
-def test_streamed_traces_keep_extrema_and_counts(run_dir, chunk_rows):
-    full = rundir.read_timeseries(run_dir / rundir.TIMESERIES)
-    tr = rundir.load_traces(run_dir / rundir.TIMESERIES, plot.MAX_POINTS, chunk_rows=chunk_rows)
-    n = len(full["t"])
-    assert tr.rows == n and tr.t_first == full["t"][0] and tr.t_last == full["t"][-1]
-    assert tr.saturated_rows == int(((full["status"].astype(int) & 1) != 0).sum())
-    assert tr.non_finite_rows == 0 and tr.first_non_finite_t is None
-    derived = {"e": full["theta"] - full["theta_ref"], "f2_plus_d2": full["f2"] + full["d2"]}
-    for name in [c for c in rundir.TIMESERIES_COLUMNS if c != "status"] + list(derived):
-        y_full = derived.get(name, full.get(name))
-        t, y = tr[name]
-        assert len(y) <= plot.MAX_POINTS + 2 * (n // chunk_rows + 2), name
-        assert np.all(np.diff(t) > 0), name
-        assert y.min() == y_full.min() and y.max() == y_full.max(), name
-        assert t[0] == full["t"][0] and t[-1] == full["t"][-1]
-    # full columns are accepted too
-    assert len(plot.tracking_figure(full, {}, {}).axes) == 3
-
-
-def test_u_max_from_config():
-    assert rundir.u_max_from_config({"controller": {"u_max_V": 1.5}, "plant": {"u_max_V": 2}}) == 1.5
-    assert rundir.u_max_from_config({"plant": {"u_max_V": 2}}) == 2.0
-    assert rundir.u_max_from_config({}) is None
-
-
-# --------------------------------------------------------------------------- comparison
-
-
-COMPARISON_ROWS = [
-    # controller, scenario, rms, max, max|u|, TV, saturated
-    ("nnarc", "paper", "1.12e-05", "1.55e-05", "0.567", "0.244", "0"),
-    ("pid", "paper", "3.4e-03", "5.1e-03", "1.5", "12.5", "0.12"),
-    ("arc", "paper", "2.2e-04", "3.0e-04", "0.9", "1.1", "0"),
-    ("nnarc", "step", "4.5e-05", "9.0e-05", "1.5", "0.8", "0.02"),
-    ("pid", "step", "", "nan", "1.5", "30", "0.4"),      # missing / non-finite values
-    ("arc", "step", "0", "1e-04", "1.2", "2.0", "0.01"),  # zero on a log axis
-    ("nnarc", "no_disturbance", "8e-06", "1.2e-05", "0.4", "0.2", "0"),  # pairs missing
-]
-
-
-@pytest.fixture()
-def comparison_dir(tmp_path) -> Path:
-    d = tmp_path / "cmp"
-    d.mkdir()
-    with open(d / rundir.COMPARISON, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["controller", "scenario", *rundir.COMPARISON_METRICS, "notes"])
-        for r in COMPARISON_ROWS:
-            w.writerow([*r, "a <b> & 'c'"])
-    return d
-
-
-def test_comparison_charts_and_report(comparison_dir):
-    res = run_cli(str(comparison_dir))
-    assert res.returncode == 0, res.stderr
-    rows = rundir.read_comparison(comparison_dir / rundir.COMPARISON)[1]
-    for metric in rundir.COMPARISON_METRICS:
-        png = comparison_dir / f"comparison_{metric}.png"
-        assert png.is_file(), metric
-        assert png_size(png) == CMP_PX
-        rgb = load_rgb(png)
-        assert_not_blank(rgb)
-        fig = compare_plot.comparison_figure(rows, metric)
-        assert_axes_have_data(fig, rgb, min_span=0.3)
-        ax = fig.axes[0]
-        log_metrics = ("rms_error_rad", "max_error_rad", "u_total_variation_V_per_s")
-        assert ax.get_yscale() == ("log" if metric in log_metrics else "linear")
-        assert [t.get_text() for t in ax.get_xticklabels()] == ["paper", "step", "no_disturbance"]
-        assert [t.get_text() for t in ax.get_legend().get_texts()] == ["nnarc", "pid", "arc"]
-    no_temporaries(comparison_dir)
-    p = check_report(comparison_dir)
-    assert len(p.imgs) == len(rundir.COMPARISON_METRICS)
-    text = (comparison_dir / report.REPORT).read_text(encoding="utf-8")
-    assert text.count("<tr>") == len({r[1] for r in COMPARISON_ROWS}) + 1  # a row per scenario
-    assert "a &lt;b&gt;" not in text and "<b> &" not in text  # a pivot, not the CSV's columns
-    assert "timeseries.csv" not in text
-
-
-def test_plot_comparison_function(comparison_dir, tmp_path):
-    written = compare_plot.plot_comparison(comparison_dir)
-    assert sorted(p.name for p in written) == sorted(
-        f"comparison_{m}.png" for m in rundir.COMPARISON_METRICS)
-    assert compare_plot.plot_comparison(tmp_path / "nowhere") == []
-    out = report.write_report(comparison_dir)
-    assert out == comparison_dir / report.REPORT and out.is_file()
-
-
-def test_comparison_with_only_some_metrics(tmp_path):
-    (tmp_path / rundir.COMPARISON).write_text(
-        "scenario,controller,rms_error_rad\npaper,nnarc,1e-5\npaper,pid,1e-3\n")
-    written = compare_plot.plot_comparison(tmp_path)
-    assert [p.name for p in written] == ["comparison_rms_error_rad.png"]
-    report.write_report(tmp_path)
-    check_report(tmp_path)
-
-
 def test_diverged_run_still_plots(tmp_path, run_dir):
     """Non-finite values (a diverged run) become gaps, not an exception."""
     shutil.copy(run_dir / rundir.CONFIG, tmp_path / rundir.CONFIG)
@@ -502,3 +242,23 @@ def test_summary_with_nulls_renders(tmp_path, run_dir):
     text = (tmp_path / report.REPORT).read_text(encoding="utf-8")
     assert "n/a" in text and 'class="warn"' in text
     check_report(tmp_path)
+
+
+@pytest.mark.parametrize("chunk_rows", [200_000, 3_001])
+def test_streamed_traces_keep_extrema_and_counts(run_dir, chunk_rows):
+    full = rundir.read_timeseries(run_dir / rundir.TIMESERIES)
+    tr = rundir.load_traces(run_dir / rundir.TIMESERIES, plot.MAX_POINTS, chunk_rows=chunk_rows)
+    n = len(full["t"])
+    assert tr.rows == n and tr.t_first == full["t"][0] and tr.t_last == full["t"][-1]
+    assert tr.saturated_rows == int(((full["status"].astype(int) & 1) != 0).sum())
+    assert tr.non_finite_rows == 0 and tr.first_non_finite_t is None
+    derived = {"e": full["theta"] - full["theta_ref"], "f2_plus_d2": full["f2"] + full["d2"]}
+    for name in [c for c in rundir.TIMESERIES_COLUMNS if c != "status"] + list(derived):
+        y_full = derived.get(name, full.get(name))
+        t, y = tr[name]
+        assert len(y) <= plot.MAX_POINTS + 2 * (n // chunk_rows + 2), name
+        assert np.all(np.diff(t) > 0), name
+        assert y.min() == y_full.min() and y.max() == y_full.max(), name
+        assert t[0] == full["t"][0] and t[-1] == full["t"][-1]
+    # full columns are accepted too
+    assert len(plot.tracking_figure(full, {}, {}).axes) == 3

@@ -1,6 +1,7 @@
 """Reading a run's time series for its figures (hydroarc.rundir.load_traces: the
-columns the figures need, min-max decimation) and drawing the figures side by side
-(hydroarc.figure_files.run_side_by_side): on a synthetic timeseries.csv, no binary.
+columns the figures need, min-max decimation, u_max) and drawing the figures side by
+side (hydroarc.figure_files.run_side_by_side): on a synthetic timeseries.csv, no
+binary. The traces of a real run: test_plot.py.
 """
 
 from __future__ import annotations
@@ -149,3 +150,25 @@ def test_jobs_setting_forces_either_way(monkeypatch):
     assert not figure_files._can_fork()
     monkeypatch.setenv(figure_files.JOBS_ENV, "2")
     assert figure_files._can_fork() == hasattr(os, "fork")
+
+
+def test_minmax_decimation_keeps_extrema():
+    rng = np.random.default_rng(1)
+    n = 100_000
+    t = np.arange(n) * 1e-4
+    y = rng.normal(0.0, 1e-5, n)
+    y[12_345], y[67_891] = 5e-3, -7e-3
+    td, yd = plot.minmax_decimate(t, y)
+    assert len(yd) <= plot.MAX_POINTS + 100
+    assert yd.max() == y.max() and yd.min() == y.min()
+    assert np.all(np.diff(td) > 0)
+    assert td[0] == t[0] and td[-1] == t[-1]
+    assert np.isin(td, t).all()
+    short_t, short_y = plot.minmax_decimate(t[:100], y[:100])
+    assert len(short_y) == 100
+
+
+def test_u_max_from_config():
+    assert rundir.u_max_from_config({"controller": {"u_max_V": 1.5}, "plant": {"u_max_V": 2}}) == 1.5
+    assert rundir.u_max_from_config({"plant": {"u_max_V": 2}}) == 2.0
+    assert rundir.u_max_from_config({}) is None
