@@ -28,7 +28,6 @@ from matplotlib.ticker import ScalarFormatter
 
 from hydroarc import rundir
 from hydroarc.figure_files import _STYLE, DPI, _new_figure, _save_both, save_figure  # noqa: F401
-from hydroarc.figure_files import run_side_by_side
 
 #: Size and resolution of the run figures: 1080 x 960 pixels.
 RUN_FIGSIZE_IN = (9.0, 8.0)
@@ -301,10 +300,8 @@ def plot_run(run_dir, traces: rundir.Traces | None = None) -> list[Path]:
     summary = rundir.read_summary(run_dir / rundir.SUMMARY) if (run_dir / rundir.SUMMARY).is_file() else {}
     config = rundir.read_config(run_dir / rundir.CONFIG) if (run_dir / rundir.CONFIG).is_file() else {}
     scenario = _scenario_name(run_dir, summary, config)
-    return run_side_by_side([  # the two figures on two cores
-        lambda: _save_both(tracking_figure(tr, summary, config, scenario), run_dir, FIG2_NAME),
-        lambda: _save_both(estimates_figure(tr, scenario), run_dir, FIG3_NAME),
-    ])
+    return (_save_both(tracking_figure(tr, summary, config, scenario), run_dir, FIG2_NAME)
+            + _save_both(estimates_figure(tr, scenario), run_dir, FIG3_NAME))
 
 
 # --------------------------------------------------------------------------- command line

@@ -1,12 +1,10 @@
 """Reading a run's time series for its figures (hydroarc.rundir.load_traces: the
-columns the figures need, min-max decimation, u_max) and drawing the figures side by
-side (hydroarc.figure_files.run_side_by_side): on a synthetic timeseries.csv, no
-binary. The traces of a real run: test_plot.py.
+columns the figures need, min-max decimation, u_max): on a synthetic
+timeseries.csv, no binary. The traces of a real run: test_plot.py.
 """
 
 from __future__ import annotations
 
-import os
 import sys
 from pathlib import Path
 
@@ -20,7 +18,7 @@ import matplotlib  # noqa: E402
 
 matplotlib.use("Agg")
 
-from hydroarc import figure_files, plot, rundir  # noqa: E402
+from hydroarc import plot, rundir  # noqa: E402
 
 #: Columns the engine writes after the known ones (output.columns may add them).
 EXTRA = ("theta_meas", "p_load_meas", "u_applied", "tau_d")
@@ -94,62 +92,6 @@ def test_a_row_of_another_width_is_refused(tmp_path):
     (tmp_path / rundir.TIMESERIES).write_text(f"{names}\n")
     with pytest.raises(ValueError, match="no data rows"):
         rundir.load_traces(tmp_path / rundir.TIMESERIES)
-
-
-def test_figures_side_by_side_are_those_drawn_one_after_the_other(run, tmp_path, monkeypatch):
-    a, b = tmp_path / "a", tmp_path / "b"
-    for d in (a, b):
-        d.mkdir()
-        for f in run.iterdir():
-            (d / f.name).write_bytes(f.read_bytes())
-    monkeypatch.setenv(figure_files.JOBS_ENV, "2")
-    written_a = plot.plot_run(a)  # forked
-    monkeypatch.setenv(figure_files.JOBS_ENV, "1")
-    written_b = plot.plot_run(b)
-    assert [p.name for p in written_a] == [p.name for p in written_b] == [
-        "fig2_tracking.png", "fig2_tracking.svg", "fig3_estimates.png", "fig3_estimates.svg"]
-    for name in (p.name for p in written_a):
-        assert (a / name).read_bytes() == (b / name).read_bytes(), name
-
-
-def _fails(exc: BaseException):
-    def task():
-        raise exc
-    return task
-
-
-@pytest.mark.parametrize("jobs", ["2", "1"])
-def test_side_by_side_raises_a_tasks_error_after_the_others(tmp_path, monkeypatch, jobs):
-    monkeypatch.setenv(figure_files.JOBS_ENV, jobs)
-    done = tmp_path / "done"
-
-    def writes():
-        done.write_text("x")
-        return [done]
-
-    assert figure_files.run_side_by_side([writes, lambda: [tmp_path / "b"]]) == [
-        done, tmp_path / "b"]
-    done.unlink()
-    with pytest.raises(ValueError, match="bad column"):
-        figure_files.run_side_by_side([writes, _fails(ValueError("bad column"))])
-    assert done.is_file()  # the other task still ran to its end
-    with pytest.raises(KeyError):
-        figure_files.run_side_by_side([_fails(KeyError("first")), writes])
-
-
-def test_side_by_side_child_that_dies_is_an_error(monkeypatch):
-    monkeypatch.setenv(figure_files.JOBS_ENV, "2")
-    if not figure_files._can_fork():
-        pytest.skip("no fork here: nothing runs in a child")
-    with pytest.raises(RuntimeError, match="ended without a result"):
-        figure_files.run_side_by_side([lambda: [], lambda: os._exit(3)])
-
-
-def test_jobs_setting_forces_either_way(monkeypatch):
-    monkeypatch.setenv(figure_files.JOBS_ENV, "1")
-    assert not figure_files._can_fork()
-    monkeypatch.setenv(figure_files.JOBS_ENV, "2")
-    assert figure_files._can_fork() == hasattr(os, "fork")
 
 
 def test_minmax_decimation_keeps_extrema():
