@@ -18,6 +18,7 @@
 
 #include "hydroarc/sim/scenario_schema.hpp"
 #include "registry.hpp"
+#include "shared/toml_text.hpp"
 
 namespace hydroarc {
 
@@ -29,25 +30,7 @@ using config_detail::registry;
 using config_detail::Spec;
 using config_detail::table;
 
-std::string describe(const toml::node& n) {
-  std::ostringstream os;
-  if (n.is_string()) {
-    os << '"' << n.as_string()->get() << '"';
-  } else if (n.is_floating_point()) {
-    os << formatDouble(n.as_floating_point()->get());
-  } else if (n.is_array()) {
-    os << "(an array)";
-  } else if (n.is_table()) {
-    os << "(a table)";
-  } else if (const auto* i = n.as_integer()) {
-    os << i->get();
-  } else if (const auto* b = n.as_boolean()) {
-    os << (b->get() ? "true" : "false");
-  } else {
-    os << "(a date or time)";
-  }
-  return os.str();
-}
+using toml_text::describe;
 
 void applyNode(Scenario& sc, const std::string& key, const toml::node& n) {
   const Spec* spec = registry().find(key);
@@ -133,17 +116,7 @@ Scenario loadScenarioFile(const std::string& path) {
 }
 
 void applyScenarioString(Scenario& sc, std::string_view toml_text, std::string_view source_name) {
-  toml::table t;
-  try {
-    t = toml::parse(toml_text, source_name);
-  } catch (const toml::parse_error& e) {
-    // file:line:column and the parser's own words, as a compiler reports.
-    const auto& b = e.source().begin;
-    throw ConfigError::syntax(
-        std::string(source_name) + ":" + std::to_string(b.line) + ":" + std::to_string(b.column),
-        std::string(e.description()));
-  }
-  applyTable(sc, t, "");
+  applyTable(sc, toml_text::parse(toml_text, source_name), "");
 }
 
 void applyScenarioFile(Scenario& sc, const std::string& path) {
@@ -197,9 +170,7 @@ void applyOverride(Scenario& sc, std::string_view assignment) {
   std::string doc = "v = " + text;
   if ((spec->type == ParamType::kString || spec->type == ParamType::kChoice) &&
       (text.empty() || (text.front() != '"' && text.front() != '\''))) {
-    std::ostringstream os;
-    os << "v = " << toml::value<std::string>(text);
-    doc = os.str();
+    doc = "v = " + toml_text::tomlString(text);
   }
   toml::table t;
   try {

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "hydroarc/sim/scenario_schema.hpp"
+#include "shared/toml_text.hpp"
 
 namespace hydroarc::config_detail {
 
@@ -166,11 +167,8 @@ std::string currentValue(const Spec& s, const Scenario& sc_in) {
       return std::to_string(s.integer(sc));
     case ParamType::kBool:
       return s.boolean(sc) ? "true" : "false";
-    case ParamType::kString: {
-      std::ostringstream os;
-      os << toml::value<std::string>(s.text(sc));
-      return os.str();
-    }
+    case ParamType::kString:
+      return toml_text::tomlString(s.text(sc));
     case ParamType::kChoice: {
       // Built in place: GCC 12's -Wrestrict misfires on "\"" + std::string (PR 105329).
       std::string v(1, '"');

@@ -42,6 +42,62 @@
 
 namespace hydroarc {
 
+/// What a spec key holds (its TOML type), for parsing, --set and the docs.
+enum class SpecValue {
+  kString,
+  kStrings,  ///< an array of strings (--set takes one bare value as an array of one)
+  kInteger,
+  kNumber,
+  kNumbers,  ///< a number, or an array of one number per key
+  kBool,
+  kValues,  ///< an array of numbers, strings or booleans
+};
+
+/// One key of the spec schema.
+struct SpecKey {
+  std::string_view name;
+  SpecValue value;
+  std::string_view default_text;  ///< as docs/campaigns.md shows it ("required": none)
+  std::string_view description;
+};
+
+// The spec's schema (X: name, value, default, description): the [campaign]
+// table's keys and those of each [[draw]] table. parseCampaignSpec, --set, the
+// key lists of its errors and docs/campaigns.md's key table (tested equal) all
+// come from these lists.
+#define HYDROARC_CAMPAIGN_SPEC_KEYS(X)                                                          \
+  X(name, kString, "the file's stem",                                                           \
+    "the campaign's name: letters, digits, _ . + - (tune --campaign writes OUT/<name>)")        \
+  X(base, kString, "required", "a scenario TOML file or a suite folder (relative to the spec)") \
+  X(controllers, kStrings, "[\"all\"]", "controller names (controller.type) or [\"all\"]")      \
+  X(tuned, kString, "as compare picks",                                                         \
+    "the tuned gains' root folder (relative to the spec); \"\" = the controllers' defaults")    \
+  X(samples, kInteger, "required", "the number of drawn plants, 1 to 1e9")                      \
+  X(seed, kInteger, "1", "the seed of every draw (>= 0)")                                       \
+  X(set, kStrings, "[]", "scenario overrides, key=value, applied to every base")                \
+  X(tune_samples, kInteger, "16", "hydroarc tune --campaign: plants per candidate, 1 to 1e5")   \
+  X(format, kString, "\"csv\"", "\"csv\" (runs.csv) or \"hdf5\" (runs.h5)")
+#define HYDROARC_DRAW_SPEC_KEYS(X)                                                               \
+  X(key, kString, "required, or keys", "the scenario key drawn (hydroarc keys)")                 \
+  X(keys, kStrings, "required, or key", "several keys that take one drawn number")               \
+  X(name, kString, "the key(s), joined by +", "its column in runs.csv")                          \
+  X(dist, kString, "required", "uniform, log_uniform, normal, integer or choice")                \
+  X(low, kNumber, "required but for normal", "the lower bound (normal: optional truncation)")    \
+  X(high, kNumber, "required but for normal", "the upper bound (normal: optional truncation)")   \
+  X(mean, kNumber, "required for normal", "normal: the mean")                                    \
+  X(std, kNumber, "required for normal", "normal: the standard deviation (> 0)")                 \
+  X(values, kValues, "required for choice", "choice: the values (numbers, strings or booleans)") \
+  X(relative, kBool, "false", "value = base value x drawn number (x nominal; real keys only)")   \
+  X(scale, kNumbers, "1", "absolute draws: value = offset + scale x drawn number (one per key)") \
+  X(offset, kNumbers, "0", "absolute draws: the offset (one per key)")
+
+#define HYDROARC_SPEC_KEY_ENTRY(name, value, default_text, description) \
+  SpecKey{#name, SpecValue::value, default_text, description},
+inline constexpr SpecKey kCampaignSpecKeys[] = {
+    HYDROARC_CAMPAIGN_SPEC_KEYS(HYDROARC_SPEC_KEY_ENTRY)};
+inline constexpr SpecKey kDrawSpecKeys[] = {HYDROARC_DRAW_SPEC_KEYS(HYDROARC_SPEC_KEY_ENTRY)};
+#undef HYDROARC_SPEC_KEY_ENTRY
+
 enum class DrawDist { kUniform, kLogUniform, kNormal, kInteger, kChoice };
 
 std::string_view drawDistName(DrawDist d);

@@ -1,0 +1,50 @@
+#pragma once
+// The config layer's TOML helpers, shared privately with the app layer (the
+// campaign spec reads TOML with the scenario's rules): one way to show a value
+// in an error, one TOML string quoting, one conversion of a syntax error. Not
+// installed, not a layer's public header: it needs toml++, which every layer
+// links privately.
+
+#include <toml++/toml.h>
+
+#include <sstream>
+#include <string>
+#include <string_view>
+
+#include "hydroarc/io/config.hpp"
+
+namespace hydroarc::toml_text {
+
+/// s as a TOML basic string ("..." with TOML's escapes).
+inline std::string tomlString(std::string_view s) {
+  std::ostringstream os;
+  os << toml::value<std::string>(std::string(s));
+  return os.str();
+}
+
+/// A value as an error message shows it: strings quoted, numbers in shortest
+/// round-trip form, an array or a table named.
+inline std::string describe(const toml::node& n) {
+  if (const auto* s = n.as_string()) return tomlString(s->get());
+  if (const auto* f = n.as_floating_point()) return formatDouble(f->get());
+  if (const auto* i = n.as_integer()) return std::to_string(i->get());
+  if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (n.is_array()) return "(an array)";
+  if (n.is_table()) return "(a table)";
+  return "(a date or time)";
+}
+
+/// Parses a TOML document; a syntax error is a ConfigError naming
+/// source:line:column with the parser's own words, as a compiler reports.
+inline toml::table parse(std::string_view text, std::string_view source) {
+  try {
+    return toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ConfigError::syntax(
+        std::string(source) + ":" + std::to_string(b.line) + ":" + std::to_string(b.column),
+        std::string(e.description()));
+  }
+}
+
+}  // namespace hydroarc::toml_text
