@@ -45,7 +45,10 @@ endif()
 #   hydroarc::model      the plant physics, sensors and signals (never control/)
 #   hydroarc::sim        scenario, closed loop, plant simulator, controller factory
 #   hydroarc::config     the scenario schema as TOML files and --set (toml++)
-#   hydroarc::app        outputs, progress, tuning, comparison (threads)
+#   hydroarc::outputs    run directories, time-series writers, progress (threads, HDF5)
+#   hydroarc::eval       thread pool, tuner, profiles, comparison
+#   hydroarc::campaign   campaign specs, draws, engine, aggregates, robust tuning
+#   hydroarc::app        the three above
 #   hydroarc::c          the C library: core + sim + config, nothing of app
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 include(cmake/HydroarcLayer.cmake)
@@ -57,6 +60,20 @@ add_subdirectory(src/core)
 add_subdirectory(src/model)
 add_subdirectory(src/sim)
 add_subdirectory(src/config)
+# MPI (OpenMPI from Debian): the campaign engine across ranks, in the CLI only
+# (hydroarc_campaign_mpi, src/app/campaign; HYDROARC_WITH_MPI is defined for the
+# CLI, never for a library layer).
+option(HYDROARC_MPI "Build hydroarc campaign with MPI when MPI is found" ON)
+if(HYDROARC_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+if(HYDROARC_MPI AND MPI_CXX_FOUND)
+  set(HYDROARC_WITH_MPI ON)
+  message(STATUS "hydroarc campaign: MPI ${MPI_CXX_VERSION} (mpiexec: ${MPIEXEC_EXECUTABLE})")
+else()
+  set(HYDROARC_WITH_MPI OFF)
+  message(STATUS "hydroarc campaign: threads only (no MPI found)")
+endif()
 add_subdirectory(src/app)
 add_subdirectory(src/capi)
 add_subdirectory(src/matlab)  # hydroarc_mex.mex when Octave is found (HYDROARC_BUILD_OCTAVE)
@@ -74,21 +91,9 @@ add_executable(hydroarc_cli apps/cli/main.cpp apps/cli/common.cpp apps/cli/run.c
 set_target_properties(hydroarc_cli PROPERTIES OUTPUT_NAME hydroarc)
 target_link_libraries(hydroarc_cli PRIVATE hydroarc::app CLI11::CLI11)
 target_compile_options(hydroarc_cli PRIVATE ${HYDROARC_WARNINGS})
-# MPI (OpenMPI from Debian): the campaign engine across ranks, in the CLI only
-# (HYDROARC_WITH_MPI is defined for the CLI, never for a library layer).
-option(HYDROARC_MPI "Build hydroarc campaign with MPI when MPI is found" ON)
-if(HYDROARC_MPI)
-  find_package(MPI COMPONENTS CXX)
-endif()
-if(HYDROARC_MPI AND MPI_CXX_FOUND)
-  target_sources(hydroarc_cli PRIVATE src/app/campaign/mpi_backend.cpp)
-  target_link_libraries(hydroarc_cli PRIVATE MPI::MPI_CXX)
+if(TARGET hydroarc_campaign_mpi)
+  target_link_libraries(hydroarc_cli PRIVATE hydroarc_campaign_mpi)
   target_compile_definitions(hydroarc_cli PRIVATE HYDROARC_WITH_MPI)
-  set(HYDROARC_WITH_MPI ON)
-  message(STATUS "hydroarc campaign: MPI ${MPI_CXX_VERSION} (mpiexec: ${MPIEXEC_EXECUTABLE})")
-else()
-  set(HYDROARC_WITH_MPI OFF)
-  message(STATUS "hydroarc campaign: threads only (no MPI found)")
 endif()
 # `hydroarc plot DIR` runs this interpreter on the source tree's python/ package.
 target_compile_definitions(hydroarc_cli PRIVATE

@@ -1,7 +1,7 @@
 # cmake --install BUILD --prefix P: the headers (each layer's file set and the
 # generated hydroarc/version.hpp), every layer's library (static; the C library
 # shared), the hydroarc command line, a CMake package (find_package(hydroarc):
-# hydroarc::interface, core, model, sim, config, app, c) and hydroarc.pc for the
+# hydroarc::interface, core, model, sim, config, outputs, eval, campaign, app, c) and hydroarc.pc for the
 # C library.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -9,7 +9,7 @@ include(CMakePackageConfigHelpers)
 set(HYDROARC_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/hydroarc)
 
 install(TARGETS hydroarc_interface hydroarc_core hydroarc_model hydroarc_sim hydroarc_config
-                hydroarc_app hydroarc_c
+                hydroarc_outputs hydroarc_eval hydroarc_campaign hydroarc_app hydroarc_c
   EXPORT hydroarcTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

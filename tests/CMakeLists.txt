@@ -177,10 +177,12 @@ if(HYDROARC_BUILD_PYTHON)
 endif()
 
 # Layering enforced by the build: a layer sees only the headers of the layers
-# it links. The first two probes must fail to compile, for exactly the header
-# they reach for; the third (the same includes through hydroarc::sim) must build.
+# it links. The four probes must fail to compile, for exactly the header they
+# reach for; the last (core's and model's headers through hydroarc::sim) must build.
 foreach(probe core_includes_model:core:hydroarc/model/swing_cylinder.hpp
-              model_includes_control:model:hydroarc/control/controller.hpp)
+              model_includes_control:model:hydroarc/control/controller.hpp
+              outputs_includes_eval:outputs:hydroarc/eval/tuning.hpp
+              eval_includes_campaign:eval:hydroarc/campaign/engine.hpp)
   string(REPLACE ":" ";" parts ${probe})
   list(GET parts 0 name)
   list(GET parts 1 layer)
@@ -196,4 +198,5 @@ target_link_libraries(layering_sim_includes_both PRIVATE hydroarc::sim)
 add_test(NAME layering.sim_includes_both
   COMMAND ${CMAKE_COMMAND} --build ${CMAKE_BINARY_DIR} --target layering_sim_includes_both)
 set_tests_properties(layering.core_includes_model layering.model_includes_control
+  layering.outputs_includes_eval layering.eval_includes_campaign
   layering.sim_includes_both PROPERTIES RESOURCE_LOCK build_tree)

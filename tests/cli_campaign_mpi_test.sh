@@ -64,10 +64,11 @@ timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 -
 check "mpirun --resume: exit 0" "[ $? -eq 0 ]"
 check "mpirun --resume: runs.csv == uninterrupted" "cmp -s '$tmp/cut/runs.csv' '$tmp/whole/runs.csv'"
 
-# SIGTERM to one worker rank only (a job manager's signal to one node): the whole
-# campaign stops (no more items are handed out), rank 0 publishes nothing, says why
-# and exits 143; --resume gives the uninterrupted runs.csv. (Before: rank 0 tried to
-# publish with the worker's items missing and aborted the job.)
+# One rank stopped from outside, then --resume under mpirun:
+#   signal_rank1 SIGNAL NAME "WHAT": starts a 2-rank campaign into $tmp/NAME, sends
+#   SIGNAL to rank 1 only once 12 rows are journaled, and checks what every stop
+#   must give (nothing published, the rows kept, --resume == uninterrupted); the exit
+#   code is left in $rc and rank 0's output in $tmp/NAME.out for the caller's checks.
 rank_pid() {  # the pid of rank $1 of the campaign writing --out $2
   for p in $(pgrep -f "campaign $spec.*--out $2"); do
     if tr '\0' '\n' < "/proc/$p/environ" 2> /dev/null | grep -qx "OMPI_COMM_WORLD_RANK=$1"; then
@@ -75,26 +76,37 @@ rank_pid() {  # the pid of rank $1 of the campaign writing --out $2
     fi
   done
 }
-"${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --out "$tmp/worker" \
-  > "$tmp/worker.out" 2>&1 &
-pid=$!
-journal="$tmp/.worker.journal.csv"
-wait_for_lines "$journal" 12
-victim=$(rank_pid 1 "$tmp/worker")
-check "worker SIGTERM: rank 1 found" "[ -n '$victim' ]"
-[ -n "$victim" ] && kill -TERM "$victim"
-wait $pid
-rc=$?
+signal_rank1() {
+  local sig=$1 name=$2 what=$3
+  "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --out "$tmp/$name" \
+    > "$tmp/$name.out" 2>&1 &
+  local job=$!
+  local journal="$tmp/.$name.journal.csv"
+  wait_for_lines "$journal" 12
+  local victim
+  victim=$(rank_pid 1 "$tmp/$name")
+  check "$what: rank 1 found" "[ -n '$victim' ]"
+  [ -n "$victim" ] && kill "-$sig" "$victim"
+  wait $job
+  rc=$?
+  check "$what: nothing published" "[ ! -e '$tmp/$name' ]"
+  check "$what: the journal holds rows" "[ \$(wc -l < '$journal') -ge 12 ]"
+  local status=$rc
+  timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --resume \
+    --out "$tmp/$name" > "$tmp/${name}_resume.out" 2>&1
+  check "$what, --resume: exit 0" "[ $? -eq 0 ]"
+  check "$what, --resume: runs.csv == uninterrupted" \
+    "cmp -s '$tmp/$name/runs.csv' '$tmp/whole/runs.csv'"
+  rc=$status
+}
+
+# SIGTERM to one worker rank only (a job manager's signal to one node): the whole
+# campaign stops (no more items are handed out), rank 0 says why and exits 143.
+# (Before: rank 0 tried to publish with the worker's items missing and aborted the job.)
+signal_rank1 TERM worker "worker SIGTERM"
 check "worker SIGTERM: exit 143" "[ $rc -eq 143 ]"
-check "worker SIGTERM: nothing published" "[ ! -e '$tmp/worker' ]"
 check "worker SIGTERM: rank 0 says another rank stopped it" \
   "grep -q 'signal 15 on another rank' '$tmp/worker.out'"
-check "worker SIGTERM: the journal holds rows" "[ \$(wc -l < '$journal') -ge 12 ]"
-timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --resume \
-  --out "$tmp/worker" > "$tmp/worker_resume.out" 2>&1
-check "worker SIGTERM, --resume: exit 0" "[ $? -eq 0 ]"
-check "worker SIGTERM, --resume: runs.csv == uninterrupted" \
-  "cmp -s '$tmp/worker/runs.csv' '$tmp/whole/runs.csv'"
 
 # --set of a key no controller of the campaign reads: warned once, by rank 0.
 timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${small[@]}" --set pid.kp=1 \
@@ -103,21 +115,6 @@ check "mpirun --set warning: exit 0" "[ $? -eq 0 ]"
 check "mpirun --set warning: said once" "[ \$(grep -c 'has no effect' '$tmp/warn.out') -eq 1 ]"
 
 # A rank killed outright (SIGKILL, as a lost node): mpirun ends the job, the rows in the
-# journal stay (a torn last line is dropped), --resume gives the uninterrupted runs.csv.
-"${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --out "$tmp/killed" \
-  > "$tmp/killed.out" 2>&1 &
-pid=$!
-journal="$tmp/.killed.journal.csv"
-wait_for_lines "$journal" 12
-victim=$(rank_pid 1 "$tmp/killed")
-check "killed rank: rank 1 found" "[ -n '$victim' ]"
-[ -n "$victim" ] && kill -KILL "$victim"
-wait $pid
-check "killed rank: the job ended unpublished" "[ ! -e '$tmp/killed' ]"
-check "killed rank: the journal holds rows" "[ \$(wc -l < '$journal') -ge 12 ]"
-timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${long[@]}" --threads 1 --resume \
-  --out "$tmp/killed" > "$tmp/killed_resume.out" 2>&1
-check "killed rank, --resume: exit 0" "[ $? -eq 0 ]"
-check "killed rank, --resume: runs.csv == uninterrupted" \
-  "cmp -s '$tmp/killed/runs.csv' '$tmp/whole/runs.csv'"
+# journal stay (a torn last line is dropped).
+signal_rank1 KILL killed "killed rank"
 exit $fail

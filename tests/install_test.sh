@@ -40,7 +40,7 @@ for f in bin/hydroarc include/hydroarc/hydroarc.h include/hydroarc/version.hpp \
   include/hydroarc/eval/tuning.hpp share/bash-completion/completions/hydroarc; do
   check "installed $f" "[ -f '$prefix/$f' ]"
 done
-for l in core model sim config app; do
+for l in core model sim config outputs eval campaign; do
   check "installed libhydroarc_$l.a" "[ -f '$libdir/libhydroarc_$l.a' ]"
 done
 for f in hydroarcConfig.cmake hydroarcConfigVersion.cmake hydroarcTargets.cmake; do
@@ -105,7 +105,9 @@ check "export: hydroarc::core links hydroarc::interface and Eigen3::Eigen" \
   "link_props hydroarc::core | grep -q 'INTERFACE_LINK_LIBRARIES \"hydroarc::interface;Eigen3::Eigen'"
 # The pattern does see toml++ and threads where they belong.
 check "export: hydroarc::config names tomlplusplus" "link_props hydroarc::config | grep -qi toml"
-check "export: hydroarc::app names Threads" "link_props hydroarc::app | grep -qi thread"
+check "export: hydroarc::outputs names Threads" "link_props hydroarc::outputs | grep -qi thread"
+check "export: hydroarc::app is the campaign layer and below" \
+  "link_props hydroarc::app | grep -q 'hydroarc::campaign'"
 queue=(hydroarc::core)
 seen=" "
 while [ ${#queue[@]} -gt 0 ]; do
@@ -130,7 +132,7 @@ forbidden='hydroarc::(\(anonymous namespace\)::)?(tune[A-Za-z]*|tuning[A-Za-z]*|
 check "libhydroarc_c.so: no tuner, comparison or thread-pool symbol by name" \
   "! grep -Eq '$forbidden' '$tmp/c.syms'"
 # And, by construction, none of the global functions those files define.
-nm -C --defined-only -A "$libdir/libhydroarc_app.a" |
+nm -C --defined-only -A "$libdir/libhydroarc_eval.a" |
   grep -E '(parallel|tuning|comparison|starting_gains|profiles)\.cpp\.o: *[0-9a-f]+ T hydroarc::' |
   sed -E 's/^[^ ]* T //' | sort -u > "$tmp/app.syms"
 check "app's eval objects define global functions ($(wc -l < "$tmp/app.syms"))" \

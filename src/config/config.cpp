@@ -12,6 +12,7 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <type_traits>
 #include <utility>
@@ -40,16 +41,9 @@ void applyNode(Scenario& sc, const std::string& key, const toml::node& n) {
   const std::string shown = describe(n);
   switch (spec->type) {
     case ParamType::kReal: {
-      double v = 0.0;
-      if (const auto* f = n.as_floating_point()) {
-        v = f->get();
-      } else if (const auto* i = n.as_integer()) {
-        v = static_cast<double>(i->get());
-      } else {
-        throw ConfigError(key, shown, spec->allowed);
-      }
-      if (!spec->info.range.contains(v)) throw ConfigError(key, shown, spec->allowed);
-      spec->real(sc) = v;
+      const std::optional<double> v = toml_text::asNumber(n);
+      if (!v || !spec->info.range.contains(*v)) throw ConfigError(key, shown, spec->allowed);
+      spec->real(sc) = *v;
       break;
     }
     case ParamType::kInteger: {

@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <thread>
 
-#include "../io/os_io.hpp"
+#include "hydroarc/io/os_io.hpp"
 #include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"

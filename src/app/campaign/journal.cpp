@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "../io/os_io.hpp"
+#include "hydroarc/io/os_io.hpp"
 #include "hydroarc/campaign/engine.hpp"
 #include "hydroarc/io/config.hpp"
 

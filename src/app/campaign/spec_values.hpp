@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -49,16 +50,9 @@ inline std::string text(const toml::node& n, const std::string& key) {
 }
 
 inline double number(const toml::node& n, const std::string& key) {
-  double v = 0.0;
-  if (const auto* f = n.as_floating_point()) {
-    v = f->get();
-  } else if (const auto* i = n.as_integer()) {
-    v = static_cast<double>(i->get());
-  } else {
-    throw ConfigError(key, describe(n), "a finite number");
-  }
-  if (!std::isfinite(v)) throw ConfigError(key, describe(n), "a finite number");
-  return v;
+  const std::optional<double> v = toml_text::asNumber(n);
+  if (!v || !std::isfinite(*v)) throw ConfigError(key, describe(n), "a finite number");
+  return *v;
 }
 
 inline std::int64_t integer(const toml::node& n, const std::string& key, std::int64_t lo,

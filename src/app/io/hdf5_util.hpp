@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "os_io.hpp"
+#include "hydroarc/io/os_io.hpp"
 
 namespace hydroarc::io_detail {
 

@@ -13,7 +13,7 @@
 #include <stdexcept>
 
 #include "hydroarc/params/param.hpp"
-#include "os_io.hpp"
+#include "hydroarc/io/os_io.hpp"
 
 namespace hydroarc {
 namespace fs = std::filesystem;

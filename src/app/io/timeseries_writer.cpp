@@ -17,7 +17,7 @@
 #include <thread>
 
 #include "hdf5_util.hpp"
-#include "os_io.hpp"
+#include "hydroarc/io/os_io.hpp"
 
 namespace hydroarc {
 namespace fs = std::filesystem;

@@ -7,6 +7,7 @@
 
 #include <toml++/toml.h>
 
+#include <optional>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -15,23 +16,31 @@
 
 namespace hydroarc::toml_text {
 
-/// s as a TOML basic string ("..." with TOML's escapes).
+/// s as TOML writes a string (a literal '...' where it can, else "..." with escapes).
 inline std::string tomlString(std::string_view s) {
   std::ostringstream os;
   os << toml::value<std::string>(std::string(s));
   return os.str();
 }
 
-/// A value as an error message shows it: strings quoted, numbers in shortest
-/// round-trip form, an array or a table named.
+/// A value as an error message shows it: a string in double quotes (as
+/// written, for the reader to find it), numbers in shortest round-trip form, an
+/// array or a table named.
 inline std::string describe(const toml::node& n) {
-  if (const auto* s = n.as_string()) return tomlString(s->get());
+  if (const auto* s = n.as_string()) return '"' + s->get() + '"';
   if (const auto* f = n.as_floating_point()) return formatDouble(f->get());
   if (const auto* i = n.as_integer()) return std::to_string(i->get());
   if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
   if (n.is_array()) return "(an array)";
   if (n.is_table()) return "(a table)";
   return "(a date or time)";
+}
+
+/// A number (a float, or an integer as a double), or nothing for another type.
+inline std::optional<double> asNumber(const toml::node& n) {
+  if (const auto* f = n.as_floating_point()) return f->get();
+  if (const auto* i = n.as_integer()) return static_cast<double>(i->get());
+  return std::nullopt;
 }
 
 /// Parses a TOML document; a syntax error is a ConfigError naming

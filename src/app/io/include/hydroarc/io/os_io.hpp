@@ -1,6 +1,6 @@
 #pragma once
-// Small POSIX helpers of the output writers and the run directory (private to
-// src/app/io): the operating system's reason in every error message.
+// Small POSIX helpers of the output writers, the run directory and the
+// campaign's journal: the operating system's reason in every error message.
 
 #include <unistd.h>
 
