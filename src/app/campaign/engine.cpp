@@ -17,37 +17,17 @@
 #include <stdexcept>
 #include <thread>
 
-#include "hydroarc/io/os_io.hpp"
 #include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/io/os_io.hpp"
+#include "hydroarc/io/output.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 
 namespace hydroarc {
 namespace fs = std::filesystem;
 using io_detail::throwOs;
-
-namespace {
-
-std::string jsonString(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char buf[8];
-      std::snprintf(buf, sizeof buf, "\\u%04x", c);
-      o += buf;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
-
-}  // namespace
 
 // --------------------------------------------------------------------------- threads
 
@@ -156,8 +136,7 @@ void CampaignRun::noteStop(int signo) {
 }
 
 int CampaignRun::stopSignal() const {
-  const int here = opt_.stop.signal();
-  return here != 0 ? here : remote_stop_.load();
+  return stopToken().signal();
 }
 
 bool CampaignRun::complete() const {
@@ -168,7 +147,7 @@ void CampaignRun::cancelProgress() {
   if (progress_) progress_->cancel();
 }
 
-void CampaignRun::publish(const std::function<void(const RunRow&)>& each_row) {
+void CampaignRun::publish() {
   if (progress_) progress_->finish();
   const std::size_t n = plan_.itemCount();
   if (journal_->finished() != n) throw std::logic_error("campaign: publishing with items missing");
@@ -179,13 +158,26 @@ void CampaignRun::publish(const std::function<void(const RunRow&)>& each_row) {
   outcomes.reserve(n);
   std::vector<RunRow> table_rows;  // runs.h5 only: its columns are built in memory
   if (hdf5) table_rows.reserve(n);
+  // runs.csv through one descriptor, in blocks of 1 MiB (the time series' way):
+  // a write error names the file and the system's reason.
   const fs::path runs_path = dir_->tempDir() / "runs.csv";
-  std::ofstream runs;
+  int runs_fd = -1;
+  std::string block;
+  const auto flush = [&] {
+    io_detail::writeAll(runs_fd, block.data(), block.size(), runs_path);
+    block.clear();
+  };
   if (!hdf5) {
-    runs.open(runs_path, std::ios::binary);
-    if (!runs) throwOs("cannot create", runs_path, errno);
-    runs << runsCsvHeader(plan_) << '\n';
+    runs_fd = ::open(runs_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (runs_fd < 0) throwOs("cannot create", runs_path, errno);
+    block = runsCsvHeader(plan_) + "\n";
   }
+  struct Closer {
+    int& fd;
+    ~Closer() {
+      if (fd >= 0) ::close(fd);
+    }
+  } closer{runs_fd};
   long counts[kRunStatusNames.size()] = {};
   row_count_ = n;
   failed_count_ = 0;
@@ -196,13 +188,18 @@ void CampaignRun::publish(const std::function<void(const RunRow&)>& each_row) {
     outcomes.push_back(outcomeOf(r));
     ++counts[static_cast<int>(r.status)];
     if (r.status == RunStatus::kFailed && failed_count_++ == 0) first_failure_ = r.message;
-    if (!hdf5) runs << line << '\n';
-    if (each_row) each_row(r);
+    if (!hdf5) {
+      block += line;
+      block += '\n';
+      if (block.size() >= (std::size_t{1} << 20)) flush();
+    }
     if (hdf5) table_rows.push_back(std::move(r));
   }
   if (!hdf5) {
-    runs.close();
-    if (!runs) throwOs("cannot write", runs_path, errno != 0 ? errno : EIO);
+    flush();
+    const int fd = runs_fd;
+    runs_fd = -1;
+    if (::close(fd) != 0) throwOs("cannot write", runs_path, errno);
   }
   aggregate_ = aggregateCampaign(plan_, outcomes);
   std::string json = "{\n  \"campaign\": " + jsonString(plan_.spec.name) +

@@ -8,12 +8,13 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
-#include "hydroarc/io/os_io.hpp"
 #include "hydroarc/campaign/engine.hpp"
 #include "hydroarc/io/config.hpp"
+#include "hydroarc/io/os_io.hpp"
 
 namespace hydroarc {
 namespace fs = std::filesystem;
@@ -115,6 +116,8 @@ Journal::Journal(const fs::path& final_dir, const CampaignPlan& plan, bool resum
       }
       if (!good) ++dropped_;
     }
+    // A read error is not the end of the file: cutting there would lose rows.
+    if (in.bad()) throwOs("cannot read the journal", path_, errno != 0 ? errno : EIO);
     if (!resume && whole_lines > 0) {
       throw ConfigError("--out", "\"" + final_dir.string() + "\"",
                         "a directory without an unfinished campaign: its journal '" +
@@ -156,9 +159,9 @@ void Journal::writeAt(const std::string& text) {
   std::size_t n = text.size();
   while (n > 0) {
     const ssize_t w = ::pwrite(fd_, p, n, static_cast<off_t>(end_));
-    if (w < 0) {
-      if (errno == EINTR) continue;
-      throwOs("cannot write the journal", path_, errno);
+    if (w <= 0) {
+      if (w < 0 && errno == EINTR) continue;
+      throwOs("cannot write the journal", path_, w < 0 ? errno : EIO);
     }
     p += w;
     n -= static_cast<std::size_t>(w);
@@ -167,6 +170,10 @@ void Journal::writeAt(const std::string& text) {
 }
 
 void Journal::append(std::size_t index, const std::string& row) {
+  if (row.empty() || row.size() > std::numeric_limits<std::uint32_t>::max()) {
+    throw std::length_error("campaign journal: a row of " + std::to_string(row.size()) +
+                            " bytes (1 to 4 GB allowed)");
+  }
   std::lock_guard<std::mutex> lock(*mu_);
   if (lengths_[index] != 0) return;
   const std::uint64_t start = end_;

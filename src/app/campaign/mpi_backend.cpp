@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -24,6 +25,9 @@ namespace {
 constexpr int kTagRequest = 1;  // worker -> 0: rows finished (text), wants more work
 constexpr int kTagWork = 2;     // 0 -> worker: item indices (uint64), none = no more
 constexpr int kTagFinal = 3;    // worker -> 0: its stop signal (0: none), then the last rows
+// In a kTagWork reply instead of items: {kStopItem, signal}, the campaign was
+// stopped (a signal on another rank): drop the queue, stop the runs in flight.
+constexpr std::uint64_t kStopItem = ~std::uint64_t{0};
 
 /// Rows as text: "index<TAB>row\n" each (a row holds no tab or newline).
 std::string packRows(const std::vector<std::pair<std::size_t, std::string>>& rows) {
@@ -65,11 +69,13 @@ std::string recvText(const MPI_Status& st) {
 int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun& run, int size) {
   const auto t0 = std::chrono::steady_clock::now();
   std::exception_ptr local_error;
+  unsigned ran = 0;
   std::thread local([&] {
     try {
-      runItems(
+      // run.stopToken(): a stop noted from a worker stops the runs in flight here too.
+      ran = runItems(
           plan, opt.threads, run.pendingCount(), [&run] { return run.next(); },
-          [&run](std::size_t i, const std::string& row) { run.record(i, row); }, opt.stop);
+          [&run](std::size_t i, const std::string& row) { run.record(i, row); }, run.stopToken());
     } catch (...) {
       local_error = std::current_exception();
     }
@@ -95,7 +101,11 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
     for (const auto& [i, line] : unpackRows(rows)) run.record(i, line);
     if (st.MPI_TAG == kTagRequest) {
       std::vector<std::uint64_t> chunk;
-      for (std::size_t i : run.nextChunk(wanted)) chunk.push_back(i);
+      if (const int signo = run.stopSignal(); signo != 0) {
+        chunk = {kStopItem, static_cast<std::uint64_t>(signo)};
+      } else {
+        for (std::size_t i : run.nextChunk(wanted)) chunk.push_back(i);
+      }
       MPI_Send(chunk.data(), static_cast<int>(chunk.size()), MPI_UINT64_T, st.MPI_SOURCE, kTagWork,
                MPI_COMM_WORLD);
     } else if (st.MPI_TAG == kTagFinal) {
@@ -106,12 +116,15 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
   if (local_error) std::rethrow_exception(local_error);
   return finishCampaign(
       run, plan, opt, t0,
-      std::to_string(size) + " ranks x " + describeThreads(opt.threads, plan.itemCount()));
+      std::to_string(size) + " ranks x " + describeThreads(opt.threads, plan.itemCount(), ran));
 }
 
 /// Any other rank: worker threads on a local queue, refilled from rank 0.
 int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   const unsigned threads = resolveThreads(opt.threads, plan.itemCount());
+  // This rank's signal, or the stop rank 0 sends when another rank was stopped.
+  std::atomic<int> told_stop{0};
+  const StopToken stop = opt.stop.orWhen(&told_stop);
   std::mutex mu;
   std::condition_variable cv;
   std::deque<std::size_t> queue;
@@ -121,8 +134,8 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   const auto next = [&]() -> std::optional<std::size_t> {
     std::unique_lock<std::mutex> lock(mu);
     cv.notify_all();  // the main thread may want to refill
-    cv.wait(lock, [&] { return !queue.empty() || no_more || opt.stop.requested(); });
-    if (queue.empty() || opt.stop.requested()) return std::nullopt;
+    cv.wait(lock, [&] { return !queue.empty() || no_more || stop.requested(); });
+    if (queue.empty() || stop.requested()) return std::nullopt;
     const std::size_t i = queue.front();
     queue.pop_front();
     return i;
@@ -135,7 +148,7 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   std::exception_ptr error;
   std::thread pool([&] {
     try {
-      runItems(plan, threads, plan.itemCount(), next, finished, opt.stop);
+      runItems(plan, threads, plan.itemCount(), next, finished, stop);
     } catch (...) {
       error = std::current_exception();
     }
@@ -149,14 +162,14 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
     // Refill when fewer items are queued than threads; otherwise wait (rows
     // travel with the next request, or with the final message).
     cv.wait_for(lock, std::chrono::milliseconds(50), [&] {
-      return running == 0 || (!no_more && queue.size() < threads) || opt.stop.requested();
+      return running == 0 || (!no_more && queue.size() < threads) || stop.requested();
     });
-    if (opt.stop.requested() && !no_more) {
+    if (stop.requested() && !no_more) {
       no_more = true;  // stop asking; the queued items are left for --resume
       cv.notify_all();
     }
     if (running == 0) {
-      const std::string rows = std::to_string(opt.stop.signal()) + "\n" + packRows(done);
+      const std::string rows = std::to_string(stop.signal()) + "\n" + packRows(done);
       done.clear();
       lock.unlock();
       sendText(rows, 0, kTagFinal);
@@ -174,6 +187,11 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
       std::vector<std::uint64_t> items(static_cast<std::size_t>(n));
       MPI_Recv(items.data(), n, MPI_UINT64_T, 0, kTagWork, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       lock.lock();
+      if (items.size() == 2 && items[0] == kStopItem) {
+        told_stop = static_cast<int>(items[1]);
+        queue.clear();  // left for --resume
+        items.clear();
+      }
       for (std::uint64_t i : items) queue.push_back(static_cast<std::size_t>(i));
       if (items.empty()) no_more = true;
       cv.notify_all();
@@ -181,7 +199,7 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   }
   pool.join();
   if (error) std::rethrow_exception(error);
-  return opt.stop.requested() ? 128 + opt.stop.signal() : 0;
+  return stop.requested() ? 128 + stop.signal() : 0;
 }
 
 }  // namespace

@@ -37,6 +37,8 @@ namespace {
 std::string jsonNumber(double v) {
   return std::isfinite(v) ? formatDouble(v) : "null";
 }
+}  // namespace
+
 std::string jsonString(const std::string& s) {
   std::string o = "\"";
   for (char ch : s) {
@@ -53,7 +55,6 @@ std::string jsonString(const std::string& s) {
   }
   return o + "\"";
 }
-}  // namespace
 
 std::string renderSummaryJson(const RunSummary& s, const RunInfo& info) {
   std::string o = "{\n";

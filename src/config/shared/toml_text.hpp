@@ -7,6 +7,7 @@
 
 #include <toml++/toml.h>
 
+#include <cstdio>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -23,11 +24,32 @@ inline std::string tomlString(std::string_view s) {
   return os.str();
 }
 
-/// A value as an error message shows it: a string in double quotes (as
-/// written, for the reader to find it), numbers in shortest round-trip form, an
-/// array or a table named.
+/// A string as an error message shows it: in double quotes, with '"', '\\'
+/// and control characters escaped as TOML would (so that the message stays one
+/// line and the value can be told from its quotes).
+inline std::string shownString(std::string_view s) {
+  std::string o(1, '"');
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      o += '\\';
+      o += c;
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04X",
+                    static_cast<unsigned>(static_cast<unsigned char>(c)));
+      o += buf;
+    } else {
+      o += c;
+    }
+  }
+  o += '"';
+  return o;
+}
+
+/// A value as an error message shows it: a string by shownString, numbers in
+/// shortest round-trip form, an array or a table named.
 inline std::string describe(const toml::node& n) {
-  if (const auto* s = n.as_string()) return '"' + s->get() + '"';
+  if (const auto* s = n.as_string()) return shownString(s->get());
   if (const auto* f = n.as_floating_point()) return formatDouble(f->get());
   if (const auto* i = n.as_integer()) return std::to_string(i->get());
   if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";

@@ -29,9 +29,17 @@ class StopToken {
   StopToken() = default;
   /// A token that stops once *flag != 0 (its value is the signal number).
   explicit StopToken(const std::atomic<int>* flag) : flag_(flag) {}
-  /// The flag's value: 0 while no stop is requested.
+  /// This token that also stops once *other != 0 (e.g. a stop that reached
+  /// another rank of a campaign, beside this process's signal handlers).
+  StopToken orWhen(const std::atomic<int>* other) const noexcept {
+    StopToken t = *this;
+    t.other_ = other;
+    return t;
+  }
+  /// The flag's value (or the other's): 0 while no stop is requested.
   int signal() const noexcept {
-    return flag_ != nullptr ? flag_->load(std::memory_order_relaxed) : 0;
+    const int s = flag_ != nullptr ? flag_->load(std::memory_order_relaxed) : 0;
+    return s != 0 || other_ == nullptr ? s : other_->load(std::memory_order_relaxed);
   }
   bool requested() const noexcept { return signal() != 0; }
   /// Throws Interrupted if a stop is requested.
@@ -41,6 +49,7 @@ class StopToken {
 
  private:
   const std::atomic<int>* flag_ = nullptr;
+  const std::atomic<int>* other_ = nullptr;
 };
 
 /// The closed loop reads its token once every this many control samples:

@@ -1,8 +1,9 @@
 #pragma once
 // The campaign engine (docs/campaigns.md): work items (sample, scenario,
-// controller) run on threads that take the next item from an atomic counter
-// (runs differ in length); each finished item is one small row, appended to a
-// journal as it finishes (one write per row, each row one complete line with
+// controller) run on threads that take the next item from the coordinator's
+// cursor (runs differ in length; the plan is computed from the item index,
+// never materialised); each finished item is one small row, appended to a
+// journal as it finishes (one pwrite per row, each row one complete line with
 // its checksum); nothing is kept per step. `--resume` reads the journal and
 // runs only the items missing. At the end runs.csv (sorted by item), the
 // aggregates, the resolved spec and summary.json are published as one
@@ -85,7 +86,9 @@ class Journal {
   const std::filesystem::path& path() const { return path_; }
   /// The journal of the campaign directory `final_dir`: .NAME.journal.csv beside it.
   static std::filesystem::path pathFor(const std::filesystem::path& final_dir);
-  /// Whether item `index` has its row in the journal.
+  /// Whether item `index` has its row in the journal. Read without the lock:
+  /// the coordinator asks only of items it has not handed out yet (at or past
+  /// its cursor), which no thread appends.
   bool has(std::size_t index) const { return lengths_[index] != 0; }
   /// The row line of item `index` (without its checksum), read back from the
   /// file: the journal keeps where each row is (12 bytes an item), not the row.
@@ -183,6 +186,9 @@ class CampaignRun {
   void noteStop(int signo);
   /// The signal that stopped this campaign, here or on another rank (0: none).
   int stopSignal() const;
+  /// The token the runs of this process take: options.stop, or a stop noted
+  /// from another rank (so that runs in flight here stop too).
+  StopToken stopToken() const { return opt_.stop.orWhen(&remote_stop_); }
   /// Whether every item has its row.
   bool complete() const;
   /// Ends the progress display without its final line (the run was stopped).
@@ -190,9 +196,8 @@ class CampaignRun {
   /// Writes runs.csv (or runs.h5), aggregate.csv, aggregate.md, spec.toml and
   /// summary.json into the temporary directory, publishes it and removes the
   /// journal. The rows are read back from the journal one at a time, in item
-  /// order (runs.csv is streamed; runs.h5's columns are assembled in memory);
-  /// `each_row`, if given, sees every row in item order.
-  void publish(const std::function<void(const RunRow&)>& each_row = {});
+  /// order (runs.csv is streamed; runs.h5's columns are assembled in memory).
+  void publish();
   /// The journal (none when alreadyPublished(): std::logic_error).
   const Journal& journal() const {
     if (!journal_) throw std::logic_error("campaign: no journal (already published)");

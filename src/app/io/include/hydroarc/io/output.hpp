@@ -22,6 +22,10 @@ struct RunInfo {
 };
 std::string renderSummaryJson(const RunSummary& s, const RunInfo& info);
 
+/// s as a JSON string literal ('"' and '\\' escaped, control characters as
+/// \\u00XX): summary.json's and a campaign's summary.json's strings.
+std::string jsonString(const std::string& s);
+
 /// Writes every (file name, content) into dir (created if missing). Each file
 /// is written to a temporary name and renamed into place only after all of
 /// them were written; on any failure the temporaries are removed and
