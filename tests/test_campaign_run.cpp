@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -244,6 +245,20 @@ TEST(CampaignTuning, CandidatesRunWithThePriorsTheTunedFileRecords) {
   keys.insert(keys.end(), r.keys.begin(), r.keys.end());
   values.insert(values.end(), r.best.begin(), r.best.end());  // budget 1: the start, rounded
   EXPECT_EQ(r.start_cost, campaignCost(p, 0, keys, values).first);
+}
+
+// The token a campaign's runs take stops on this process's flag or on a stop
+// noted from another rank (StopToken::orWhen), whichever comes first.
+TEST(CampaignStop, ATokenStopsOnEitherFlag) {
+  std::atomic<int> here{0}, remote{0};
+  const StopToken t = StopToken(&here).orWhen(&remote);
+  EXPECT_FALSE(t.requested());
+  remote = 15;
+  EXPECT_EQ(t.signal(), 15);
+  here = 2;
+  EXPECT_EQ(t.signal(), 2);  // this process's own signal first
+  EXPECT_THROW(t.throwIfRequested(), Interrupted);
+  EXPECT_FALSE(StopToken().orWhen(nullptr).requested());
 }
 
 }  // namespace

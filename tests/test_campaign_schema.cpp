@@ -90,5 +90,17 @@ TEST(CampaignSchema, RefusalsListTheSchemasKeysAndSpecTomlWritesNoOther) {
   EXPECT_GE(written, 9u + 8u);  // every [campaign] key, and the draw's
 }
 
+// A value is shown on one line, told from its quotes: '"', '\\' and control
+// characters escaped (before, the spec printed a newline in a value as is).
+TEST(CampaignSchema, RefusedStringsAreShownOnOneLine) {
+  const ConfigError e =
+      specError(specText("[[draw]]\nkey = \"plant.inertia_kgm2\"\ndist = \"uniform\"\nlow = "
+                         "\"0.9\\n\\\"\"\nhigh = 1.1\n"));
+  const std::string m = e.what();
+  EXPECT_EQ(e.key(), "draw.0.low");
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+  EXPECT_NE(m.find("\"0.9\\u000A\\\"\""), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace hydroarc
