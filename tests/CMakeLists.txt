@@ -8,6 +8,7 @@ add_executable(hydroarc_tests
   test_nnarc.cpp
   test_closed_loop.cpp
   test_config.cpp
+  test_config_step.cpp
   test_typed_keys.cpp
   test_renamed_keys.cpp
   test_signals.cpp
