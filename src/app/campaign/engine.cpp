@@ -179,7 +179,6 @@ void CampaignRun::publish() {
     }
   } closer{runs_fd};
   long counts[kRunStatusNames.size()] = {};
-  row_count_ = n;
   failed_count_ = 0;
   first_failure_.clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -320,11 +319,11 @@ int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOpt
       plan.itemCount(), run.pendingCount(), run.reused(), workers.c_str(), secs,
       opt.out_dir.c_str());
   std::fputs(campaignReport(plan, run.aggregate()).c_str(), stdout);
-  if (run.rowCount() > 0 && run.failedCount() == run.rowCount()) {
+  if (plan.itemCount() > 0 && run.failedCount() == plan.itemCount()) {
     std::fprintf(stderr,
                  "hydroarc campaign: every one of the %zu runs failed (no run simulated); the "
                  "first's message: %s\n",
-                 run.rowCount(), run.firstFailure().c_str());
+                 plan.itemCount(), run.firstFailure().c_str());
     return 1;
   }
   return 0;

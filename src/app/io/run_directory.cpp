@@ -12,8 +12,8 @@
 #include <cstring>
 #include <stdexcept>
 
-#include "hydroarc/params/param.hpp"
 #include "hydroarc/io/os_io.hpp"
+#include "hydroarc/params/param.hpp"
 
 namespace hydroarc {
 namespace fs = std::filesystem;

@@ -205,9 +205,8 @@ class CampaignRun {
   }
   /// The aggregates of the published campaign (after publish).
   const std::vector<AggregateEntry>& aggregate() const { return aggregate_; }
-  /// Rows of the published campaign, and how many of them failed; the first
-  /// failed row's message ("" if none failed).
-  std::size_t rowCount() const { return row_count_; }
+  /// How many rows of the published campaign failed; the first failed row's
+  /// message ("" if none failed).
   std::size_t failedCount() const { return failed_count_; }
   const std::string& firstFailure() const { return first_failure_; }
 
@@ -222,7 +221,6 @@ class CampaignRun {
   std::atomic<int> remote_stop_{0};
   std::unique_ptr<Progress> progress_;
   std::vector<AggregateEntry> aggregate_;
-  std::size_t row_count_ = 0;
   std::size_t failed_count_ = 0;
   std::string first_failure_;
   bool already_published_ = false;
