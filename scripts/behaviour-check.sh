@@ -12,8 +12,10 @@
 # paper scenario and configs/paper.toml (time series, summary, resolved config);
 # three suite scenarios with other controllers (time series); hydroarc compare
 # on the whole suite with the tuned gains; hydroarc tune for every controller
-# with a budget of 12; hydroarc keys. Every file is compared byte for byte,
-# except the wall-clock fields (wall_time_s) and version/commit lines, which
+# with a budget of 12; a campaign of s4_box (4 samples, every controller, on
+# all threads and on one); tune --campaign of two controllers (budget 4, 6
+# plants); hydroarc keys. Every file is compared byte for byte,
+# except the wall-clock fields (wall_time_s) and version/commit/program lines, which
 # are masked, resolved configs (compared as key = value sets) and key listings
 # (compared without their descriptions). Exit 0 when everything is identical.
 # A key a binary spells otherwise (nnarc.kinematic_feedforward, controller.* before
@@ -44,6 +46,12 @@ produce() {
   "$bin" run configs/suite/s5_disturbances.toml --set controller.type=nnarc_state --out "$out/s5_state" >/dev/null
   "$bin" compare --quiet --out "$out/compare" >/dev/null
   "$bin" tune --quiet --budget 12 --out "$out/tune" >/dev/null
+  "$bin" campaign configs/campaigns/s4_box.toml --set campaign.samples=4 --quiet \
+    --out "$out/campaign" >/dev/null
+  "$bin" campaign configs/campaigns/s4_box.toml --set campaign.samples=4 --threads 1 --quiet \
+    --out "$out/campaign_1thread" >/dev/null
+  "$bin" tune --quiet --campaign configs/campaigns/s4_box.toml --controller pid --controller arc \
+    --budget 4 --set campaign.tune_samples=6 --out "$out/tune_campaign" >/dev/null
   "$bin" keys > "$out/keys.txt"
   "$bin" keys --markdown > "$out/keys.md"
 }
@@ -52,7 +60,11 @@ produce "$new" "$work/new" "$new_tree"
 # Resolved configs are compared as sets of key = value (the key order and
 # comments may change); key listings as key, type, default and range (the
 # descriptions may change); everything else byte for byte.
+# A campaign writes its base's absolute path (spec.toml), so its tree's path
+# is written <tree>; its spec_hash covers that path, so it is compared only
+# when both trees are one.
 mask() {
+  local tree=$2
   case "$1" in
     *.toml) python3 -c '
 import sys, tomllib
@@ -61,14 +73,15 @@ def walk(p, x):
         kk = p + "." + k if p else k
         if isinstance(v, dict): walk(kk, v)
         else: print(kk, "=", repr(v))
-walk("", tomllib.load(open(sys.argv[1], "rb")))' "$1" | sort ;;
+walk("", tomllib.load(open(sys.argv[1], "rb")))' "$1" | sed "s#$tree/#<tree>/#g" | sort ;;
     */keys.txt) sed -E 's/ \((paper|notes|ours)\) - .*$//' "$1" | sort ;;
     */keys.md) awk -F'|' '{print $2 $3 $4 $5}' "$1" | sort ;;
     *.json) python3 -c '
 import json, sys
 d = json.load(open(sys.argv[1]))
-for k in ("wall_time_s", "version", "commit"): d.pop(k, None)
-print(json.dumps(d, sort_keys=True, indent=1))' "$1" ;;  # the keys as a set
+for k in ("wall_time_s", "version", "commit", "program"): d.pop(k, None)
+if sys.argv[2] == "1": d.pop("spec_hash", None)
+print(json.dumps(d, sort_keys=True, indent=1))' "$1" "$two_trees" ;;  # the keys as a set
     *) sed -E 's/"wall_time_s": *[^,}]*/"wall_time_s": X/; /"(version|commit)":/d' "$1" ;;
   esac
 }
@@ -86,11 +99,13 @@ allow() {
   done < "$allowed"
   if [ ${#script[@]} -eq 0 ]; then cat; else sed -E "${script[@]}"; fi
 }
+two_trees=0
+[ "$old_tree" = "$new_tree" ] || two_trees=1
 status=0
 while IFS= read -r f; do
   rel=${f#"$work/old/"}
   if [ ! -f "$work/new/$rel" ]; then echo "missing in new: $rel"; status=1; continue; fi
-  if ! cmp -s <(mask "$f" | allow "$rel" | sets "$f") <(mask "$work/new/$rel"); then
+  if ! cmp -s <(mask "$f" "$old_tree" | allow "$rel" | sets "$f") <(mask "$work/new/$rel" "$new_tree"); then
     echo "DIFFERS: $rel"; status=1
   fi
 done < <(find "$work/old" -type f | sort)

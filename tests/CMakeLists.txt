@@ -50,7 +50,8 @@ target_compile_definitions(hydroarc_baseline_tests PRIVATE
 gtest_discover_tests(hydroarc_baseline_tests DISCOVERY_TIMEOUT 60)
 
 # Campaigns: spec, draws, rows, journal, statistics.
-add_executable(hydroarc_campaign_tests test_campaign.cpp test_campaign_run.cpp test_campaign_schema.cpp)
+add_executable(hydroarc_campaign_tests test_campaign.cpp test_campaign_run.cpp test_campaign_schema.cpp
+  test_study.cpp)
 target_link_libraries(hydroarc_campaign_tests PRIVATE hydroarc::app GTest::gtest GTest::gtest_main)
 target_compile_options(hydroarc_campaign_tests PRIVATE ${HYDROARC_WARNINGS})
 target_compile_definitions(hydroarc_campaign_tests PRIVATE HYDROARC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

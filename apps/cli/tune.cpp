@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <span>
 #include <string>
@@ -204,9 +205,14 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   }
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<TuningResult> results(types.size());
-  const unsigned ran = parallelFor(types.size(), threads, [&](std::size_t i) {
+  // The controllers' searches in parallel, and the cores left over shared by
+  // each candidate's plants (one controller on 2 cores: 2 threads a candidate).
+  const unsigned searches = resolveThreads(threads, types.size());
+  const unsigned per_search =
+      std::max(1u, resolveThreads(threads, std::numeric_limits<std::size_t>::max()) / searches);
+  const unsigned ran = parallelFor(types.size(), searches, [&](std::size_t i) {
     if (opt.stop.requested()) return;
-    results[i] = tuneOnCampaign(plan, index[i], opt);
+    results[i] = tuneOnCampaign(plan, index[i], opt, per_search);
     if (progress && results[i].simulations < budget)
       progress->advance(budget - results[i].simulations);
   });
@@ -225,7 +231,10 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
       "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
       "%ld plants x %zu scenario(s) (p95 of J), %s, %.1f s; files in %s/%s\n",
       plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
-      describeThreads(threads, types.size(), ran).c_str(),
+      (per_search > 1 ? std::to_string(ran) + (ran == 1 ? " search" : " searches") + " x " +
+                            std::to_string(per_search) + " threads (a candidate's plants)"
+                      : describeThreads(threads, types.size(), ran))
+          .c_str(),
       std::chrono::duration<double>(t1 - t0).count(), out_root.c_str(), profile.c_str());
   printTuningTable("  ", results);
   return 0;

@@ -21,6 +21,7 @@
 #include "hydroarc/campaign/draw.hpp"
 #include "hydroarc/campaign/engine.hpp"
 #include "hydroarc/campaign/spec.hpp"
+#include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/version.hpp"
 
 namespace hydroarc::python {
@@ -119,6 +120,7 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
   result["header"] = runsCsvHeader(plan);
   result["spec_toml"] = plan.spec_toml;
   SignalCheck signal;
+  const py::object sys = py::module_::import("sys");
   if (out) {
     CampaignOptions opt;
     opt.out_dir = *out;
@@ -127,37 +129,33 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
     opt.quiet = quiet;
     opt.program = programLine();
     opt.stop = signal.token();
+    opt.resume_hint = "the same call with resume=True finishes it";
+    // The engine's run and ending (as `hydroarc campaign`), its lines printed
+    // to sys.stdout and sys.stderr (a notebook shows those, not file
+    // descriptors 1 and 2).
     std::optional<CampaignRun> run;
+    CampaignEnd end;
     {
       py::gil_scoped_release release;
+      const auto t0 = std::chrono::steady_clock::now();
       run.emplace(plan, opt);
+      unsigned ran = 0;
       if (!run->alreadyPublished()) {
-        signal.runChecking([&] {
-          runItems(
-              plan, threads, run->pendingCount(), [&] { return run->next(); },
-              [&](std::size_t i, const std::string& row) { run->record(i, row); }, opt.stop);
-        });
-        if (!run->complete()) {
-          run->cancelProgress();
-        } else {
-          run->publish();
-        }
+        signal.runChecking(
+            [&] { ran = runStudy(plan, *run, opt.stop, threads, run->pendingCount()); });
       }
+      end = endCampaign(*run, plan, opt, t0, describeThreads(threads, run->pendingCount(), ran));
     }
-    if (!run->alreadyPublished() && !run->complete()) {
-      py::print("hydroarc.campaign: interrupted:", run->journal().finished(), "of",
-                plan.itemCount(), "rows are in the journal", run->journal().path().string(),
-                "; the same call with resume=True finishes it",
-                py::arg("file") = py::module_::import("sys").attr("stderr"));
-      signal.rethrow();
-      throw std::logic_error("campaign: ended with items left and no stop");
-    }
-    if (!quiet && !run->alreadyPublished()) {
-      py::print(campaignReport(plan, run->aggregate()), py::arg("end") = "");
+    if (!quiet && !end.out.empty()) py::print(end.out, py::arg("end") = "");
+    if (!end.err.empty())
+      py::print(end.err, py::arg("end") = "", py::arg("file") = sys.attr("stderr"));
+    if (!end.published) {
+      signal.rethrow();  // KeyboardInterrupt, after the lines saying how to resume
+      throw std::runtime_error("hydroarc.campaign: " + end.err);
     }
     if (signal.stopped()) {  // Ctrl-C after the last run: published, then raised
       py::print("hydroarc.campaign: interrupted after the last run; the campaign is published in",
-                *out, py::arg("file") = py::module_::import("sys").attr("stderr"));
+                *out, py::arg("file") = sys.attr("stderr"));
       signal.rethrow();
     }
     result["rows"] = py::none();
@@ -165,23 +163,16 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
     return result;
   }
   checkCampaignFits(plan, {});
-  std::vector<std::string> rows(plan.itemCount());  // the DataFrame's rows, as runs.csv's lines
+  std::vector<std::string> rows;  // the DataFrame's rows, as runs.csv's lines
   {
     py::gil_scoped_release release;
-    std::atomic<std::size_t> next{0};
-    signal.runChecking([&] {
-      runItems(
-          plan, threads, rows.size(),
-          [&]() -> std::optional<std::size_t> {
-            const std::size_t i = next.fetch_add(1);
-            if (i >= rows.size()) return std::nullopt;
-            return i;
-          },
-          [&](std::size_t i, const std::string& row) { rows[i] = row; },  // one writer per i
-          signal.token());
-    });
+    try {
+      signal.runChecking([&] { rows = campaignRows(plan, threads, signal.token()); });
+    } catch (const Interrupted&) {
+      // Ctrl-C: raised below as the KeyboardInterrupt it was; nothing kept.
+    }
   }
-  signal.rethrow();  // interrupted: nothing kept
+  signal.rethrow();
   py::list lines;
   for (const std::string& r : rows) lines.append(py::str(r));
   result["rows"] = lines;

@@ -206,19 +206,8 @@ double drawNumber(const Draw& d, std::uint64_t stream_seed, bool (*accept)(doubl
   return 0.0;
 }
 
-CampaignPlan::Item CampaignPlan::item(std::size_t index) const {
-  const std::size_t nc = controllers.size();
-  const std::size_t ns = scenarios.size();
-  Item it{};
-  it.controller = index % nc;
-  it.scenario = (index / nc) % ns;
-  it.sample = static_cast<long>(index / (nc * ns));
-  return it;
-}
-
-std::size_t CampaignPlan::index(long sample, std::size_t scenario, std::size_t controller) const {
-  return (static_cast<std::size_t>(sample) * scenarios.size() + scenario) * controllers.size() +
-         controller;
+Scenario CampaignPlan::scenarioOf(long sample, std::size_t scenario, std::size_t controller) const {
+  return sampleScenario(*this, sample, scenario, controller);
 }
 
 CampaignPlan planCampaign(const CampaignSpec& spec) {

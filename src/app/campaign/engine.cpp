@@ -3,7 +3,6 @@
 #include <fcntl.h>
 #include <unistd.h>
 
-#include <array>
 #include <atomic>
 #include <cerrno>
 #include <chrono>
@@ -15,11 +14,9 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
 #include "hydroarc/campaign/aggregate.hpp"
 #include "hydroarc/eval/parallel.hpp"
-#include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/os_io.hpp"
 #include "hydroarc/io/output.hpp"
@@ -29,35 +26,38 @@ namespace hydroarc {
 namespace fs = std::filesystem;
 using io_detail::throwOs;
 
-// --------------------------------------------------------------------------- threads
+// --------------------------------------------------------------------------- in memory
 
-unsigned runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
-                  const std::function<std::optional<std::size_t>()>& next,
-                  const std::function<void(std::size_t, const std::string&)>& done,
-                  const StopToken& stop) {
-  std::atomic<bool> failed{false};
-  std::exception_ptr error;
-  std::mutex error_mu;
-  // A long run in flight stops within kStopCheckSamples samples of `stop`;
-  // its item stays unfinished, out of the journal.
-  const auto worker = [&]() {
-    try {
-      while (!failed.load() && !stop.requested()) {
-        const std::optional<std::size_t> i = next();
-        if (!i) break;
-        done(*i, renderRow(plan, runItem(plan, *i, stop)));
-      }
-    } catch (const Interrupted&) {
-      // Stopped inside a run: the caller sees the stop and keeps the journal.
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mu);
-      if (!error) error = std::current_exception();
-      failed = true;
-    }
-  };
-  const unsigned ran = runOnThreads(resolveThreads(threads, work), worker);
-  if (error) std::rethrow_exception(error);
-  return ran;
+namespace {
+
+/// The rows in memory, each in its slot (one writer per slot).
+class RowsSink final : public StudySink {
+ public:
+  explicit RowsSink(const CampaignPlan& plan) : plan_(plan), rows_(plan.itemCount()) {}
+  std::optional<std::size_t> next() override {
+    const std::size_t i = cursor_.fetch_add(1);
+    if (i >= rows_.size()) return std::nullopt;
+    return i;
+  }
+  void done(std::size_t index, StudyResult&& result) override {
+    rows_[index] = renderRow(plan_, campaignRow(plan_, index, std::move(result)));
+  }
+  std::vector<std::string>& rows() { return rows_; }
+
+ private:
+  const CampaignPlan& plan_;
+  std::atomic<std::size_t> cursor_{0};
+  std::vector<std::string> rows_;
+};
+
+}  // namespace
+
+std::vector<std::string> campaignRows(const CampaignPlan& plan, unsigned threads,
+                                      const StopToken& stop) {
+  RowsSink sink(plan);
+  runStudy(plan, sink, stop, threads, plan.itemCount());
+  stop.throwIfRequested();  // stopped: no part of a campaign
+  return std::move(sink.rows());
 }
 
 // --------------------------------------------------------------------------- coordinator
@@ -109,6 +109,10 @@ CampaignRun::~CampaignRun() = default;
 void CampaignRun::record(std::size_t index, const std::string& row) {
   journal_->append(index, row);
   if (progress_) progress_->advance();
+}
+
+void CampaignRun::done(std::size_t index, StudyResult&& result) {
+  record(index, renderRow(plan_, campaignRow(plan_, index, std::move(result))));
 }
 
 std::optional<std::size_t> CampaignRun::next() {
@@ -275,25 +279,27 @@ std::string campaignReport(const CampaignPlan& plan, const std::vector<Aggregate
 int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   CampaignRun run(plan, opt);
-  if (run.alreadyPublished()) {
-    std::printf("hydroarc campaign '%s': already complete in %s (nothing to resume)\n",
-                plan.spec.name.c_str(), opt.out_dir.c_str());
-    return 0;
+  unsigned ran = 0;
+  if (!run.alreadyPublished()) {
+    if (run.journal().dropped() > 0) {
+      std::fprintf(stderr,
+                   "hydroarc campaign: %zu damaged journal lines dropped (their items run again)\n",
+                   run.journal().dropped());
+    }
+    ran = runStudy(plan, run, opt.stop, opt.threads, run.pendingCount());
   }
-  if (run.journal().dropped() > 0) {
-    std::fprintf(stderr,
-                 "hydroarc campaign: %zu damaged journal lines dropped (their items run again)\n",
-                 run.journal().dropped());
-  }
-  const std::size_t work = run.pendingCount();
-  const unsigned ran = runItems(
-      plan, opt.threads, work, [&run] { return run.next(); },
-      [&run](std::size_t i, const std::string& row) { run.record(i, row); }, opt.stop);
-  return finishCampaign(run, plan, opt, t0, describeThreads(opt.threads, work, ran));
+  return finishCampaign(run, plan, opt, t0, describeThreads(opt.threads, run.pendingCount(), ran));
 }
 
-int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
-                   std::chrono::steady_clock::time_point t0, const std::string& workers) {
+CampaignEnd endCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
+                        std::chrono::steady_clock::time_point t0, const std::string& workers) {
+  CampaignEnd end;
+  if (run.alreadyPublished()) {
+    end.out = "hydroarc campaign '" + plan.spec.name + "': already complete in " + opt.out_dir +
+              " (nothing to resume)\n";
+    end.published = true;
+    return end;
+  }
   if (!run.complete()) {
     // Stopped by a signal here or on another rank: the finished rows stay in
     // the journal, nothing is published.
@@ -303,30 +309,38 @@ int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOpt
                             : opt.stop.signal() != 0
                                 ? "stopped by signal " + std::to_string(signo)
                                 : "stopped by signal " + std::to_string(signo) + " on another rank";
-    std::fprintf(stderr,
-                 "hydroarc campaign: %s: %zu of %zu rows are in the journal %s; run the same "
-                 "command with --resume to finish\n",
-                 why.c_str(), run.journal().finished(), plan.itemCount(),
-                 run.journal().path().c_str());
-    return signo != 0 ? 128 + signo : 1;
+    end.err = "hydroarc campaign: " + why + ": " + std::to_string(run.journal().finished()) +
+              " of " + std::to_string(plan.itemCount()) + " rows are in the journal " +
+              run.journal().path().string() + "; " + opt.resume_hint + "\n";
+    end.code = signo != 0 ? 128 + signo : 1;
+    return end;
   }
   run.publish();
+  end.published = true;
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf(
-      "hydroarc campaign '%s': %ld samples x %zu scenarios x %zu controllers = %zu runs (%zu "
-      "now, %zu from the journal), %s, %.1f s; results in %s\n",
-      plan.spec.name.c_str(), plan.spec.samples, plan.scenarios.size(), plan.controllers.size(),
-      plan.itemCount(), run.pendingCount(), run.reused(), workers.c_str(), secs,
-      opt.out_dir.c_str());
-  std::fputs(campaignReport(plan, run.aggregate()).c_str(), stdout);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f s", secs);
+  end.out = "hydroarc campaign '" + plan.spec.name + "': " + std::to_string(plan.spec.samples) +
+            " samples x " + std::to_string(plan.scenarios.size()) + " scenarios x " +
+            std::to_string(plan.controllers.size()) +
+            " controllers = " + std::to_string(plan.itemCount()) + " runs (" +
+            std::to_string(run.pendingCount()) + " now, " + std::to_string(run.reused()) +
+            " from the journal), " + workers + ", " + buf + "; results in " + opt.out_dir + "\n" +
+            campaignReport(plan, run.aggregate());
   if (plan.itemCount() > 0 && run.failedCount() == plan.itemCount()) {
-    std::fprintf(stderr,
-                 "hydroarc campaign: every one of the %zu runs failed (no run simulated); the "
-                 "first's message: %s\n",
-                 plan.itemCount(), run.firstFailure().c_str());
-    return 1;
+    end.err = "hydroarc campaign: every one of the " + std::to_string(plan.itemCount()) +
+              " runs failed (no run simulated); the first's message: " + run.firstFailure() + "\n";
+    end.code = 1;
   }
-  return 0;
+  return end;
+}
+
+int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
+                   std::chrono::steady_clock::time_point t0, const std::string& workers) {
+  const CampaignEnd end = endCampaign(run, plan, opt, t0, workers);
+  std::fputs(end.out.c_str(), stdout);
+  std::fputs(end.err.c_str(), stderr);
+  return end.code;
 }
 
 }  // namespace hydroarc

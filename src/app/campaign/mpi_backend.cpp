@@ -73,9 +73,7 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
   std::thread local([&] {
     try {
       // run.stopToken(): a stop noted from a worker stops the runs in flight here too.
-      ran = runItems(
-          plan, opt.threads, run.pendingCount(), [&run] { return run.next(); },
-          [&run](std::size_t i, const std::string& row) { run.record(i, row); }, run.stopToken());
+      ran = runStudy(plan, run, run.stopToken(), opt.threads, run.pendingCount());
     } catch (...) {
       local_error = std::current_exception();
     }
@@ -119,36 +117,55 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
       std::to_string(size) + " ranks x " + describeThreads(opt.threads, plan.itemCount(), ran));
 }
 
+/// A worker rank's sink: items from a local queue (refilled from rank 0 by
+/// the main thread), rows kept until they travel with the next request.
+class WorkerQueue final : public StudySink {
+ public:
+  WorkerQueue(const CampaignPlan& plan, const StopToken& stop) : plan_(plan), stop_(stop) {}
+  std::optional<std::size_t> next() override {
+    std::unique_lock<std::mutex> lock(mu);
+    cv.notify_all();  // the main thread may want to refill
+    cv.wait(lock, [&] { return !queue.empty() || no_more || stop_.requested(); });
+    if (queue.empty() || stop_.requested()) return std::nullopt;
+    const std::size_t i = queue.front();
+    queue.pop_front();
+    return i;
+  }
+  void done(std::size_t i, StudyResult&& result) override {
+    std::string row = renderRow(plan_, campaignRow(plan_, i, std::move(result)));
+    std::lock_guard<std::mutex> lock(mu);
+    rows.emplace_back(i, std::move(row));
+    cv.notify_all();
+  }
+  // Shared with the main thread, under mu.
+  std::mutex mu;
+  std::condition_variable cv;
+  std::deque<std::size_t> queue;
+  std::vector<std::pair<std::size_t, std::string>> rows;
+  bool no_more = false;
+
+ private:
+  const CampaignPlan& plan_;
+  const StopToken& stop_;
+};
+
 /// Any other rank: worker threads on a local queue, refilled from rank 0.
 int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   const unsigned threads = resolveThreads(opt.threads, plan.itemCount());
   // This rank's signal, or the stop rank 0 sends when another rank was stopped.
   std::atomic<int> told_stop{0};
   const StopToken stop = opt.stop.orWhen(&told_stop);
-  std::mutex mu;
-  std::condition_variable cv;
-  std::deque<std::size_t> queue;
-  std::vector<std::pair<std::size_t, std::string>> done;
-  bool no_more = false;
+  WorkerQueue q(plan, stop);
+  std::mutex& mu = q.mu;
+  std::condition_variable& cv = q.cv;
+  std::deque<std::size_t>& queue = q.queue;
+  std::vector<std::pair<std::size_t, std::string>>& done = q.rows;
+  bool& no_more = q.no_more;
   unsigned running = threads;
-  const auto next = [&]() -> std::optional<std::size_t> {
-    std::unique_lock<std::mutex> lock(mu);
-    cv.notify_all();  // the main thread may want to refill
-    cv.wait(lock, [&] { return !queue.empty() || no_more || stop.requested(); });
-    if (queue.empty() || stop.requested()) return std::nullopt;
-    const std::size_t i = queue.front();
-    queue.pop_front();
-    return i;
-  };
-  const auto finished = [&](std::size_t i, const std::string& row) {
-    std::lock_guard<std::mutex> lock(mu);
-    done.emplace_back(i, row);
-    cv.notify_all();
-  };
   std::exception_ptr error;
   std::thread pool([&] {
     try {
-      runItems(plan, threads, plan.itemCount(), next, finished, stop);
+      runStudy(plan, q, stop, threads, plan.itemCount());
     } catch (...) {
       error = std::current_exception();
     }
@@ -276,11 +293,7 @@ int runCampaignMpi(const std::function<CampaignPlan()>& make_plan, const Campaig
   int done = rank == 0 && run->alreadyPublished() ? 1 : 0;
   MPI_Bcast(&done, 1, MPI_INT, 0, MPI_COMM_WORLD);
   if (done != 0) {
-    if (rank == 0) {
-      std::printf("hydroarc campaign '%s': already complete in %s (nothing to resume)\n",
-                  plan.spec.name.c_str(), opt.out_dir.c_str());
-    }
-    return 0;
+    return rank == 0 ? finishCampaign(*run, plan, opt, std::chrono::steady_clock::now(), "") : 0;
   }
   try {
     return rank == 0 ? coordinate(plan, opt, *run, size) : work(plan, opt);

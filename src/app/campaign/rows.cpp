@@ -97,7 +97,7 @@ long parseLong(const std::string& s) {
 
 }  // namespace
 
-RunRow runItem(const CampaignPlan& plan, std::size_t index, const StopToken& stop) {
+RunRow campaignRow(const CampaignPlan& plan, std::size_t index, StudyResult&& result) {
   const CampaignPlan::Item it = plan.item(index);
   RunRow r;
   r.sample = it.sample;
@@ -108,21 +108,18 @@ RunRow runItem(const CampaignPlan& plan, std::size_t index, const StopToken& sto
     for (std::size_t d = 0; d < values.size(); ++d) {
       r.drawn.push_back(drawnText(plan.spec.draws[d], values[d]));
     }
-    const Scenario sc = sampleScenario(plan, it.sample, it.scenario, it.controller);
-    r.summary = simulateSummary(sc, stop);
-    r.status = classifyRun(r.summary, sc.simulation.saturation_limit);
-    if (r.status == RunStatus::kDiverged || r.status == RunStatus::kUnstable) {
-      r.message = divergence(r.summary);
-    }
-  } catch (const Interrupted&) {
-    throw;  // a stop: the item is not finished (not a failed row); --resume runs it
-  } catch (const std::exception& e) {
-    r.status = RunStatus::kFailed;
-    r.summary = RunSummary{};
-    r.message = e.what();
-    r.drawn.resize(plan.spec.draws.size());
+  } catch (const std::exception&) {
+    // Not drawn (the run failed for it, and says why): empty drawn columns.
   }
+  r.drawn.resize(plan.spec.draws.size());
+  r.status = result.status;
+  r.summary = result.summary;
+  r.message = std::move(result.message);
   return r;
+}
+
+RunRow runItem(const CampaignPlan& plan, std::size_t index, const StopToken& stop) {
+  return campaignRow(plan, index, runStudyItem(plan, index, stop));
 }
 
 std::string runsCsvHeader(const CampaignPlan& plan) {

@@ -5,10 +5,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <stdexcept>
 #include <type_traits>
 
-#include "hydroarc/eval/parallel.hpp"
 #include "hydroarc/eval/profiles.hpp"
+#include "hydroarc/eval/study.hpp"
 #include "hydroarc/eval/tuning.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/io/run_directory.hpp"
@@ -73,6 +74,34 @@ std::string tunedDirFor(const CompareOptions& opt) {
   return (suite.parent_path() / "tuned").string();
 }
 
+namespace {
+
+/// compare's results: each in its entry, with the compare's own columns.
+class CompareSink final : public MemorySink {
+ public:
+  CompareSink(const StudyPlan& plan, Comparison& out, const std::function<void()>& on_done)
+      : MemorySink(plan.itemCount()), plan_(plan), out_(out), on_done_(on_done) {}
+  void done(std::size_t i, StudyResult&& r) override {
+    CompareEntry& e = out_.entries[i];
+    e.summary = r.summary;
+    e.status = r.status;
+    e.unstable = isUnstable(e.summary);
+    const StudyPlan::Item it = plan_.item(i);
+    const int bits = plan_.base(it.scenario, it.controller).sensors.encoder_bits;
+    e.rms_counts = bits > 0 ? e.summary.rms_error_rad / SensorModel::encoderStep(bits)
+                            : std::numeric_limits<double>::quiet_NaN();
+    MemorySink::done(i, std::move(r));
+    if (on_done_) on_done_();
+  }
+
+ private:
+  const StudyPlan& plan_;
+  Comparison& out_;
+  const std::function<void()>& on_done_;
+};
+
+}  // namespace
+
 Comparison runComparison(const CompareOptions& opt) {
   Comparison out;
   out.controllers = opt.controllers;
@@ -81,7 +110,9 @@ Comparison runComparison(const CompareOptions& opt) {
   const std::string tuned_dir = tunedDirFor(opt);
   std::vector<TunedProfile> profiles;
   if (!tuned_dir.empty()) profiles = tunedProfiles(tuned_dir);
-  std::vector<Scenario> runs;
+  // A study of one sample and no draws: every controller on every suite file.
+  StudyPlan study;
+  study.controllers = opt.controllers;
   for (const std::string& file : files) {
     const Scenario sc = loadScenarioFile(file);
     out.scenarios.push_back(fs::path(file).stem().string());
@@ -113,33 +144,36 @@ Comparison runComparison(const CompareOptions& opt) {
       CompareEntry e;
       e.type = t;
       e.scenario = out.scenarios.back();
+      std::string tuned_file;
       if (profile) {
         e.profile = profile->name;
-        e.tuned = !applyTunedGains(s, *profile, t).empty();
+        tuned_file = applyTunedGains(s, *profile, t);
+        e.tuned = !tuned_file.empty();
       }
       s.controller.type = t;
       for (const auto& o : opt.overrides) applyOverride(s, o);
       validate(s);
       (void)makeController(s);  // parameter errors now, not in a worker
-      runs.push_back(std::move(s));
+      study.bases.push_back(std::move(s));
+      study.tuned_files.push_back(tuned_file);
       out.entries.push_back(e);
     }
   }
+  study.scenarios = out.scenarios;
+  study.scenario_titles = out.scenario_titles;
 
-  if (opt.on_start) opt.on_start(runs.size());
-  out.threads_ran = parallelFor(runs.size(), opt.threads, [&](std::size_t i) {
-    if (opt.stop.requested()) return;  // no new run once a stop is asked for
-    out.entries[i].summary = simulateSummary(runs[i], opt.stop);
-    out.entries[i].unstable = isUnstable(out.entries[i].summary);
-    out.entries[i].status =
-        classifyRun(out.entries[i].summary, runs[i].simulation.saturation_limit);
-    const int bits = runs[i].sensors.encoder_bits;
-    out.entries[i].rms_counts =
-        bits > 0 ? out.entries[i].summary.rms_error_rad / SensorModel::encoderStep(bits)
-                 : std::numeric_limits<double>::quiet_NaN();
-    if (opt.on_run_done) opt.on_run_done();
-  });
+  if (opt.on_start) opt.on_start(study.itemCount());
+  CompareSink sink(study, out, opt.on_run_done);
+  out.threads_ran = runStudy(study, sink, opt.stop, opt.threads, study.itemCount());
   opt.stop.throwIfRequested();  // runs skipped: no table of a part of the suite
+  // A run that threw (its scenario was checked above) ends the comparison: the
+  // first such run in item order, whatever the threads.
+  for (std::size_t i = 0; i < out.entries.size(); ++i) {
+    if (sink.results()[i].status != RunStatus::kFailed) continue;
+    const CompareEntry& e = out.entries[i];
+    throw std::runtime_error("compare: " + std::string(controllerName(e.type)) + " on " +
+                             e.scenario + ": " + sink.results()[i].message);
+  }
 
   // Ratios to the best deployable controller of each scenario whose run was
   // ok or chattering (as a campaign's best: a saturated run or one in its

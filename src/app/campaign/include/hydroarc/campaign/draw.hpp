@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "hydroarc/campaign/spec.hpp"
+#include "hydroarc/eval/study.hpp"
 #include "hydroarc/sim/scenario.hpp"
 
 namespace hydroarc {
@@ -24,33 +25,17 @@ struct DrawnValue {
   int choice = -1;      ///< index into Draw::values for a choice, else -1
 };
 
-/// Everything a campaign runs, loaded and checked before any simulation.
-struct CampaignPlan {
+/// Everything a campaign runs, loaded and checked before any simulation: a
+/// study (eval/study.hpp) of campaign.samples samples whose scenarios are the
+/// bases with the values of each sample's draws.
+struct CampaignPlan : StudyPlan {
   CampaignSpec spec;
-  std::vector<std::string> scenarios;        ///< file stems (one for a single base file)
-  std::vector<std::string> scenario_titles;  ///< scenario.name of each
-  std::vector<ControllerType> controllers;
-  /// Base scenario of (scenario s, controller c) at s * controllers.size() + c:
-  /// the file, the tuned gains, controller.type, campaign.set; validated.
-  std::vector<Scenario> bases;
-  std::vector<std::string> tuned_files;  ///< the gains file applied to each base ("" = defaults)
-  std::string spec_toml;                 ///< renderCampaignSpec
-  std::string hash;  ///< 16 hex digits over spec_toml and every base's resolved TOML
+  std::string spec_toml;  ///< renderCampaignSpec
+  std::string hash;       ///< 16 hex digits over spec_toml and every base's resolved TOML
 
-  std::size_t itemCount() const {
-    return static_cast<std::size_t>(spec.samples) * scenarios.size() * controllers.size();
-  }
-  /// Items are ordered sample-major, then scenario, then controller.
-  struct Item {
-    long sample;
-    std::size_t scenario;
-    std::size_t controller;
-  };
-  Item item(std::size_t index) const;
-  std::size_t index(long sample, std::size_t scenario, std::size_t controller) const;
-  const Scenario& base(std::size_t scenario, std::size_t controller) const {
-    return bases[scenario * controllers.size() + controller];
-  }
+  long sampleCount() const override { return spec.samples; }
+  /// sampleScenario: the base with sample `sample`'s drawn values.
+  Scenario scenarioOf(long sample, std::size_t scenario, std::size_t controller) const override;
 };
 
 /// Loads the base scenario(s), applies the tuned gains (applyTunedGains, as

@@ -13,7 +13,6 @@
 #include <chrono>
 #include <cstddef>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -23,6 +22,7 @@
 #include <vector>
 
 #include "hydroarc/campaign/draw.hpp"
+#include "hydroarc/eval/study.hpp"
 #include "hydroarc/io/progress.hpp"
 #include "hydroarc/io/run_directory.hpp"
 #include "hydroarc/io/timeseries_writer.hpp"
@@ -44,9 +44,12 @@ struct RunRow {
   std::string message;
 };
 
-/// Runs item `index` of the plan (simulateSummary). Never throws for a bad
-/// sample: an invalid drawn scenario or a run that throws is a failed row. A
-/// requested `stop` throws Interrupted (the item is then unfinished, no row).
+/// The row of item `index` from its study result: the drawn values as text
+/// (none when the sample could not be drawn) beside its status and metrics.
+RunRow campaignRow(const CampaignPlan& plan, std::size_t index, StudyResult&& result);
+/// Runs item `index` of the plan: campaignRow of runStudyItem. Never throws
+/// for a bad sample (an invalid drawn scenario or a run that throws is a
+/// failed row); a requested `stop` throws Interrupted (no row).
 RunRow runItem(const CampaignPlan& plan, std::size_t index, const StopToken& stop = {});
 
 /// runs.csv: the header line, and a row as one line (no newline); numbers in
@@ -114,17 +117,11 @@ class Journal {
   std::unique_ptr<std::mutex> mu_;
 };
 
-/// Runs the pending items on resolveThreads(threads, work) threads (0 = all
-/// cores; `work` is the number of items `next` will hand out): each thread
-/// takes the next item from `next` (nullopt: no more) and hands its row line
-/// to `done` (called from the worker threads). Once `stop` is requested it
-/// takes no more items, and the runs in flight stop within kStopCheckSamples
-/// samples, unfinished (not handed to `done`). Returns the threads that ran
-/// (fewer than asked when the system refused some).
-unsigned runItems(const CampaignPlan& plan, unsigned threads, std::size_t work,
-                  const std::function<std::optional<std::size_t>()>& next,
-                  const std::function<void(std::size_t, const std::string&)>& done,
-                  const StopToken& stop = signalStopToken());
+/// Every row of the plan in memory, as runs.csv's lines in item order (the
+/// Python bindings without a directory): runStudy with a memory sink on
+/// `threads` threads. Stopped: throws Interrupted (no part of a campaign).
+std::vector<std::string> campaignRows(const CampaignPlan& plan, unsigned threads,
+                                      const StopToken& stop);
 
 /// What a campaign of `plan` needs: memory while it runs and publishes (per
 /// item: where its row lies in the journal and the outcome the aggregates
@@ -155,6 +152,9 @@ struct CampaignOptions {
   /// Python bindings' signal check sets. No item is taken once it is
   /// requested, and the runs in flight stop within kStopCheckSamples samples.
   StopToken stop = signalStopToken();
+  /// How the end of a stopped campaign says to finish it (the CLI's words;
+  /// the Python bindings name their own call).
+  std::string resume_hint = "run the same command with --resume to finish";
 };
 
 struct AggregateEntry;  // aggregate.hpp
@@ -162,7 +162,7 @@ struct AggregateEntry;  // aggregate.hpp
 /// The coordinator: locks and opens the directory and its journal, hands out
 /// the items left (in item order, computed on the fly: the plan is never
 /// materialised), records finished rows, and at the end publishes the results.
-class CampaignRun {
+class CampaignRun final : public StudySink {
  public:
   CampaignRun(const CampaignPlan& plan, const CampaignOptions& opt);
   ~CampaignRun();
@@ -177,9 +177,12 @@ class CampaignRun {
   std::size_t reused() const { return plan_.itemCount() - pending_count_; }
   /// Records one finished row (thread-safe): journal and progress.
   void record(std::size_t index, const std::string& row);
-  /// The next pending item (thread-safe); nullopt when none is left or a stop
-  /// was requested (here or on another rank: noteStop).
-  std::optional<std::size_t> next();
+  /// The journal sink of runStudy: the next pending item (thread-safe);
+  /// nullopt when none is left or a stop was requested (here or on another
+  /// rank: noteStop).
+  std::optional<std::size_t> next() override;
+  /// A finished item: its row (campaignRow) recorded.
+  void done(std::size_t index, StudyResult&& result) override;
   /// Up to n next pending items (for a remote rank).
   std::vector<std::size_t> nextChunk(std::size_t n);
   /// Another rank was stopped by signal `signo`: no more items are handed out.
@@ -226,15 +229,30 @@ class CampaignRun {
   bool already_published_ = false;
 };
 
-/// The whole campaign on this process's threads. Returns the exit code: 0
-/// done (and published), 128 + signal when stopped (the finished rows are in
-/// the journal; --resume completes it).
+/// The whole campaign on this process's threads (runStudy into the journal).
+/// Returns the exit code: 0 done (and published), 128 + signal when stopped
+/// (the finished rows are in the journal; --resume completes it).
 int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt);
 
+/// The end of a campaign, for the CLI (finishCampaign prints it) and the
+/// Python bindings (which print it to sys.stdout and sys.stderr).
+struct CampaignEnd {
+  /// 0 published (or already published), 1 when every run failed or items
+  /// are left without a stop, 128 + signal when stopped.
+  int code = 0;
+  bool published = false;
+  std::string out;  ///< the end-of-run lines (stdout)
+  std::string err;  ///< what went wrong (stderr)
+};
+
 /// The end of a campaign begun at t0 on `workers` ("2 threads", "2 ranks x 1
-/// threads"): stopped (a signal here or on another rank) or incomplete, says
-/// how to resume and returns 128 + signal; else publishes the results, prints
-/// the end-of-run lines and returns 0 (1 when every run failed).
+/// threads"): already published, nothing to do; stopped (a signal here or on
+/// another rank) or incomplete, says how to resume (opt.resume_hint); else
+/// publishes the results and gives the end-of-run lines (code 1 and why when
+/// every run failed).
+CampaignEnd endCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
+                        std::chrono::steady_clock::time_point t0, const std::string& workers);
+/// endCampaign with its lines printed on stdout and stderr; returns its code.
 int finishCampaign(CampaignRun& run, const CampaignPlan& plan, const CampaignOptions& opt,
                    std::chrono::steady_clock::time_point t0, const std::string& workers);
 

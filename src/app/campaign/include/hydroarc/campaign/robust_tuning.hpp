@@ -17,18 +17,22 @@
 namespace hydroarc {
 
 /// The statistic: p95 of J over the M plants, and the summary of the plant at
-/// that rank (nearest rank) for the tuned file's header.
+/// that rank (nearest rank) for the tuned file's header. The plants are a
+/// study (eval/study.hpp) run in memory on `threads` threads (the same bits
+/// for any count).
 std::pair<double, RunSummary> campaignCost(const CampaignPlan& plan, std::size_t controller,
                                            const std::vector<std::string>& keys,
                                            const std::vector<double>& values,
-                                           const StopToken& stop = {});
+                                           const StopToken& stop = {}, unsigned threads = 1);
 
 /// The objective as the tuned file's header states it.
 std::string campaignObjective(const CampaignPlan& plan);
 
 /// Tunes the plan's controller number `controller` with tuneController's
 /// procedure, start (from the declared nominal model of the first base) and priors.
-/// opt.objective: campaignObjective(plan) when empty.
-TuningResult tuneOnCampaign(const CampaignPlan& plan, std::size_t controller, TuningOptions opt);
+/// opt.objective: campaignObjective(plan) when empty. Each candidate's plants
+/// run on `threads` threads.
+TuningResult tuneOnCampaign(const CampaignPlan& plan, std::size_t controller, TuningOptions opt,
+                            unsigned threads = 1);
 
 }  // namespace hydroarc

@@ -1,0 +1,93 @@
+#include "hydroarc/eval/study.hpp"
+
+#include <exception>
+#include <mutex>
+
+#include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/sim/controller_factory.hpp"
+#include "hydroarc/sim/metrics.hpp"
+
+namespace hydroarc {
+
+StudyPlan::Item StudyPlan::item(std::size_t index) const {
+  const std::size_t nc = controllers.size();
+  const std::size_t ns = scenarios.size();
+  Item it{};
+  it.controller = index % nc;
+  it.scenario = (index / nc) % ns;
+  it.sample = firstSample() + static_cast<long>(index / (nc * ns));
+  return it;
+}
+
+std::size_t StudyPlan::index(long sample, std::size_t scenario, std::size_t controller) const {
+  return (static_cast<std::size_t>(sample - firstSample()) * scenarios.size() + scenario) *
+             controllers.size() +
+         controller;
+}
+
+StudyResult runStudyItem(const StudyPlan& plan, std::size_t index, const StopToken& stop) {
+  const StudyPlan::Item it = plan.item(index);
+  StudyResult r;
+  try {
+    const Scenario sc = plan.scenarioOf(it.sample, it.scenario, it.controller);
+    r.summary = simulateSummary(sc, stop);
+    r.status = classifyRun(r.summary, sc.simulation.saturation_limit);
+    if (r.status == RunStatus::kDiverged || r.status == RunStatus::kUnstable) {
+      r.message = divergence(r.summary);
+    }
+  } catch (const Interrupted&) {
+    throw;  // a stop: the item is not finished (not a failed run)
+  } catch (const std::exception& e) {
+    r.status = RunStatus::kFailed;
+    r.summary = RunSummary{};
+    r.message = e.what();
+  }
+  return r;
+}
+
+unsigned runStudy(const StudyPlan& plan, StudySink& sink, const StopToken& stop, unsigned threads,
+                  std::size_t work) {
+  std::atomic<bool> failed{false};
+  std::exception_ptr error;
+  std::mutex error_mu;
+  const auto worker = [&]() {
+    try {
+      while (!failed.load() && !stop.requested()) {
+        const std::optional<std::size_t> i = sink.next();
+        if (!i) break;
+        sink.done(*i, runStudyItem(plan, *i, stop));
+      }
+    } catch (const Interrupted&) {
+      // Stopped inside a run: the caller sees the stop (the item stays unfinished).
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mu);
+      if (!error) error = std::current_exception();
+      failed = true;
+    }
+  };
+  const unsigned ran = runOnThreads(resolveThreads(threads, work), worker);
+  if (error) std::rethrow_exception(error);
+  return ran;
+}
+
+std::optional<std::size_t> MemorySink::next() {
+  const std::size_t i = cursor_.fetch_add(1);
+  if (i >= results_.size()) return std::nullopt;
+  return i;
+}
+
+void MemorySink::done(std::size_t index, StudyResult&& result) {
+  results_[index] = std::move(result);
+  finished_[index] = 1;
+}
+
+std::vector<StudyResult> runStudyInMemory(const StudyPlan& plan, unsigned threads,
+                                          const StopToken& stop, unsigned* ran) {
+  MemorySink sink(plan.itemCount());
+  const unsigned n = runStudy(plan, sink, stop, threads, plan.itemCount());
+  if (ran != nullptr) *ran = n;
+  stop.throwIfRequested();  // stopped: some items unfinished, nothing returned
+  return std::move(sink.results());
+}
+
+}  // namespace hydroarc
