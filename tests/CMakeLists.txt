@@ -23,7 +23,12 @@ add_executable(hydroarc_tests
   test_plant_simulator.cpp
   test_guard.cpp
   test_golden.cpp
-  test_servo_plant.cpp
+  test_servo_valve.cpp
+  test_servo_balances.cpp
+  test_servo_friction.cpp
+  test_servo_config.cpp
+  test_servo_simulator.cpp
+  test_servo_modes.cpp
   test_servo_truth.cpp
 )
 target_link_libraries(hydroarc_tests PRIVATE hydroarc::app hydroarc::c GTest::gtest GTest::gtest_main)
