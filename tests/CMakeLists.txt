@@ -111,7 +111,7 @@ add_test(NAME cli.no_loss
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_no_loss_test.sh $<TARGET_FILE:hydroarc_cli>
           ${PROJECT_SOURCE_DIR})
 
-# No source file over 400 lines, or past its length in tests/oversize.txt.
+# No source file over 400 lines (no exceptions).
 add_test(NAME layout.file_size
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/file_size_test.sh ${PROJECT_SOURCE_DIR})
 

@@ -1,33 +1,18 @@
 #!/usr/bin/env bash
 # No source file over 400 lines (issue 18): a file that long has more than one
-# job. The files that were already longer are listed in tests/oversize.txt with
-# their length when the rule came in; each may only shrink, and leaves the list
-# once it fits (the list itself is checked, so it cannot go stale):
+# job. No exceptions: the last two longer files were split by topic.
 #   file_size_test.sh SOURCE_DIR
 set -u
 src=$1
 limit=400
-list="$src/tests/oversize.txt"
 cd "$src" || exit 1
 fail=0
-declare -A cap
-while read -r file lines; do
-  [[ -z "$file" || "$file" == \#* ]] && continue
-  cap[$file]=$lines
-done < "$list"
+checked=0
 while IFS= read -r -d '' f; do
   f=${f#./}
   n=$(wc -l < "$f")
-  if [[ -n "${cap[$f]:-}" ]]; then
-    if (( n > cap[$f] )); then
-      echo "FAIL $f: $n lines, more than its $((cap[$f])) in tests/oversize.txt (split it)"
-      fail=1
-    elif (( n <= limit )); then
-      echo "FAIL $f: $n lines fits the limit of $limit: remove it from tests/oversize.txt"
-      fail=1
-    fi
-    unset "cap[$f]"
-  elif (( n > limit )); then
+  checked=$((checked + 1))
+  if (( n > limit )); then
     echo "FAIL $f: $n lines, over the limit of $limit (split it by job)"
     fail=1
   fi
@@ -44,9 +29,10 @@ done < <(
       grep -E "$pattern" | tr '\n' '\0'
   fi
 )
-for f in "${!cap[@]}"; do
-  echo "FAIL tests/oversize.txt lists $f, which is gone: remove it"
+# A listing that found nothing would pass anything.
+if (( checked == 0 )); then
+  echo "FAIL no source file found below $src"
   fail=1
-done
-[ $fail -eq 0 ] && echo "ok   every source file within $limit lines or within its listed length"
+fi
+[ $fail -eq 0 ] && echo "ok   all $checked source files within $limit lines"
 exit $fail
