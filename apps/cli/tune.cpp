@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <span>
@@ -75,12 +76,65 @@ void refuseProfileOfAnotherModel(const std::string& out_root, const std::string&
   }
 }
 
+void checkBudget(int budget) {
+  if (budget < 1) throw ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+}
+
+// The searches of both forms: `jobs` searches of `budget` candidates each on
+// `threads` threads, with progress (one step a candidate; it only counts,
+// never feeds back). Stopped: throws Interrupted, and nothing is written.
+struct Searches {
+  std::vector<TuningResult> results;
+  unsigned ran = 0;  ///< the threads that ran
+  double seconds = 0.0;
+};
+Searches runSearches(std::size_t jobs, unsigned threads, int budget, bool quiet, TuningOptions& opt,
+                     const std::function<TuningResult(std::size_t)>& search) {
+  std::unique_ptr<Progress> progress;
+  if (!quiet) {
+    progress = std::make_unique<Progress>("hydroarc tune",
+                                          static_cast<long>(budget) * static_cast<long>(jobs));
+    opt.on_simulation = [p = progress.get()] { p->advance(); };
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  Searches out;
+  out.results.resize(jobs);
+  out.ran = parallelFor(jobs, threads, [&](std::size_t i) {
+    if (opt.stop.requested()) return;  // no new search once a stop is asked for
+    out.results[i] = search(i);
+    // A search that stops short of its budget still completes its share.
+    if (progress && out.results[i].simulations < budget)
+      progress->advance(budget - out.results[i].simulations);
+  });
+  // Stopped: no profile of a part of the budget is written (the folders are as
+  // they were).
+  opt.stop.throwIfRequested();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (progress) progress->finish();
+  opt.on_simulation = nullptr;
+  return out;
+}
+
+// One profile's folder OUT/<profile>/, written whole (its files renamed into
+// place together): profile.toml from `tuning`, and each result's gains.
+void writeProfile(const std::string& out_root, const std::string& profile, const Scenario& tuning,
+                  const std::string& source, std::span<const TuningResult> results,
+                  const TuningOptions& opt) {
+  std::vector<std::pair<std::string, std::string>> files;
+  files.emplace_back(kProfileFile, renderProfileToml(tuning, source, profile));
+  for (const auto& r : results) {
+    files.emplace_back(std::string(controllerName(r.type)) + ".toml",
+                       renderTunedToml(r, opt, source, profile));
+  }
+  writeFilesAtomically((std::filesystem::path(out_root) / profile).string(), files);
+}
+
 int tuneCommand(const std::vector<std::string>& names, const std::vector<std::string>& configs,
                 const std::string& out_root, int budget, unsigned threads,
                 const std::vector<std::string>& sets, bool quiet) {
   namespace fs = std::filesystem;
   const auto types = controllerList(names);
-  if (budget < 1) throw ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  checkBudget(budget);
   // Every tuning scenario is loaded and checked before any simulation. One
   // profile per file, named by its stem.
   struct Profile {
@@ -105,50 +159,20 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
   TuningOptions opt;
   opt.budget = budget;
   opt.stop = signalStopToken();
-
-  // One step per simulation of the budget, of every controller and profile.
-  // The callback only counts; it never feeds back into the search.
   const std::size_t jobs = profiles.size() * types.size();
-  std::unique_ptr<Progress> progress;
-  if (!quiet) {
-    progress = std::make_unique<Progress>("hydroarc tune",
-                                          static_cast<long>(budget) * static_cast<long>(jobs));
-    opt.on_simulation = [p = progress.get()] { p->advance(); };
-  }
-
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<TuningResult> results(jobs);
-  const unsigned ran = parallelFor(jobs, threads, [&](std::size_t i) {
-    if (opt.stop.requested()) return;  // no new search once a stop is asked for
-    const Profile& p = profiles[i / types.size()];
-    results[i] = tuneController(p.tuning, types[i % types.size()], opt);
-    // A search that stops short of its budget still completes its share.
-    if (progress && results[i].simulations < budget)
-      progress->advance(budget - results[i].simulations);
+  const Searches done = runSearches(jobs, threads, budget, quiet, opt, [&](std::size_t i) {
+    return tuneController(profiles[i / types.size()].tuning, types[i % types.size()], opt);
   });
-  // Stopped: no profile of a part of the budget is written (the folders are as
-  // they were).
-  opt.stop.throwIfRequested();
-  const auto t1 = std::chrono::steady_clock::now();
-  if (progress) progress->finish();
-
-  // Each profile's folder is written whole (its files renamed into place together).
+  const std::vector<TuningResult>& results = done.results;
   for (std::size_t k = 0; k < profiles.size(); ++k) {
-    const Profile& p = profiles[k];
-    std::vector<std::pair<std::string, std::string>> files;
-    files.emplace_back(kProfileFile, renderProfileToml(p.tuning, p.source, p.name));
-    for (std::size_t j = 0; j < types.size(); ++j) {
-      const auto& r = results[k * types.size() + j];
-      files.emplace_back(std::string(controllerName(r.type)) + ".toml",
-                         renderTunedToml(r, opt, p.source, p.name));
-    }
-    writeFilesAtomically((fs::path(out_root) / p.name).string(), files);
+    writeProfile(out_root, profiles[k].name, profiles[k].tuning, profiles[k].source,
+                 std::span(results).subspan(k * types.size(), types.size()), opt);
   }
   std::printf(
       "hydroarc tune: %zu profile(s), budget %d simulations per controller, %s, "
       "%.1f s; files in %s/<profile>\n",
-      profiles.size(), budget, describeThreads(threads, jobs, ran).c_str(),
-      std::chrono::duration<double>(t1 - t0).count(), out_root.c_str());
+      profiles.size(), budget, describeThreads(threads, jobs, done.ran).c_str(), done.seconds,
+      out_root.c_str());
   for (std::size_t k = 0; k < profiles.size(); ++k) {
     const auto& sc = results[k * types.size()].scales;
     std::printf("  profile %s (%s, scenario '%s'): w_h %.4g rad/s, w_c %.4g rad/s\n",
@@ -164,8 +188,7 @@ int tuneCommand(const std::vector<std::string>& names, const std::vector<std::st
 int tuneCampaignCommand(const std::vector<std::string>& names, const std::string& spec_path,
                         const std::string& out_root, int budget, unsigned threads,
                         const std::vector<std::string>& sets, bool quiet) {
-  namespace fs = std::filesystem;
-  if (budget < 1) throw ConfigError("--budget", std::to_string(budget), "an integer >= 1");
+  checkBudget(budget);
   const CampaignPlan plan = planCampaign(loadCampaignSpec(spec_path, sets));
   const std::vector<ControllerType> types =
       names.empty() ? plan.controllers : controllerList(names);
@@ -197,36 +220,18 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   opt.budget = budget;
   opt.objective = campaignObjective(plan);
   opt.stop = signalStopToken();
-  std::unique_ptr<Progress> progress;
-  if (!quiet) {
-    progress = std::make_unique<Progress>(
-        "hydroarc tune", static_cast<long>(budget) * static_cast<long>(types.size()));
-    opt.on_simulation = [p = progress.get()] { p->advance(); };
-  }
-  const auto t0 = std::chrono::steady_clock::now();
-  std::vector<TuningResult> results(types.size());
   // The controllers' searches in parallel, and the cores left over shared by
   // each candidate's plants (one controller on 2 cores: 2 threads a candidate).
   const unsigned searches = resolveThreads(threads, types.size());
   const unsigned per_search =
       std::max(1u, resolveThreads(threads, std::numeric_limits<std::size_t>::max()) / searches);
-  const unsigned ran = parallelFor(types.size(), searches, [&](std::size_t i) {
-    if (opt.stop.requested()) return;
-    results[i] = tuneOnCampaign(plan, index[i], opt, per_search);
-    if (progress && results[i].simulations < budget)
-      progress->advance(budget - results[i].simulations);
+  const Searches done = runSearches(types.size(), searches, budget, quiet, opt, [&](std::size_t i) {
+    return tuneOnCampaign(plan, index[i], opt, per_search);
   });
-  opt.stop.throwIfRequested();
-  const auto t1 = std::chrono::steady_clock::now();
-  if (progress) progress->finish();
+  const unsigned ran = done.ran;
+  const std::vector<TuningResult>& results = done.results;
   const std::string profile = plan.spec.name;
-  std::vector<std::pair<std::string, std::string>> files;
-  files.emplace_back(kProfileFile, renderProfileToml(plan.base(0, 0), source, profile));
-  for (const auto& r : results) {
-    files.emplace_back(std::string(controllerName(r.type)) + ".toml",
-                       renderTunedToml(r, opt, source, profile));
-  }
-  writeFilesAtomically((fs::path(out_root) / profile).string(), files);
+  writeProfile(out_root, profile, plan.base(0, 0), source, results, opt);
   std::printf(
       "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
       "%ld plants x %zu scenario(s) (p95 of J), %s, %.1f s; files in %s/%s\n",
@@ -235,7 +240,7 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
                             std::to_string(per_search) + " threads (a candidate's plants)"
                       : describeThreads(threads, types.size(), ran))
           .c_str(),
-      std::chrono::duration<double>(t1 - t0).count(), out_root.c_str(), profile.c_str());
+      done.seconds, out_root.c_str(), profile.c_str());
   printTuningTable("  ", results);
   return 0;
 }

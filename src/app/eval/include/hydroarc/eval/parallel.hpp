@@ -26,7 +26,9 @@ std::string describeThreads(unsigned requested, std::size_t work, unsigned ran =
 /// number of threads that ran.
 unsigned runOnThreads(unsigned count, const std::function<void()>& worker);
 
-/// Runs fn(i) for i in [0, n) on resolveThreads(threads, n) threads. If some
+/// Runs fn(i) for i in [0, n) on resolveThreads(threads, n) threads: jobs
+/// that are not runs of a study (the tuner's searches; simulations go through
+/// runStudy, eval/study.hpp). If some
 /// fn(i) throw, the exception of the lowest such i is rethrown after every
 /// thread has joined. Returns the threads that ran (runOnThreads).
 unsigned parallelFor(std::size_t n, unsigned threads, const std::function<void(std::size_t)>& fn);
