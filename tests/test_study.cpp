@@ -4,9 +4,12 @@
 // nothing, a sink's error rethrown, and the campaign and the robust tuning
 // objective as studies (the same rows, the same cost on 1 and 2 threads).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <mutex>
 #include <stdexcept>
 #include <vector>
@@ -14,6 +17,7 @@
 #include "campaign_support.hpp"
 #include "hydroarc/campaign/engine.hpp"
 #include "hydroarc/campaign/robust_tuning.hpp"
+#include "hydroarc/eval/profiles.hpp"
 #include "hydroarc/eval/study.hpp"
 #include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
@@ -211,4 +215,42 @@ TEST(Study, TheRobustTuningObjectiveIsTheSameOnOneAndTwoThreads) {
   EXPECT_TRUE(sameBits(s1, s2));
   // Gains the controller refuses fail the candidate (not a plant left out).
   EXPECT_THROW((void)campaignCost(c, 0, {"pid.kp"}, {-1.0}, {}, 2), std::exception);
+}
+
+TEST(Study, BasesTakeTheirProfilesGainsAndARefusalNamesTheCommandsKey) {
+  namespace fs = std::filesystem;
+  const fs::path root = fs::temp_directory_path() / ("hydroarc_study_" + std::to_string(getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "p");
+  const std::string paper = kSrc + "/configs/paper.toml";
+  std::ofstream(root / "p" / kProfileFile)
+      << renderProfileToml(loadScenarioFile(paper), "test", "p");
+  std::ofstream(root / "p" / "pid.toml") << "[controller]\ntype = \"pid\"\n[pid]\nkp = 123.0\n";
+  const std::vector<TunedProfile> profiles = tunedProfiles(root.string());
+  StudyPlan p;
+  p.controllers = {ControllerType::kPid, ControllerType::kArc};
+  addStudyBases(p, {paper}, profiles,
+                {"simulation.duration_s=0.2", "simulation.window_start_s=0.1"},
+                {"--tuned", "compared controller", "--tuned \"\""});
+  ASSERT_EQ(p.bases.size(), 2u);
+  EXPECT_EQ(p.scenarios, std::vector<std::string>{"paper"});
+  EXPECT_EQ(p.profiles, std::vector<std::string>{"p"});
+  EXPECT_EQ(fs::path(p.tuned_files[0]), root / "p" / "pid.toml");  // pid's gains, arc's defaults
+  EXPECT_EQ(p.tuned_files[1], "");
+  EXPECT_EQ(std::get<double>(typedKeyValue(p.base(0, 0), "pid.kp")), 123.0);
+  EXPECT_EQ(p.base(0, 1).controller.type, ControllerType::kArc);
+  EXPECT_EQ(p.base(0, 1).simulation.duration_s, 0.2);  // the overrides, after the gains
+  // A profile with no gains for any of the controllers: refused in the command's words.
+  StudyPlan q;
+  q.controllers = {ControllerType::kArc};
+  try {
+    addStudyBases(q, {paper}, profiles, {},
+                  {"campaign.tuned", "of the campaign's controllers", "tuned = \"\""});
+    ADD_FAILURE() << "a profile without arc's gains ran the defaults";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "campaign.tuned");
+    EXPECT_NE(e.allowed().find("of the campaign's controllers"), std::string::npos) << e.what();
+    EXPECT_NE(e.allowed().find("tuned = \"\" for the defaults"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
 }

@@ -239,38 +239,8 @@ CampaignPlan planCampaign(const CampaignSpec& spec) {
                         e.allowed() + " (or tuned = \"\" for the defaults)");
     }
   }
-  for (const std::string& file : files) {
-    const Scenario sc = loadScenarioFile(file);
-    plan.scenarios.push_back(fs::path(file).stem().string());
-    plan.scenario_titles.push_back(sc.name);
-    const TunedProfile* profile = nullptr;
-    if (!profiles.empty()) {
-      Scenario probe = sc;
-      for (const auto& o : spec.set) applyOverride(probe, o);
-      profile = &pickProfile(probe, profiles, file);
-      std::error_code ec2;
-      bool any = false;
-      for (ControllerType t : plan.controllers) {
-        any = any || fs::is_regular_file(
-                         fs::path(profile->dir) / (std::string(controllerName(t)) + ".toml"), ec2);
-      }
-      if (!any) {
-        throw ConfigError("campaign.tuned", "\"" + profile->dir + "\"",
-                          "a profile with <controller>.toml gains for at least one of the "
-                          "campaign's controllers (it is " +
-                              file + "'s profile), or tuned = \"\" for the defaults");
-      }
-    }
-    for (ControllerType t : plan.controllers) {
-      Scenario s = sc;
-      plan.tuned_files.push_back(profile ? applyTunedGains(s, *profile, t) : std::string());
-      s.controller.type = t;
-      for (const auto& o : spec.set) applyOverride(s, o);
-      validate(s);
-      (void)makeController(s);  // parameter errors now, not in a worker
-      plan.bases.push_back(std::move(s));
-    }
-  }
+  addStudyBases(plan, files, profiles, spec.set,
+                {"campaign.tuned", "of the campaign's controllers", "tuned = \"\""});
   for (std::size_t d = 0; d < spec.draws.size(); ++d) checkDraw(plan, d);
   plan.spec_toml = renderCampaignSpec(spec);
   // What decides every row: the resolved spec and every base scenario.

@@ -113,54 +113,19 @@ Comparison runComparison(const CompareOptions& opt) {
   // A study of one sample and no draws: every controller on every suite file.
   StudyPlan study;
   study.controllers = opt.controllers;
-  for (const std::string& file : files) {
-    const Scenario sc = loadScenarioFile(file);
-    out.scenarios.push_back(fs::path(file).stem().string());
-    out.scenario_titles.push_back(sc.name);
-    // The profile of the scenario as it runs: after the overrides (the tuned
-    // fragments set gains, never the nominal model).
-    const TunedProfile* profile = nullptr;
-    if (!profiles.empty()) {
-      Scenario probe = sc;
-      for (const auto& o : opt.overrides) applyOverride(probe, o);
-      profile = &pickProfile(probe, profiles, file);
-      // A profile holding none of the compared controllers' gains would
-      // silently compare the defaults.
-      std::error_code ec;
-      bool any = false;
-      for (ControllerType t : opt.controllers) {
-        any = any || fs::is_regular_file(
-                         fs::path(profile->dir) / (std::string(controllerName(t)) + ".toml"), ec);
-      }
-      if (!any) {
-        throw ConfigError("--tuned", "\"" + profile->dir + "\"",
-                          "a profile with <controller>.toml gains (hydroarc tune writes them) for "
-                          "at least one compared controller (it is " +
-                              file + "'s profile), or --tuned \"\" for the defaults");
-      }
-    }
-    for (ControllerType t : opt.controllers) {
-      Scenario s = sc;
-      CompareEntry e;
-      e.type = t;
-      e.scenario = out.scenarios.back();
-      std::string tuned_file;
-      if (profile) {
-        e.profile = profile->name;
-        tuned_file = applyTunedGains(s, *profile, t);
-        e.tuned = !tuned_file.empty();
-      }
-      s.controller.type = t;
-      for (const auto& o : opt.overrides) applyOverride(s, o);
-      validate(s);
-      (void)makeController(s);  // parameter errors now, not in a worker
-      study.bases.push_back(std::move(s));
-      study.tuned_files.push_back(tuned_file);
-      out.entries.push_back(e);
-    }
+  addStudyBases(study, files, profiles, opt.overrides,
+                {"--tuned", "compared controller", "--tuned \"\""});
+  out.scenarios = study.scenarios;
+  out.scenario_titles = study.scenario_titles;
+  for (std::size_t i = 0; i < study.itemCount(); ++i) {
+    const StudyPlan::Item it = study.item(i);
+    CompareEntry e;
+    e.type = study.controllers[it.controller];
+    e.scenario = study.scenarios[it.scenario];
+    e.profile = study.profiles[it.scenario];
+    e.tuned = !study.tuned_files[i].empty();
+    out.entries.push_back(e);
   }
-  study.scenarios = out.scenarios;
-  study.scenario_titles = out.scenario_titles;
 
   if (opt.on_start) opt.on_start(study.itemCount());
   CompareSink sink(study, out, opt.on_run_done);

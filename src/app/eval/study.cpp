@@ -1,9 +1,13 @@
 #include "hydroarc/eval/study.hpp"
 
 #include <exception>
+#include <filesystem>
 #include <mutex>
 
+#include "hydroarc/eval/comparison.hpp"
 #include "hydroarc/eval/parallel.hpp"
+#include "hydroarc/eval/profiles.hpp"
+#include "hydroarc/io/config.hpp"
 #include "hydroarc/sim/controller_factory.hpp"
 #include "hydroarc/sim/metrics.hpp"
 
@@ -23,6 +27,48 @@ std::size_t StudyPlan::index(long sample, std::size_t scenario, std::size_t cont
   return (static_cast<std::size_t>(sample - firstSample()) * scenarios.size() + scenario) *
              controllers.size() +
          controller;
+}
+
+void addStudyBases(StudyPlan& plan, const std::vector<std::string>& files,
+                   const std::vector<TunedProfile>& profiles,
+                   const std::vector<std::string>& overrides, const BaseRefusal& refusal) {
+  namespace fs = std::filesystem;
+  for (const std::string& file : files) {
+    const Scenario sc = loadScenarioFile(file);
+    plan.scenarios.push_back(fs::path(file).stem().string());
+    plan.scenario_titles.push_back(sc.name);
+    // The profile of the scenario as it runs: after the overrides (the tuned
+    // fragments set gains, never the nominal model).
+    const TunedProfile* profile = nullptr;
+    if (!profiles.empty()) {
+      Scenario probe = sc;
+      for (const auto& o : overrides) applyOverride(probe, o);
+      profile = &pickProfile(probe, profiles, file);
+      std::error_code ec;
+      bool any = false;
+      for (ControllerType t : plan.controllers) {
+        any = any || fs::is_regular_file(
+                         fs::path(profile->dir) / (std::string(controllerName(t)) + ".toml"), ec);
+      }
+      if (!any) {
+        throw ConfigError(refusal.key, "\"" + profile->dir + "\"",
+                          "a profile with <controller>.toml gains (hydroarc tune writes them) for "
+                          "at least one " +
+                              refusal.whose + " (it is " + file + "'s profile), or " +
+                              refusal.defaults + " for the defaults");
+      }
+    }
+    plan.profiles.push_back(profile ? profile->name : std::string());
+    for (ControllerType t : plan.controllers) {
+      Scenario s = sc;
+      plan.tuned_files.push_back(profile ? applyTunedGains(s, *profile, t) : std::string());
+      s.controller.type = t;
+      for (const auto& o : overrides) applyOverride(s, o);
+      validate(s);
+      (void)makeController(s);  // parameter errors now, not in a worker
+      plan.bases.push_back(std::move(s));
+    }
+  }
 }
 
 StudyResult runStudyItem(const StudyPlan& plan, std::size_t index, const StopToken& stop) {

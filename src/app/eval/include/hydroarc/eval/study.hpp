@@ -39,6 +39,7 @@ struct StudyPlan {
   /// the file, the tuned gains, controller.type and the overrides; validated.
   std::vector<Scenario> bases;
   std::vector<std::string> tuned_files;  ///< the gains file applied to each base ("" = defaults)
+  std::vector<std::string> profiles;     ///< each scenario's tuned profile ("" = none)
 
   StudyPlan() = default;
   StudyPlan(const StudyPlan&) = default;
@@ -74,6 +75,30 @@ struct StudyPlan {
     return bases[scenario * controllers.size() + controller];
   }
 };
+
+struct TunedProfile;  // eval/profiles.hpp
+
+/// How a study's bases are refused, in its command's words: the key named,
+/// whose controllers a profile must hold gains for, and how to ask for the
+/// defaults instead.
+struct BaseRefusal {
+  std::string key;       ///< "--tuned", "campaign.tuned"
+  std::string whose;     ///< "compared controller", "of the campaign's controllers"
+  std::string defaults;  ///< "--tuned \"\"", "tuned = \"\""
+};
+
+/// The bases of a study from its scenario files, as compare and a campaign
+/// build them (one way): for each file, its tuned profile (pickProfile of the
+/// scenario after the overrides; none when `profiles` is empty), then for each
+/// of plan.controllers the profile's gains (applyTunedGains), controller.type
+/// and the overrides, validated and its controller built (parameter errors
+/// now, not in a worker). Appends to scenarios, scenario_titles, bases,
+/// tuned_files and profiles. A picked profile with no gains for any of the
+/// controllers would silently run the defaults: refused (ConfigError, key
+/// refusal.key).
+void addStudyBases(StudyPlan& plan, const std::vector<std::string>& files,
+                   const std::vector<TunedProfile>& profiles,
+                   const std::vector<std::string>& overrides, const BaseRefusal& refusal);
 
 /// One item's outcome: its status in the one vocabulary (docs/results.md),
 /// its summary (all zero when failed) and why (a failed run's error, an
