@@ -13,8 +13,8 @@
 # three suite scenarios with other controllers (time series); hydroarc compare
 # on the whole suite with the tuned gains; hydroarc tune for every controller
 # with a budget of 12; a campaign of s4_box (4 samples, every controller, on
-# all threads and on one); tune --campaign of two controllers (budget 4, 6
-# plants); hydroarc keys. Every file is compared byte for byte,
+# all threads and on one); tune --campaign of two controllers and of one
+# (budget 4, 6 plants); hydroarc keys. Every file is compared byte for byte,
 # except the wall-clock fields (wall_time_s) and version/commit/program lines, which
 # are masked, resolved configs (compared as key = value sets) and key listings
 # (compared without their descriptions). Exit 0 when everything is identical.
@@ -52,6 +52,9 @@ produce() {
     --out "$out/campaign_1thread" >/dev/null
   "$bin" tune --quiet --campaign configs/campaigns/s4_box.toml --controller pid --controller arc \
     --budget 4 --set campaign.tune_samples=6 --out "$out/tune_campaign" >/dev/null
+  # One controller: the cores left over are shared by each candidate's plants.
+  "$bin" tune --quiet --campaign configs/campaigns/s4_box.toml --controller nnarc_dc \
+    --budget 4 --set campaign.tune_samples=6 --out "$out/tune_campaign_one" >/dev/null
   "$bin" keys > "$out/keys.txt"
   "$bin" keys --markdown > "$out/keys.md"
 }

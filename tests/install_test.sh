@@ -123,17 +123,17 @@ done
 check "export: hydroarc::core's closure includes hydroarc::interface" \
   "[[ '$seen' == *' hydroarc::interface '* ]]"
 
-# 4b. libhydroarc_c.so: nothing of src/app/eval (tuning, its start, profiles, comparison,
-# thread pool).
+# 4b. libhydroarc_c.so: nothing of src/app/eval (the study engine, tuning, its start,
+# profiles, comparison, thread pool).
 nm -C --defined-only "$libdir/libhydroarc_c.so" > "$tmp/c.syms"
 check "libhydroarc_c.so defines the C API" "grep -q ' T hydroarc_controller_step$' '$tmp/c.syms'"
 check "libhydroarc_c.so holds the core" "grep -q 'hydroarc::RbfNetwork<1>::evaluate' '$tmp/c.syms'"
-forbidden='hydroarc::(\(anonymous namespace\)::)?(tune[A-Za-z]*|tuning[A-Za-z]*|Tuning[A-Za-z]*|renderTunedToml|evaluateGains|withGains|isChattering|parallelFor|resolveThreads|ThreadPool|runComparison|renderComparison[A-Za-z]*|suiteFiles|applyTuned|Compar[A-Za-z]*|plant(StartingGains|Priors|Scales)|describePlantStart|tunedProfile[A-Za-z]*|pickProfile|profileKeys|renderProfileToml)\b'
+forbidden='hydroarc::(\(anonymous namespace\)::)?(tune[A-Za-z]*|tuning[A-Za-z]*|Tuning[A-Za-z]*|renderTunedToml|evaluateGains|withGains|isChattering|parallelFor|resolveThreads|ThreadPool|runComparison|renderComparison[A-Za-z]*|suiteFiles|applyTuned|Compar[A-Za-z]*|plant(StartingGains|Priors|Scales)|describePlantStart|tunedProfile[A-Za-z]*|pickProfile|profileKeys|renderProfileToml|runStudy[A-Za-z]*|StudyPlan|StudySink|MemorySink|addStudyBases)\b'
 check "libhydroarc_c.so: no tuner, comparison or thread-pool symbol by name" \
   "! grep -Eq '$forbidden' '$tmp/c.syms'"
 # And, by construction, none of the global functions those files define.
 nm -C --defined-only -A "$libdir/libhydroarc_eval.a" |
-  grep -E '(parallel|tuning|comparison|starting_gains|profiles)\.cpp\.o: *[0-9a-f]+ T hydroarc::' |
+  grep -E '(parallel|study|tuning|comparison|starting_gains|profiles)\.cpp\.o: *[0-9a-f]+ T hydroarc::' |
   sed -E 's/^[^ ]* T //' | sort -u > "$tmp/app.syms"
 check "app's eval objects define global functions ($(wc -l < "$tmp/app.syms"))" \
   "[ \$(wc -l < '$tmp/app.syms') -ge 10 ]"

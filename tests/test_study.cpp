@@ -101,7 +101,7 @@ TEST(Study, EachResultIsItsOwnRunWhateverTheThreads) {
   const std::vector<StudyResult> one = runStudyInMemory(p, 1, {});
   unsigned ran = 0;
   const std::vector<StudyResult> two = runStudyInMemory(p, 2, {}, &ran);
-  EXPECT_GE(ran, 1u);
+  EXPECT_LE(ran, 2u);
   ASSERT_EQ(one.size(), 4u);
   for (std::size_t i = 0; i < one.size(); ++i) {
     const StudyPlan::Item it = p.item(i);
@@ -110,6 +110,8 @@ TEST(Study, EachResultIsItsOwnRunWhateverTheThreads) {
     EXPECT_TRUE(sameBits(one[i].summary, alone)) << i;
     EXPECT_TRUE(sameBits(two[i].summary, alone)) << i;
     EXPECT_EQ(one[i].status, classifyRun(alone, sc.simulation.saturation_limit)) << i;
+    EXPECT_EQ(two[i].status, one[i].status) << i;
+    EXPECT_EQ(two[i].message, one[i].message) << i;
   }
   // The disturbance differs between the scenarios: their results do too.
   EXPECT_NE(one[0].summary.rms_error_rad, one[2].summary.rms_error_rad);
@@ -170,16 +172,26 @@ TEST(Study, ARequestedStopTakesNoItemAndReturnsNothing) {
   EXPECT_THROW((void)runStudyInMemory(p, 2, stop), Interrupted);
 }
 
-TEST(Study, ASinksErrorStopsTheStudyAndIsRethrown) {
-  const StudyPlan p = twoByTwo();
+namespace {
+/// 50 samples of twoByTwo's bases: 200 runs of a few ms each.
+struct ManySamples final : StudyPlan {
+  long sampleCount() const override { return 50; }
+};
+}  // namespace
+
+TEST(Study, ASinksErrorStopsEveryThreadAndIsRethrown) {
+  ManySamples p;
+  static_cast<StudyPlan&>(p) = twoByTwo();
   CountingSink sink(p.itemCount(), 0);  // item 0's result is refused
   try {
-    (void)runStudy(p, sink, {}, 1, p.itemCount());
+    (void)runStudy(p, sink, {}, 2, p.itemCount());
     ADD_FAILURE() << "the sink's error was lost";
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "sink refused");
   }
-  EXPECT_EQ(sink.finished.load(), 0u);  // one thread: nothing taken after the error
+  // The other thread stops at its next item: far from all 200 are taken
+  // (it would need to run 199 while the first runs one).
+  EXPECT_LT(sink.asked.load(), p.itemCount() / 2) << sink.asked.load();
 }
 
 TEST(Study, ACampaignIsAStudyOfItsDraws) {
@@ -190,7 +202,7 @@ TEST(Study, ACampaignIsAStudyOfItsDraws) {
   const StudyPlan& study = c;
   EXPECT_EQ(study.sampleCount(), 3);
   ASSERT_EQ(study.itemCount(), c.itemCount());
-  const std::vector<std::string> rows = campaignRows(c, 2, {});
+  const std::vector<std::string> rows = campaignRows(c, 2, {});  // the in-memory sink
   ASSERT_EQ(rows.size(), 6u);
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const CampaignPlan::Item it = c.item(i);
@@ -198,7 +210,7 @@ TEST(Study, ACampaignIsAStudyOfItsDraws) {
     const Scenario drawn = sampleScenario(c, it.sample, it.scenario, it.controller);
     EXPECT_EQ(study.scenarioOf(it.sample, it.scenario, it.controller).plant.inertia_kgm2,
               drawn.plant.inertia_kgm2);
-    EXPECT_EQ(rows[i], renderRow(c, runItem(c, i))) << i;
+    EXPECT_EQ(rows[i], renderRow(c, runItem(c, i))) << i;  // as the journal's sink renders it
     EXPECT_TRUE(sameBits(parseRow(c, rows[i]).summary, simulateSummary(drawn))) << i;
   }
 }
@@ -213,8 +225,16 @@ TEST(Study, TheRobustTuningObjectiveIsTheSameOnOneAndTwoThreads) {
   const auto [j2, s2] = campaignCost(c, 0, {"pid.kp"}, {80.0}, {}, 2);
   EXPECT_EQ(j1, j2);
   EXPECT_TRUE(sameBits(s1, s2));
-  // Gains the controller refuses fail the candidate (not a plant left out).
-  EXPECT_THROW((void)campaignCost(c, 0, {"pid.kp"}, {-1.0}, {}, 2), std::exception);
+  // Gains the controller refuses fail the candidate: an error naming the key,
+  // not every plant left out as invalid in itself.
+  try {
+    (void)campaignCost(c, 0, {"pid.kp"}, {-1.0}, {}, 2);
+    ADD_FAILURE() << "refused gains were scored";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("pid.kp"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("none of the drawn plants"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Study, BasesTakeTheirProfilesGainsAndARefusalNamesTheCommandsKey) {
@@ -239,7 +259,13 @@ TEST(Study, BasesTakeTheirProfilesGainsAndARefusalNamesTheCommandsKey) {
   EXPECT_EQ(p.tuned_files[1], "");
   EXPECT_EQ(std::get<double>(typedKeyValue(p.base(0, 0), "pid.kp")), 123.0);
   EXPECT_EQ(p.base(0, 1).controller.type, ControllerType::kArc);
-  EXPECT_EQ(p.base(0, 1).simulation.duration_s, 0.2);  // the overrides, after the gains
+  // The overrides come after the gains: one of a gain the file sets wins.
+  StudyPlan o;
+  o.controllers = {ControllerType::kPid};
+  addStudyBases(o, {paper}, profiles,
+                {"simulation.duration_s=0.2", "simulation.window_start_s=0.1", "pid.kp=77"},
+                {"--tuned", "compared controller", "--tuned \"\""});
+  EXPECT_EQ(std::get<double>(typedKeyValue(o.base(0, 0), "pid.kp")), 77.0);
   // A profile with no gains for any of the controllers: refused in the command's words.
   StudyPlan q;
   q.controllers = {ControllerType::kArc};
@@ -253,4 +279,48 @@ TEST(Study, BasesTakeTheirProfilesGainsAndARefusalNamesTheCommandsKey) {
     EXPECT_NE(e.allowed().find("tuned = \"\" for the defaults"), std::string::npos) << e.what();
   }
   fs::remove_all(root);
+}
+
+TEST(Study, AStoppedCampaignsEndSaysHowToResumeInTheCallersWords) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("hydroarc_end_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  const CampaignPlan c = plan(specText("", 2));
+  std::atomic<int> flag{2};  // SIGINT before the first item
+  CampaignOptions opt;
+  opt.out_dir = (dir / "c").string();
+  opt.quiet = true;
+  opt.stop = StopToken(&flag);
+  opt.resume_hint = "call again with resume=True";
+  {
+    CampaignRun run(c, opt);
+    (void)runStudy(c, run, opt.stop, 1, run.pendingCount());
+    const CampaignEnd end = endCampaign(run, c, opt, std::chrono::steady_clock::now(), "1 thread");
+    EXPECT_EQ(end.code, 128 + 2);
+    EXPECT_FALSE(end.published);
+    EXPECT_EQ(end.out, "");
+    EXPECT_NE(end.err.find("stopped by signal 2: 0 of 2 rows are in the journal"),
+              std::string::npos)
+        << end.err;
+    EXPECT_NE(end.err.find("; call again with resume=True\n"), std::string::npos) << end.err;
+  }
+  EXPECT_FALSE(fs::exists(dir / "c"));  // nothing published
+  // Resumed without a stop: published, the end-of-run lines on out.
+  opt.stop = {};
+  opt.resume = true;
+  {
+    CampaignRun run(c, opt);
+    (void)runStudy(c, run, opt.stop, 1, run.pendingCount());
+    const CampaignEnd end = endCampaign(run, c, opt, std::chrono::steady_clock::now(), "1 thread");
+    EXPECT_EQ(end.code, 0);
+    EXPECT_TRUE(end.published);
+    EXPECT_EQ(end.err, "");
+    EXPECT_EQ(end.out.rfind("hydroarc campaign 't': 2 samples x 1 scenarios x 1 controllers = 2 "
+                            "runs (2 now, 0 from the journal), 1 thread, ",
+                            0),
+              0u)
+        << end.out;
+  }
+  EXPECT_TRUE(fs::is_regular_file(dir / "c" / "runs.csv"));
+  fs::remove_all(dir);
 }

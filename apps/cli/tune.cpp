@@ -76,6 +76,21 @@ void refuseProfileOfAnotherModel(const std::string& out_root, const std::string&
   }
 }
 
+// tune --campaign's threads: the searches that ran and, when the cores they
+// leave are shared by each candidate's plants, how many threads a candidate
+// asks for (the system may start fewer), and why --threads was capped.
+std::string describeSearchThreads(unsigned requested, std::size_t searches, unsigned ran,
+                                  unsigned per_search) {
+  if (per_search <= 1) return describeThreads(requested, searches, ran);
+  std::string s = std::to_string(ran) + (ran == 1 ? " search" : " searches") + " x " +
+                  std::to_string(per_search) + " threads for each candidate's plants";
+  if (requested > ran * per_search) {
+    s += " (--threads " + std::to_string(requested) + " capped at the machine's cores and the " +
+         "plants)";
+  }
+  return s;
+}
+
 void checkBudget(int budget) {
   if (budget < 1) throw ConfigError("--budget", std::to_string(budget), "an integer >= 1");
 }
@@ -91,6 +106,11 @@ struct Searches {
 Searches runSearches(std::size_t jobs, unsigned threads, int budget, bool quiet, TuningOptions& opt,
                      const std::function<TuningResult(std::size_t)>& search) {
   std::unique_ptr<Progress> progress;
+  // The callback points into the progress display: gone with it, on every way out.
+  struct Unhook {
+    TuningOptions& opt;
+    ~Unhook() { opt.on_simulation = nullptr; }
+  } unhook{opt};
   if (!quiet) {
     progress = std::make_unique<Progress>("hydroarc tune",
                                           static_cast<long>(budget) * static_cast<long>(jobs));
@@ -111,7 +131,6 @@ Searches runSearches(std::size_t jobs, unsigned threads, int budget, bool quiet,
   opt.stop.throwIfRequested();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (progress) progress->finish();
-  opt.on_simulation = nullptr;
   return out;
 }
 
@@ -223,8 +242,9 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
   // The controllers' searches in parallel, and the cores left over shared by
   // each candidate's plants (one controller on 2 cores: 2 threads a candidate).
   const unsigned searches = resolveThreads(threads, types.size());
-  const unsigned per_search =
-      std::max(1u, resolveThreads(threads, std::numeric_limits<std::size_t>::max()) / searches);
+  const unsigned cores = resolveThreads(threads, std::numeric_limits<std::size_t>::max());
+  const auto plants = static_cast<std::size_t>(plan.spec.tune_samples) * plan.scenarios.size();
+  const unsigned per_search = resolveThreads(std::max(1u, cores / searches), plants);
   const Searches done = runSearches(types.size(), searches, budget, quiet, opt, [&](std::size_t i) {
     return tuneOnCampaign(plan, index[i], opt, per_search);
   });
@@ -236,11 +256,8 @@ int tuneCampaignCommand(const std::vector<std::string>& names, const std::string
       "hydroarc tune --campaign: campaign '%s', budget %d candidates per controller, each "
       "%ld plants x %zu scenario(s) (p95 of J), %s, %.1f s; files in %s/%s\n",
       plan.spec.name.c_str(), budget, plan.spec.tune_samples, plan.scenarios.size(),
-      (per_search > 1 ? std::to_string(ran) + (ran == 1 ? " search" : " searches") + " x " +
-                            std::to_string(per_search) + " threads (a candidate's plants)"
-                      : describeThreads(threads, types.size(), ran))
-          .c_str(),
-      done.seconds, out_root.c_str(), profile.c_str());
+      describeSearchThreads(threads, types.size(), ran, per_search).c_str(), done.seconds,
+      out_root.c_str(), profile.c_str());
   printTuningTable("  ", results);
   return 0;
 }

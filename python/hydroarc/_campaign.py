@@ -41,7 +41,9 @@ def campaign(spec, out=None, *, threads: int = 0, set: Iterable[str] = (), resum
     finishes a stopped campaign, or returns a published one as it is); the
     DataFrame is then read from DIR/runs.csv. Without out, the runs are made in
     memory and nothing is written. threads: 0 = all cores. quiet=False shows
-    the progress on stderr and the aggregate table at the end. The GIL is
+    the progress on stderr and, with out, the command line's end-of-run lines
+    (summary line and aggregate table) on sys.stdout; warnings and how to
+    resume go to sys.stderr whatever quiet. The GIL is
     released while the runs go; Ctrl-C stops taking new runs (with out, the
     finished ones stay in the journal for resume=True) and raises
     KeyboardInterrupt.

@@ -139,6 +139,10 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
       py::gil_scoped_release release;
       const auto t0 = std::chrono::steady_clock::now();
       run.emplace(plan, opt);
+      if (const std::string notice = run->startNotice(); !notice.empty()) {
+        py::gil_scoped_acquire gil;  // said before the runs, as the CLI says it
+        py::print(notice, py::arg("end") = "", py::arg("file") = sys.attr("stderr"));
+      }
       unsigned ran = 0;
       if (!run->alreadyPublished()) {
         signal.runChecking(
@@ -151,7 +155,8 @@ py::dict campaignRun(const std::string& spec_path, const std::optional<std::stri
       py::print(end.err, py::arg("end") = "", py::arg("file") = sys.attr("stderr"));
     if (!end.published) {
       signal.rethrow();  // KeyboardInterrupt, after the lines saying how to resume
-      throw std::runtime_error("hydroarc.campaign: " + end.err);
+      // Items left without a stop (never expected): the engine's words, one line.
+      throw std::runtime_error(end.err.substr(0, end.err.find_last_not_of('\n') + 1));
     }
     if (signal.stopped()) {  // Ctrl-C after the last run: published, then raised
       py::print("hydroarc.campaign: interrupted after the last run; the campaign is published in",

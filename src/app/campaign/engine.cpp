@@ -33,12 +33,9 @@ namespace {
 /// The rows in memory, each in its slot (one writer per slot).
 class RowsSink final : public StudySink {
  public:
-  explicit RowsSink(const CampaignPlan& plan) : plan_(plan), rows_(plan.itemCount()) {}
-  std::optional<std::size_t> next() override {
-    const std::size_t i = cursor_.fetch_add(1);
-    if (i >= rows_.size()) return std::nullopt;
-    return i;
-  }
+  explicit RowsSink(const CampaignPlan& plan)
+      : plan_(plan), cursor_(plan.itemCount()), rows_(plan.itemCount()) {}
+  std::optional<std::size_t> next() override { return cursor_.next(); }
   void done(std::size_t index, StudyResult&& result) override {
     rows_[index] = renderRow(plan_, campaignRow(plan_, index, std::move(result)));
   }
@@ -46,7 +43,7 @@ class RowsSink final : public StudySink {
 
  private:
   const CampaignPlan& plan_;
-  std::atomic<std::size_t> cursor_{0};
+  ItemCursor cursor_;
   std::vector<std::string> rows_;
 };
 
@@ -105,6 +102,12 @@ CampaignRun::CampaignRun(const CampaignPlan& plan, const CampaignOptions& opt)
 }
 
 CampaignRun::~CampaignRun() = default;
+
+std::string CampaignRun::startNotice() const {
+  if (!journal_ || journal_->dropped() == 0) return "";
+  return "hydroarc campaign: " + std::to_string(journal_->dropped()) +
+         " damaged journal lines dropped (their items run again)\n";
+}
 
 void CampaignRun::record(std::size_t index, const std::string& row) {
   journal_->append(index, row);
@@ -281,11 +284,7 @@ int runCampaignLocal(const CampaignPlan& plan, const CampaignOptions& opt) {
   CampaignRun run(plan, opt);
   unsigned ran = 0;
   if (!run.alreadyPublished()) {
-    if (run.journal().dropped() > 0) {
-      std::fprintf(stderr,
-                   "hydroarc campaign: %zu damaged journal lines dropped (their items run again)\n",
-                   run.journal().dropped());
-    }
+    std::fputs(run.startNotice().c_str(), stderr);
     ran = runStudy(plan, run, opt.stop, opt.threads, run.pendingCount());
   }
   return finishCampaign(run, plan, opt, t0, describeThreads(opt.threads, run.pendingCount(), ran));

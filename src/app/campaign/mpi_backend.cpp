@@ -68,6 +68,7 @@ std::string recvText(const MPI_Status& st) {
 /// Rank 0: the coordinator, with its own worker threads beside it.
 int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun& run, int size) {
   const auto t0 = std::chrono::steady_clock::now();
+  std::fputs(run.startNotice().c_str(), stderr);
   std::exception_ptr local_error;
   unsigned ran = 0;
   std::thread local([&] {
@@ -159,7 +160,7 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   std::mutex& mu = q.mu;
   std::condition_variable& cv = q.cv;
   std::deque<std::size_t>& queue = q.queue;
-  std::vector<std::pair<std::size_t, std::string>>& done = q.rows;
+  std::vector<std::pair<std::size_t, std::string>>& rows_done = q.rows;
   bool& no_more = q.no_more;
   unsigned running = threads;
   std::exception_ptr error;
@@ -186,15 +187,15 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
       cv.notify_all();
     }
     if (running == 0) {
-      const std::string rows = std::to_string(stop.signal()) + "\n" + packRows(done);
-      done.clear();
+      const std::string rows = std::to_string(stop.signal()) + "\n" + packRows(rows_done);
+      rows_done.clear();
       lock.unlock();
       sendText(rows, 0, kTagFinal);
       break;
     }
     if (!no_more && queue.size() < threads) {
-      const std::string msg = std::to_string(chunk) + "\n" + packRows(done);
-      done.clear();
+      const std::string msg = std::to_string(chunk) + "\n" + packRows(rows_done);
+      rows_done.clear();
       lock.unlock();
       sendText(msg, 0, kTagRequest);
       MPI_Status st;

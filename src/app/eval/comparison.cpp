@@ -134,7 +134,7 @@ Comparison runComparison(const CompareOptions& opt) {
   // A run that threw (its scenario was checked above) ends the comparison: the
   // first such run in item order, whatever the threads.
   for (std::size_t i = 0; i < out.entries.size(); ++i) {
-    if (sink.results()[i].status != RunStatus::kFailed) continue;
+    if (sink.finished(i) && sink.results()[i].status != RunStatus::kFailed) continue;
     const CompareEntry& e = out.entries[i];
     throw std::runtime_error("compare: " + std::string(controllerName(e.type)) + " on " +
                              e.scenario + ": " + sink.results()[i].message);

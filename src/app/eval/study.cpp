@@ -116,12 +116,6 @@ unsigned runStudy(const StudyPlan& plan, StudySink& sink, const StopToken& stop,
   return ran;
 }
 
-std::optional<std::size_t> MemorySink::next() {
-  const std::size_t i = cursor_.fetch_add(1);
-  if (i >= results_.size()) return std::nullopt;
-  return i;
-}
-
 void MemorySink::done(std::size_t index, StudyResult&& result) {
   results_[index] = std::move(result);
   finished_[index] = 1;

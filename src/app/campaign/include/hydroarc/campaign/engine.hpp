@@ -175,6 +175,9 @@ class CampaignRun final : public StudySink {
   /// Items that were not in the journal at the start.
   std::size_t pendingCount() const { return pending_count_; }
   std::size_t reused() const { return plan_.itemCount() - pending_count_; }
+  /// What a resumed journal says before the runs ("" if nothing): damaged
+  /// lines dropped, their items run again (for stderr).
+  std::string startNotice() const;
   /// Records one finished row (thread-safe): journal and progress.
   void record(std::size_t index, const std::string& row);
   /// The journal sink of runStudy: the next pending item (thread-safe);

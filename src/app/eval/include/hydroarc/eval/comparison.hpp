@@ -89,7 +89,10 @@ struct TunedProfile;  // eval/profiles.hpp
 std::string applyTunedGains(Scenario& sc, const TunedProfile& profile, ControllerType t);
 
 /// Loads and checks everything first (ConfigError / invalid_argument before
-/// any simulation), then runs the simulations on the pool.
+/// any simulation), then runs the suite as a study of one sample
+/// (runStudy, eval/study.hpp). A run that throws despite the checks ends the
+/// comparison (std::runtime_error naming the controller and scenario of the
+/// first such run in item order): no table with a hole.
 Comparison runComparison(const CompareOptions& opt);
 
 std::string renderComparisonCsv(const Comparison& c);

@@ -1,8 +1,10 @@
 #pragma once
-// A minimal deterministic work pool for independent simulations: every index
-// runs exactly once, on whichever thread takes it; callers write the result of
-// index i to slot i only, so the outcome cannot depend on the thread count or
-// on scheduling.
+// Threads for independent work: the thread count a job gets, the thread start
+// (runOnThreads, under the study engine's runner and parallelFor) and a loop
+// over indices for work that is not a study's runs (the tuner's searches).
+// Every index runs exactly once, on whichever thread takes it; callers write
+// the result of index i to slot i only, so the outcome cannot depend on the
+// thread count or on scheduling.
 
 #include <cstddef>
 #include <functional>

@@ -10,8 +10,8 @@
 //     draws give (CampaignPlan overrides scenarioOf);
 //   - robust tuning's objective: the tuning plants after the campaign's own,
 //     with a candidate's gains set on each (campaign/robust_tuning.cpp).
-// runStudy runs the items a sink hands out on threads (runOnThreads, the one
-// thread start) and gives each result back to the sink: in memory (compare,
+// runStudy runs the items a sink hands out on threads (runOnThreads, the
+// thread start of every parallel loop) and gives each result back to the sink: in memory (compare,
 // the tuning objective, Python without a directory), the campaign's journal
 // (CampaignRun), an MPI worker's queue. Each item's result depends on its
 // index only, so every sink sees the same bits whatever the threads or ranks.
@@ -41,6 +41,9 @@ struct StudyPlan {
   std::vector<std::string> tuned_files;  ///< the gains file applied to each base ("" = defaults)
   std::vector<std::string> profiles;     ///< each scenario's tuned profile ("" = none)
 
+  // Copyable (a campaign's plan is returned and assigned whole). Copying a
+  // derived plan into a StudyPlan keeps its bases and drops what it derives
+  // (its draws): pass plans by reference.
   StudyPlan() = default;
   StudyPlan(const StudyPlan&) = default;
   StudyPlan(StudyPlan&&) = default;
@@ -138,18 +141,34 @@ class StudySink {
 unsigned runStudy(const StudyPlan& plan, StudySink& sink, const StopToken& stop, unsigned threads,
                   std::size_t work);
 
+/// Items 0 .. n-1 in order, each handed out once (thread-safe): the cursor of
+/// a sink that runs the whole plan.
+class ItemCursor {
+ public:
+  explicit ItemCursor(std::size_t n) : n_(n) {}
+  std::optional<std::size_t> next() {
+    const std::size_t i = next_.fetch_add(1);
+    if (i >= n_) return std::nullopt;
+    return i;
+  }
+
+ private:
+  std::size_t n_;
+  std::atomic<std::size_t> next_{0};
+};
+
 /// Every item of the plan, each result in its slot (item order).
 class MemorySink : public StudySink {
  public:
-  explicit MemorySink(std::size_t items) : results_(items), finished_(items) {}
-  std::optional<std::size_t> next() override;
+  explicit MemorySink(std::size_t items) : cursor_(items), results_(items), finished_(items) {}
+  std::optional<std::size_t> next() override { return cursor_.next(); }
   void done(std::size_t index, StudyResult&& result) override;
   /// Whether item i has its result.
   bool finished(std::size_t i) const { return finished_[i] != 0; }
   std::vector<StudyResult>& results() { return results_; }
 
  private:
-  std::atomic<std::size_t> cursor_{0};
+  ItemCursor cursor_;
   std::vector<StudyResult> results_;
   std::vector<unsigned char> finished_;  ///< one writer per slot
 };
