@@ -8,9 +8,9 @@ and the tables controller.bounds, .f2, .b2, .f3, .b3 became nnarc.*; the
 controller's type, adapt switch, declared nominal model and guard stay. Handles
 the forms a scenario file uses: a moved key in a [controller] table (moved, with
 its own-line comments just above it, to an [nnarc] table written after that
-table's last key), a [controller.f2] (or .bounds ...) table header, and a dotted
-key (controller.lambda = ..., or f2.gamma = ... in [controller]), in comments
-too. The line layout and every other line are kept. Prints each file it changed.
+table's last key), a [controller.f2] (or .bounds ...) table header, a moved
+table written inline (f2 = {gamma = 1} in [controller]), and a dotted key
+(controller.lambda = ..., or f2.gamma = ... in [controller]), in comments too. The line layout and every other line are kept. Prints each file it changed.
 """
 import re
 import sys
@@ -26,10 +26,12 @@ DOTTED = re.compile(
 KEYLINE = re.compile(r"^(\s*)([A-Za-z0-9_.]+)(\s*=.*)$")
 
 
-def moved(rest):
-    """rest: a key after 'controller.'; true when it is an NNARC gain."""
+def moved(rest, value=""):
+    """rest: a key after 'controller.'; true when it is an NNARC gain (a moved
+    key, a key of a moved table, or a moved table written inline: value '= {...}')."""
     head = rest.split(".")[0]
-    return (rest in MOVED_KEYS) or (head in MOVED_TABLES and "." in rest)
+    inline = rest in MOVED_TABLES and value.lstrip(" \t=").startswith("{")
+    return (rest in MOVED_KEYS) or (head in MOVED_TABLES and "." in rest) or inline
 
 
 def migrate(text):
@@ -78,7 +80,7 @@ def migrate(text):
         if k:
             key = k.group(2)
             full = (table + "." + key) if table else key
-            if full.startswith("controller.") and moved(full[len("controller."):]):
+            if full.startswith("controller.") and moved(full[len("controller."):], k.group(3)):
                 rest = full[len("controller."):]
                 if table == "controller":
                     # the comment lines just above it move with it
