@@ -108,6 +108,34 @@ check "worker SIGTERM: exit 143" "[ $rc -eq 143 ]"
 check "worker SIGTERM: rank 0 says another rank stopped it" \
   "grep -q 'signal 15 on another rank' '$tmp/worker.out'"
 
+# SIGTERM to rank 0 only while the worker is inside a one-hour run: rank 0 pushes the
+# stop, so the worker's run in flight stops within 1024 samples (before: it ran to its
+# end, minutes here, before its next request heard of it). The bound is generous.
+hour=(--set simulation.duration_s=3600 --set simulation.window_start_s=1800
+      --set campaign.samples=2 --quiet)
+"${mpi[@]}" -np 2 "$bin" campaign "$spec" "${hour[@]}" --threads 1 --out "$tmp/push" \
+  > "$tmp/push.out" 2>&1 &
+job=$!
+for _ in $(seq 300); do  # both ranks up and running (at most 30 s)
+  r0=$(rank_pid 0 "$tmp/push"); r1=$(rank_pid 1 "$tmp/push")
+  [ -n "$r0" ] && [ -n "$r1" ] && break
+  sleep 0.1
+done
+check "pushed stop: both ranks found" "[ -n '$r0' ] && [ -n '$r1' ]"
+sleep 2  # inside their first runs
+t0=$(date +%s)
+[ -n "$r0" ] && kill -TERM "$r0"
+for _ in $(seq 600); do kill -0 "$job" 2> /dev/null || break; sleep 0.1; done
+t1=$(date +%s)
+kill -0 "$job" 2> /dev/null && kill -KILL "$job"
+wait "$job"
+rc=$?
+check "pushed stop: the job ends within 60 s of rank 0's signal ($((t1 - t0)) s)" \
+  "[ $((t1 - t0)) -lt 60 ]"
+check "pushed stop: exit 143" "[ $rc -eq 143 ]"
+check "pushed stop: rank 0 says it was stopped" "grep -q 'stopped by signal 15' '$tmp/push.out'"
+check "pushed stop: nothing published" "[ ! -e '$tmp/push' ]"
+
 # --set of a key no controller of the campaign reads: warned once, by rank 0.
 timeout 300 "${mpi[@]}" -np 2 "$bin" campaign "$spec" "${small[@]}" --set pid.kp=1 \
   --set campaign.controllers='["nnarc"]' --out "$tmp/warn" > "$tmp/warn.out" 2>&1

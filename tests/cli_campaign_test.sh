@@ -160,8 +160,12 @@ check "--sample out of range: exit 2, named" "[ $? -eq 2 ] && grep -q \"'--sampl
 printf '[campaign]\nbase = "%s/configs/paper.toml"\ntuned = ""\ncontrollers = ["pid"]\nsamples = 6\nseed = 3\nset = ["simulation.duration_s=0.2", "simulation.window_start_s=0.1"]\n[[draw]]\nkey = "disturbance.amplitude_Nm"\ndist = "uniform"\nlow = -10.0\nhigh = 10.0\n' "$src" > "$tmp/f.toml"
 "$bin" campaign "$tmp/f.toml" --quiet --out "$tmp/failed" > /dev/null 2>&1
 check "a campaign with failed samples exits 0" "[ $? -eq 0 ]"
-check "failed rows carry the message" \
-  "grep -q ',failed,,,,,,,,,,,,,,\"\\?config key .disturbance.amplitude_Nm.' '$tmp/failed/runs.csv'"
+# A failed row: every metric empty (as many as the header has between status and
+# message), then the message.
+metrics=$(head -1 "$tmp/failed/runs.csv" | tr ',' '\n' | sed -n '/^status$/,/^message$/p' | wc -l)
+empty=$(printf ',%.0s' $(seq $((metrics - 1))))
+check "failed rows carry the message ($((metrics - 2)) metrics empty)" \
+  "grep -q ',failed$empty\"\\?config key .disturbance.amplitude_Nm.' '$tmp/failed/runs.csv'"
 check "and the others ran" "grep -q ',ok,' '$tmp/failed/runs.csv'"
 
 exit $fail

@@ -71,7 +71,10 @@ check "tune --quiet prints no progress" "[ ! -s '$tmp/tune_stderrq' ]"
 check "comparison.csv written" "[ -s '$tmp/cmp1/comparison.csv' ]"
 check "comparison.md written" "[ -s '$tmp/cmp1/comparison.md' ]"
 check "one row per controller and scenario" "[ \$(wc -l < '$tmp/cmp1/comparison.csv') -eq $((nruns + 1)) ]"
-check "csv header" "head -1 '$tmp/cmp1/comparison.csv' | grep -q '^controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,non_finite_values,safe_state_samples,fault_samples,saturated_window_fraction,rms_error_counts,unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best,status$'"
+# The run's identity, the schema's comparison fields (the first ones here; all of them
+# and their order: Comparison.ReducedSuiteHasTheTableShapeAndFiniteValues), the
+# comparison's own columns.
+check "csv header" "head -1 '$tmp/cmp1/comparison.csv' | grep -q '^controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,max_abs_u_V,.*,rms_error_counts,unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best,status$'"
 check "tuned gains used for pid" "grep -q '^pid,a_paper,0,tuned,10khz,' '$tmp/cmp1/comparison.csv'"
 check "defaults used for nnarc" "grep -q '^nnarc,a_paper,0,default,10khz,' '$tmp/cmp1/comparison.csv'"
 check "md names the profile" "grep -q 'tuned (10khz)' '$tmp/cmp1/comparison.md'"

@@ -245,13 +245,19 @@ TEST(Comparison, ReducedSuiteHasTheTableShapeAndFiniteValues) {
     EXPECT_EQ(best, 1);
   }
   const std::string csv = renderComparisonCsv(c);
-  EXPECT_EQ(
-      csv.rfind("controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,"
-                "max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,"
-                "non_finite_values,safe_state_samples,fault_samples,saturated_window_fraction,"
-                "rms_error_counts,unstable,chattering,",
-                0),
-      0u);
+  // The run's identity, the schema's comparison fields in its order, then the
+  // comparison's own columns; the schema's first fields spelled out.
+  std::string header = "controller,scenario,upper_bound,gains,profile";
+  for (const SummaryField& f : kSummaryFields) {
+    if (f.in(kInComparison)) header += std::string(",") + std::string(f.name);
+  }
+  header +=
+      ",rms_error_counts,unstable,chattering,rms_ratio_to_best,max_ratio_to_best,best,status\n";
+  EXPECT_EQ(csv.substr(0, header.size()), header);
+  EXPECT_EQ(csv.rfind("controller,scenario,upper_bound,gains,profile,rms_error_rad,max_error_rad,"
+                      "max_abs_u_V,u_total_variation_V_per_s,saturated_fraction,non_finite_values,",
+                      0),
+            0u);
   // A header and one row per scenario (2) and controller.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'),
             static_cast<long>(1 + 2 * kAllControllerTypes.size()));

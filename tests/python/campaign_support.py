@@ -144,10 +144,15 @@ def synthetic_campaign(d: Path) -> Path:
             metrics = [""] * len(rundir.RUNS_METRICS)
             msg = "\"config key 'plant.x' = -1: allowed a finite number > 0\""
         else:
-            metrics = [repr(rms), repr(3 * rms if rms == rms else rms), "1.5", "0.5", "0",
-                       "10000", "12" if status == "diverged" else "0",
-                       "0.75" if status == "diverged" else "nan", "0.5", "0.9999", "0", "0",
-                       "0"]
+            # The metrics by name (the schema's order); any other field 0.
+            chosen = {
+                "rms_error_rad": repr(rms), "max_error_rad": repr(3 * rms if rms == rms else rms),
+                "max_abs_u_V": "1.5", "u_total_variation_V_per_s": "0.5", "samples": "10000",
+                "non_finite_values": "12" if status == "diverged" else "0",
+                "first_non_finite_t_s": "0.75" if status == "diverged" else "nan",
+                "window_start_s": "0.5", "window_end_s": "0.9999",
+            }
+            metrics = [chosen.get(m, "0") for m in rundir.RUNS_METRICS]
             msg = "non-finite values from t = 0.75 s" if status == "diverged" else ""
         lines.append(",".join([str(sample), "s4_mismatch", ctrl, beta, mode, status] + metrics
                               + [msg]))

@@ -99,7 +99,8 @@ def test_pure_python_and_pandas_only_when_asked(tmp_path):
 
 def test_a_runs_table_of_an_earlier_schema_reads_with_its_new_fields_nan(tmp_path):
     # A campaign published before safe_state_samples, fault_samples and
-    # saturated_window_fraction joined the schema: its ten metric columns.
+    # saturated_window_fraction joined the schema: its ten metric columns, the
+    # schema's fields up to window_end_s (every field added since is read NaN).
     pytest.importorskip("pandas")
     from hydroarc import read_campaign
 
@@ -108,7 +109,8 @@ def test_a_runs_table_of_an_earlier_schema_reads_with_its_new_fields_nan(tmp_pat
     old.mkdir()
     shutil.copy(d / "summary.json", old)
     shutil.copy(d / "spec.toml", old)
-    added = ("safe_state_samples", "fault_samples", "saturated_window_fraction")
+    added = rundir.RUNS_METRICS[rundir.RUNS_METRICS.index("window_end_s") + 1:]
+    assert added[:3] == ("safe_state_samples", "fault_samples", "saturated_window_fraction")
     with open(d / "runs.csv") as src, open(old / "runs.csv", "w") as dst:
         rows = list(csv.reader(src))
         keep = [i for i, c in enumerate(rows[0]) if c not in added]

@@ -22,9 +22,11 @@ namespace hydroarc {
 
 namespace {
 
-constexpr int kTagRequest = 1;  // worker -> 0: rows finished (text), wants more work
-constexpr int kTagWork = 2;     // 0 -> worker: item indices (uint64), none = no more
-constexpr int kTagFinal = 3;    // worker -> 0: its stop signal (0: none), then the last rows
+constexpr int kTagRequest = 1;   // worker -> 0: rows finished (text), wants more work
+constexpr int kTagWork = 2;      // 0 -> worker: item indices (uint64), none = no more
+constexpr int kTagFinal = 3;     // worker -> 0: its stop signal (0: none), then the last rows
+constexpr int kTagStop = 4;      // 0 -> worker: the campaign stopped (int: the signal), pushed
+constexpr int kTagFinalAck = 5;  // 0 -> worker: its final message is in; nothing more comes
 // In a kTagWork reply instead of items: {kStopItem, signal}, the campaign was
 // stopped (a signal on another rank): drop the queue, stop the runs in flight.
 constexpr std::uint64_t kStopItem = ~std::uint64_t{0};
@@ -80,7 +82,19 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
     }
   });
   int active = size - 1;
+  std::vector<char> ended(static_cast<std::size_t>(size), 0);  // the workers that sent their final
+  bool pushed = false;
   while (active > 0) {
+    // Stopped (here, or a worker's signal): every worker still running is told
+    // now, so that its runs in flight stop within kStopCheckSamples samples
+    // instead of at their end (a worker busy with one long run asks nothing).
+    if (const int signo = run.stopSignal(); signo != 0 && !pushed) {
+      for (int r = 1; r < size; ++r) {
+        if (ended[static_cast<std::size_t>(r)] == 0)
+          MPI_Send(&signo, 1, MPI_INT, r, kTagStop, MPI_COMM_WORLD);
+      }
+      pushed = true;
+    }
     int flag = 0;
     MPI_Status st;
     MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
@@ -108,6 +122,8 @@ int coordinate(const CampaignPlan& plan, const CampaignOptions& opt, CampaignRun
       MPI_Send(chunk.data(), static_cast<int>(chunk.size()), MPI_UINT64_T, st.MPI_SOURCE, kTagWork,
                MPI_COMM_WORLD);
     } else if (st.MPI_TAG == kTagFinal) {
+      ended[static_cast<std::size_t>(st.MPI_SOURCE)] = 1;
+      MPI_Send(nullptr, 0, MPI_INT, st.MPI_SOURCE, kTagFinalAck, MPI_COMM_WORLD);
       --active;
     }
   }
@@ -175,7 +191,23 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
     cv.notify_all();
   });
   const std::size_t chunk = 2 * threads;
+  // A stop pushed by rank 0 (the campaign stopped elsewhere): the runs in
+  // flight here stop, the queue is left for --resume.
+  const auto takeStop = [&] {
+    int signo = 0;
+    MPI_Recv(&signo, 1, MPI_INT, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    std::lock_guard<std::mutex> lock(mu);
+    told_stop = signo;
+    queue.clear();
+    cv.notify_all();
+  };
   while (true) {
+    {
+      int pushed = 0;
+      MPI_Status st;
+      MPI_Iprobe(0, kTagStop, MPI_COMM_WORLD, &pushed, &st);
+      if (pushed != 0) takeStop();
+    }
     std::unique_lock<std::mutex> lock(mu);
     // Refill when fewer items are queued than threads; otherwise wait (rows
     // travel with the next request, or with the final message).
@@ -191,6 +223,18 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
       rows_done.clear();
       lock.unlock();
       sendText(rows, 0, kTagFinal);
+      // Until rank 0 acknowledges it, a stop it pushed may still arrive: taken,
+      // so that no message is left unreceived.
+      while (true) {
+        MPI_Status st;
+        MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+        if (st.MPI_TAG == kTagStop) {
+          takeStop();
+          continue;
+        }
+        MPI_Recv(nullptr, 0, MPI_INT, 0, kTagFinalAck, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+        break;
+      }
       break;
     }
     if (!no_more && queue.size() < threads) {
