@@ -6,9 +6,7 @@ directory with rows of every status, and a bit-for-bit DataFrame comparison.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -16,9 +14,9 @@ import pytest
 
 from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
 
-REPO = Path(__file__).resolve().parents[2]
-if not os.environ.get("PYTHONPATH"):
-    sys.path.insert(0, str(REPO / "python"))
+from support import REPO, use_source_package  # noqa: E402
+
+use_source_package()
 
 import matplotlib  # noqa: E402
 
@@ -29,6 +27,16 @@ from hydroarc import rundir  # noqa: E402
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 SHORT = ["simulation.duration_s=1.0", "simulation.window_start_s=0.5"]
 BASE = REPO / "configs" / "suite" / "s4_mismatch.toml"
+
+# The oil's bulk modulus drawn +-30 % around the paper's 7e8 Pa, a named column.
+BETA_DRAW = """[[draw]]
+name = "beta_factor"
+key = "plant.bulk_modulus_Pa"
+dist = "uniform"
+low = 0.7
+high = 1.3
+scale = 7e8
+"""
 
 # Two real draws (one with a name, one named by its key), an integer draw and
 # a choice among strings: every kind of drawn column.
@@ -41,14 +49,7 @@ samples = 3
 seed = 7
 set = {json.dumps(SHORT)}
 
-[[draw]]
-name = "beta_factor"
-key = "plant.bulk_modulus_Pa"
-dist = "uniform"
-low = 0.7
-high = 1.3
-scale = 7e8
-
+{BETA_DRAW}
 [[draw]]
 key = "plant.inertia_kgm2"
 dist = "uniform"

@@ -2,11 +2,21 @@
 from __future__ import annotations
 
 import os
+import sys
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
+
+
+def use_source_package() -> None:
+    """Without PYTHONPATH (pytest run by hand in the source tree) hydroarc is
+    imported from python/; under CTest, PYTHONPATH names the built package and
+    it stays first."""
+    src = str(REPO / "python")
+    if not os.environ.get("PYTHONPATH") and src not in sys.path:
+        sys.path.insert(0, src)
 
 
 def hydroarc_bin() -> Path:

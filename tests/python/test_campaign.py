@@ -13,19 +13,17 @@ are small: 1 s runs (window [0.5, 1] s), a few samples.
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
 
-REPO = Path(__file__).resolve().parents[2]
-if not os.environ.get("PYTHONPATH"):
-    sys.path.insert(0, str(REPO / "python"))
+from support import use_source_package  # noqa: E402
+
+use_source_package()
 
 import matplotlib  # noqa: E402
 

@@ -5,18 +5,15 @@ without a "campaign" key refused.
 
 from __future__ import annotations
 
-import os
 import subprocess
-import sys
-from pathlib import Path
 
 import pytest
 
 from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
 
-REPO = Path(__file__).resolve().parents[2]
-if not os.environ.get("PYTHONPATH"):
-    sys.path.insert(0, str(REPO / "python"))
+from support import use_source_package  # noqa: E402
+
+use_source_package()
 
 import matplotlib  # noqa: E402
 

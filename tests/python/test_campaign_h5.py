@@ -14,14 +14,13 @@ import csv
 import json
 import math
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
 
-REPO = Path(__file__).resolve().parents[2]
+from support import REPO  # noqa: E402  (tests/python on sys.path)
 
 h5py = pytest.importorskip("h5py")
 

@@ -10,15 +10,14 @@ import os
 import shutil
 import subprocess
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 
-REPO = Path(__file__).resolve().parents[2]
-if not os.environ.get("PYTHONPATH"):
-    sys.path.insert(0, str(REPO / "python"))
+from support import REPO, use_source_package  # noqa: E402
+
+use_source_package()
 
 import matplotlib  # noqa: E402
 

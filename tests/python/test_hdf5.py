@@ -19,7 +19,7 @@ import pytest
 
 from support import hydroarc_bin  # noqa: E402  (tests/python on sys.path)
 
-REPO = Path(__file__).resolve().parents[2]
+from support import REPO  # noqa: E402  (tests/python on sys.path)
 sys.path.insert(0, str(REPO / "python"))
 
 from hydroarc import rundir  # noqa: E402

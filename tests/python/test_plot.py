@@ -25,7 +25,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
+from support import REPO  # noqa: E402  (tests/python on sys.path)
 PYDIR = REPO / "python"
 sys.path.insert(0, str(PYDIR))
 

@@ -35,7 +35,7 @@ matplotlib.use("Agg")
 
 from hydroarc import campaign_plot, compare_plot, plot, report, rundir  # noqa: E402
 
-SHORT = ["simulation.duration_s=1.0", "simulation.window_start_s=0.5"]
+from campaign_support import BETA_DRAW, SHORT  # noqa: E402
 #: Window widths [px]: a laptop's and a narrow one where wide tables must scroll.
 WIDTHS = (1000, 600)
 #: Two scenarios of the suite, one with a long name; an upper bound among the controllers.
@@ -143,14 +143,7 @@ samples = 2
 seed = 3
 set = {json.dumps(SHORT)}
 
-[[draw]]
-name = "beta_factor"
-key = "plant.bulk_modulus_Pa"
-dist = "uniform"
-low = 0.7
-high = 1.3
-scale = 7e8
-""", encoding="utf-8")
+{BETA_DRAW}""", encoding="utf-8")
     camp = root / "campaign"
     cli("campaign", str(spec), "--out", str(camp), "--quiet", "--threads", "2")
     campaign_plot.plot_campaign(camp)

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-REPO = Path(__file__).resolve().parents[2]
+from support import REPO  # noqa: E402  (tests/python on sys.path)
 sys.path.insert(0, str(REPO / "python"))
 
 import matplotlib  # noqa: E402

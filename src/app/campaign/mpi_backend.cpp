@@ -173,11 +173,6 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   std::atomic<int> told_stop{0};
   const StopToken stop = opt.stop.orWhen(&told_stop);
   WorkerQueue q(plan, stop);
-  std::mutex& mu = q.mu;
-  std::condition_variable& cv = q.cv;
-  std::deque<std::size_t>& queue = q.queue;
-  std::vector<std::pair<std::size_t, std::string>>& rows_done = q.rows;
-  bool& no_more = q.no_more;
   unsigned running = threads;
   std::exception_ptr error;
   std::thread pool([&] {
@@ -186,9 +181,9 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
     } catch (...) {
       error = std::current_exception();
     }
-    std::lock_guard<std::mutex> lock(mu);
+    std::lock_guard<std::mutex> lock(q.mu);
     running = 0;
-    cv.notify_all();
+    q.cv.notify_all();
   });
   const std::size_t chunk = 2 * threads;
   // A stop pushed by rank 0 (the campaign stopped elsewhere): the runs in
@@ -196,10 +191,10 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
   const auto takeStop = [&] {
     int signo = 0;
     MPI_Recv(&signo, 1, MPI_INT, 0, kTagStop, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-    std::lock_guard<std::mutex> lock(mu);
+    std::lock_guard<std::mutex> lock(q.mu);
     told_stop = signo;
-    queue.clear();
-    cv.notify_all();
+    q.queue.clear();
+    q.cv.notify_all();
   };
   while (true) {
     {
@@ -208,19 +203,19 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
       MPI_Iprobe(0, kTagStop, MPI_COMM_WORLD, &pushed, &st);
       if (pushed != 0) takeStop();
     }
-    std::unique_lock<std::mutex> lock(mu);
+    std::unique_lock<std::mutex> lock(q.mu);
     // Refill when fewer items are queued than threads; otherwise wait (rows
     // travel with the next request, or with the final message).
-    cv.wait_for(lock, std::chrono::milliseconds(50), [&] {
-      return running == 0 || (!no_more && queue.size() < threads) || stop.requested();
+    q.cv.wait_for(lock, std::chrono::milliseconds(50), [&] {
+      return running == 0 || (!q.no_more && q.queue.size() < threads) || stop.requested();
     });
-    if (stop.requested() && !no_more) {
-      no_more = true;  // stop asking; the queued items are left for --resume
-      cv.notify_all();
+    if (stop.requested() && !q.no_more) {
+      q.no_more = true;  // stop asking; the queued items are left for --resume
+      q.cv.notify_all();
     }
     if (running == 0) {
-      const std::string rows = std::to_string(stop.signal()) + "\n" + packRows(rows_done);
-      rows_done.clear();
+      const std::string rows = std::to_string(stop.signal()) + "\n" + packRows(q.rows);
+      q.rows.clear();
       lock.unlock();
       sendText(rows, 0, kTagFinal);
       // Until rank 0 acknowledges it, a stop it pushed may still arrive: taken,
@@ -237,9 +232,9 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
       }
       break;
     }
-    if (!no_more && queue.size() < threads) {
-      const std::string msg = std::to_string(chunk) + "\n" + packRows(rows_done);
-      rows_done.clear();
+    if (!q.no_more && q.queue.size() < threads) {
+      const std::string msg = std::to_string(chunk) + "\n" + packRows(q.rows);
+      q.rows.clear();
       lock.unlock();
       sendText(msg, 0, kTagRequest);
       MPI_Status st;
@@ -251,12 +246,12 @@ int work(const CampaignPlan& plan, const CampaignOptions& opt) {
       lock.lock();
       if (items.size() == 2 && items[0] == kStopItem) {
         told_stop = static_cast<int>(items[1]);
-        queue.clear();  // left for --resume
+        q.queue.clear();  // left for --resume
         items.clear();
       }
-      for (std::uint64_t i : items) queue.push_back(static_cast<std::size_t>(i));
-      if (items.empty()) no_more = true;
-      cv.notify_all();
+      for (std::uint64_t i : items) q.queue.push_back(static_cast<std::size_t>(i));
+      if (items.empty()) q.no_more = true;
+      q.cv.notify_all();
     }
   }
   pool.join();
